@@ -13,8 +13,8 @@ use linkwork::geometry::{
 };
 
 use crate::format;
+use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
-use linkwork::description::{Model, robots};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
@@ -202,19 +202,6 @@ fn differential_motion(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// Pose of frame `frame` at `q` by composing placements and joint motions along the tree.
-fn frame_pose(model: &Model, q: &[f64], frame: usize) -> Pose {
-    let f = model.frame(frame);
-    let mut x = f.placement;
-    let mut j = f.parent_joint;
-    while j != 0 {
-        let jm = model.joint(j);
-        x = jm.placement * jm.kind.transform(&q[jm.idx_q..jm.idx_q + jm.nq()]) * x;
-        j = jm.parent;
-    }
-    x
-}
-
 fn description(out: &mut dyn Write) -> Result<()> {
     section(out, "5. Robot description (lectures 2–3): DH tables and URDF")?;
     let puma =
@@ -255,7 +242,7 @@ fn description(out: &mut dyn Write) -> Result<()> {
     let arm = robots::load("quickshot", &UrdfOptions::default())?.model;
     let mut full = arm.neutral();
     full[..4].copy_from_slice(&q);
-    let from_urdf = frame_pose(&arm, &full, arm.frame_index("tool")?);
+    let from_urdf = arm.frame_pose_at(&full, arm.frame_index("tool")?);
     let (dt, dr) = from_urdf.distance(&t6);
     writeln!(
         out,

@@ -39,6 +39,16 @@ fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     path
 }
 
+/// `fk puma560` of the tool frame at q = [0.1, -0.5, 0.3, 0.7, -0.2, 0.4] with its Jacobian in
+/// `reference`, as JSON.
+fn puma_tool_fk(reference: &str) -> Vec<&str> {
+    let q = ["0.1", "-0.5", "0.3", "0.7", "-0.2", "0.4"];
+    let mut args = vec!["fk", "puma560", "--q"];
+    args.extend(q);
+    args.extend(["--frame", "tool", "--jacobian", reference, "--json"]);
+    args
+}
+
 #[test]
 fn fk_json_is_the_library_result_in_every_reference() {
     let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
@@ -52,22 +62,7 @@ fn fk_json_is_the_library_result_in_every_reference() {
         ("local", Reference::Local),
         ("spatial", Reference::World),
     ] {
-        let out = linkwork(&[
-            "fk",
-            "puma560",
-            "--q",
-            "0.1",
-            "-0.5",
-            "0.3",
-            "0.7",
-            "-0.2",
-            "0.4",
-            "--frame",
-            "tool",
-            "--jacobian",
-            name,
-            "--json",
-        ]);
+        let out = linkwork(&puma_tool_fk(name));
         assert!(out.status.success(), "{}", stderr(&out));
         let v = json(&out);
         assert_eq!(v["robot"], "puma560");
@@ -121,22 +116,7 @@ fn joint_names_set_the_order_of_inputs_and_outputs() {
     assert_eq!(v["joint_names"][0], "joint6");
     assert_eq!(floats(&results[0]["q"]), [0.4, -0.2, 0.7, 0.3, -0.5, 0.1]);
     // The same configuration in the model's order, from the command line.
-    let direct = json(&linkwork(&[
-        "fk",
-        "puma560",
-        "--q",
-        "0.1",
-        "-0.5",
-        "0.3",
-        "0.7",
-        "-0.2",
-        "0.4",
-        "--frame",
-        "tool",
-        "--jacobian",
-        "world",
-        "--json",
-    ]));
+    let direct = json(&linkwork(&puma_tool_fk("world")));
     assert_eq!(results[0]["frames"][0]["matrix"], direct["frames"][0]["matrix"]);
     // Jacobian columns follow the caller's order: column 0 is joint 6's.
     let (a, b) = (rows(&results[0]["jacobian"]["rows"]), rows(&direct["jacobian"]["rows"]));
@@ -197,6 +177,38 @@ fn ik_closed_form_gives_the_eight_puma_solutions() {
 }
 
 #[test]
+fn ik_closed_form_from_a_plain_urdf_without_dh_table() {
+    // The Stanford arm's URDF given as a file: no DH table comes with it, the closed form is
+    // derived from the joint axes (ClosedForm::from_model).
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/stanford.urdf");
+    let q = ["0.4", "-0.7", "0.6", "0.5", "0.9", "-1.2"];
+    let mut fk_args = vec!["fk", urdf, "--frame", "tool", "--json", "--q"];
+    fk_args.extend(q);
+    let fk = json(&linkwork(&fk_args));
+    let pose: Vec<String> =
+        rows(&fk["frames"][0]["matrix"]).concat().iter().map(|v| format!("{v:e}")).collect();
+    let mut args = vec!["ik", urdf, "--frame", "tool", "--solver", "analytic", "--all", "--json"];
+    args.push("--pose");
+    args.extend(pose.iter().map(String::as_str));
+    let out = linkwork(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["status"], "solved", "{v}");
+    assert_eq!(v["solver"], "analytic");
+    let solutions = v["solutions"].as_array().unwrap();
+    assert!(solutions.len() >= 2, "arm and wrist branches: {v}");
+    let wanted: Vec<f64> = q.iter().map(|x| x.parse().unwrap()).collect();
+    let mut nearest = f64::INFINITY;
+    for s in solutions {
+        assert!(s["position_error"].as_f64().unwrap() < 1e-9, "{s}");
+        assert!(s["orientation_error"].as_f64().unwrap() < 1e-9, "{s}");
+        let d = floats(&s["q"]).iter().zip(&wanted).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        nearest = nearest.min(d);
+    }
+    assert!(nearest < 1e-9, "the generating configuration is among the solutions: {nearest}");
+}
+
+#[test]
 fn ik_numeric_solves_many_targets_from_a_file() {
     let file = temp_file(
         "ik.json",
@@ -235,75 +247,26 @@ fn kinematics_input_errors_are_one_line() {
         r#"{"joint_names": ["joint1", "elbow"], "configurations": [[0, 0]]}"#,
     );
     let bad_names = format!("--input={}", file.display());
-    let cases: &[(&[&str], i32, &str)] = &[
-        (&["fk", "puma560", "--q", "0", "0", "0"], 1, "--q has 3 values, puma560 has 6 joints"),
+    let cases: &[(&str, i32, &str)] = &[
+        ("fk puma560 --q 0 0 0", 1, "--q has 3 values, puma560 has 6 joints"),
+        ("fk puma560 --q 0 0 0 0 0 NaN", 1, "--q[5] = NaN is not finite"),
+        ("fk puma560 --q 0 0 0 0 0 0 --frame hand", 1, "hand"),
+        ("fk puma560 --q 0 0 0 0 0 0 --jacobian world", 2, "--frame"),
+        ("fk puma560 {bad_names}", 1, "\"elbow\" is not a joint of puma560"),
+        ("ik puma560 --frame tool", 2, "required"),
+        ("ik puma560 --frame tool --xyz-rpy 0.3 0 NaN 0 0 0", 1, "not finite"),
+        ("ik panda --frame tool --xyz-rpy 0.3 0 0.5 0 0 0 --solver analytic", 1, "no closed form"),
+        ("ik puma560 --frame tool --xyz-rpy 0.3 0 0.5 0 0 0 --seed 1", 1, "--seed has 1 values"),
         (
-            &["fk", "puma560", "--q", "0", "0", "0", "0", "0", "NaN"],
-            1,
-            "--q[5] = NaN is not finite",
-        ),
-        (&["fk", "puma560", "--q", "0", "0", "0", "0", "0", "0", "--frame", "hand"], 1, "hand"),
-        (
-            &["fk", "puma560", "--q", "0", "0", "0", "0", "0", "0", "--jacobian", "world"],
-            2,
-            "--frame",
-        ),
-        (&["fk", "puma560", &bad_names], 1, "\"elbow\" is not a joint of puma560"),
-        (&["ik", "puma560", "--frame", "tool"], 2, "required"),
-        (
-            &["ik", "puma560", "--frame", "tool", "--xyz-rpy", "0.3", "0", "NaN", "0", "0", "0"],
-            1,
-            "not finite",
-        ),
-        (
-            &[
-                "ik",
-                "panda",
-                "--frame",
-                "tool",
-                "--xyz-rpy",
-                "0.3",
-                "0",
-                "0.5",
-                "0",
-                "0",
-                "0",
-                "--solver",
-                "analytic",
-            ],
-            1,
-            "no closed form",
-        ),
-        (
-            &[
-                "ik",
-                "puma560",
-                "--frame",
-                "tool",
-                "--xyz-rpy",
-                "0.3",
-                "0",
-                "0.5",
-                "0",
-                "0",
-                "0",
-                "--seed",
-                "1",
-            ],
-            1,
-            "--seed has 1 values",
-        ),
-        (
-            &[
-                "ik", "puma560", "--frame", "tool", "--pose", "1", "0", "0", "0", "0", "1", "0",
-                "0", "0", "0", "2", "0", "0", "0", "0", "1",
-            ],
+            "ik puma560 --frame tool --pose 1 0 0 0 0 1 0 0 0 0 2 0 0 0 0 1",
             1,
             "not a homogeneous transform",
         ),
     ];
-    for (args, code, needle) in cases {
-        let out = linkwork(args);
+    for (line, code, needle) in cases {
+        let line = line.replace("{bad_names}", &bad_names);
+        let args: Vec<&str> = line.split_whitespace().collect();
+        let out = linkwork(&args);
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(*code), "{args:?}: {err}");
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");

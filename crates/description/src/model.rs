@@ -413,6 +413,28 @@ impl Model {
     pub fn within_limits(&self, q: &[f64]) -> bool {
         self.limit_violations(q, 1e-12).is_empty()
     }
+
+    /// World pose `X_WF` of frame `frame` at `q` (len [`nq`](Self::nq)), composing
+    /// `placement · X_J(q_j)` from the frame's joint up to the root.
+    ///
+    /// A reference formula for checks and one-off queries: it recomputes every supporting joint
+    /// on each call. Loops that evaluate many frames or configurations use the kinematics
+    /// crate's `forward_kinematics` with its reusable `Data`.
+    ///
+    /// # Panics
+    /// If `frame` is out of range or `q` is shorter than [`nq`](Self::nq) (caller bugs).
+    pub fn frame_pose_at(&self, q: &[f64], frame: usize) -> Pose {
+        assert!(q.len() == self.nq, "q has length {}, the model needs nq = {}", q.len(), self.nq);
+        let f = &self.frames[frame];
+        let mut x = f.placement;
+        let mut j = f.parent_joint;
+        while j != 0 {
+            let jm = &self.joints[j];
+            x = jm.placement * jm.kind.transform(&q[jm.idx_q..jm.idx_q + jm.nq()]) * x;
+            j = jm.parent;
+        }
+        x
+    }
 }
 
 /// A coordinate of a configuration outside its bounds.

@@ -54,6 +54,19 @@ fn check_out(out: &Matrix6xX<f64>, model: &Model) {
     );
 }
 
+/// Checks `out`'s width and returns frame `frame`'s parent joint and world pose `X_WF` from the
+/// placements in `data`.
+fn checked_frame_in_world(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    out: &Matrix6xX<f64>,
+) -> (usize, Pose) {
+    check_out(out, model);
+    let f = model.frame(frame);
+    (f.parent_joint, &data.joint_in_world[f.parent_joint] * &f.placement)
+}
+
 /// Placements (as [`forward_kinematics`]) and every joint's Jacobian columns in the world frame
 /// into `data.jacobian` (6 × nv, [`Reference::World`]): column `k` is the spatial velocity of
 /// the body of the joint owning velocity coordinate `k` for a unit `v_k`.
@@ -176,14 +189,12 @@ pub fn frame_jacobian_from_placements(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
-    check_out(out, model);
-    let f = model.frame(frame);
-    let x_wf = &data.joint_in_world[f.parent_joint] * &f.placement;
+    let (parent, x_wf) = checked_frame_in_world(model, data, frame, out);
     let p = x_wf.translation;
     let rt = x_wf.rotation.inverse();
     out.fill(0.0);
     let at = if reference == Reference::World { Vector3::zeros() } else { p };
-    for &k in data.support_of(f.parent_joint) {
+    for &k in data.support_of(parent) {
         let jm = model.joint(k);
         let x = &data.joint_in_world[k];
         for c in 0..jm.nv() {
@@ -231,17 +242,15 @@ pub fn frame_jacobian_time_variation(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
-    check_out(out, model);
-    let f = model.frame(frame);
-    let x_wf = &data.joint_in_world[f.parent_joint] * &f.placement;
+    let (parent, x_wf) = checked_frame_in_world(model, data, frame, out);
     let p = x_wf.translation;
     // Velocity of the frame origin and angular velocity of the frame, world axes.
-    let v_body = data.joint_in_world[f.parent_joint].act_motion(&data.velocity[f.parent_joint]);
+    let v_body = data.joint_in_world[parent].act_motion(&data.velocity[parent]);
     let p_dot = v_body.linear + v_body.angular.cross(&p);
     let omega = v_body.angular;
     let r = x_wf.rotation;
     out.fill(0.0);
-    for &k in data.support_of(f.parent_joint) {
+    for &k in data.support_of(parent) {
         let jm = model.joint(k);
         for c in jm.idx_v..jm.idx_v + jm.nv() {
             let (w, dw) = (column(&data.jacobian, c), column(&data.jacobian_dot, c));

@@ -62,19 +62,6 @@ fn spec(p: &Pose) -> TransformSpec {
     }
 }
 
-/// The model's pose of frame `frame` for `q` (its joints are the chain, all one-DoF).
-fn frame_pose(model: &Model, q: &[f64], frame: usize) -> Pose {
-    let f = model.frame(frame);
-    let mut x = f.placement;
-    let mut j = f.parent_joint;
-    while j != 0 {
-        let jm = model.joint(j);
-        x = jm.placement * jm.kind.transform(&q[jm.idx_q..jm.idx_q + jm.nq()]) * x;
-        j = jm.parent;
-    }
-    x
-}
-
 impl DhTable {
     /// The classic DH table, base and tool of the serial chain of `model` ending at frame
     /// `frame`, such that `table.forward(q)` is that frame's world pose for every `q` (checked at
@@ -207,7 +194,7 @@ impl DhTable {
             for (i, v) in q.iter_mut().enumerate() {
                 *v = if trial == 0 { 0.0 } else { (0.37 * (i + 1) as f64 * trial as f64).sin() };
             }
-            let (dt, dr) = table.forward(&q).distance(&frame_pose(model, &q, frame));
+            let (dt, dr) = table.forward(&q).distance(&model.frame_pose_at(&q, frame));
             if dt > 1e-9 || dr > 1e-9 {
                 return Err(not_dh(format!(
                     "the derived table misses the model by {dt:.1e} m, {dr:.1e} rad at q = {q:?}"

@@ -12,7 +12,8 @@ use crate::run_command;
 pub(crate) const ORACLE_REQUIREMENTS: &str = "xtask/oracle/requirements.txt";
 
 /// The fixture generators: name and script under `xtask/oracle/`.
-const ORACLES: &[(&str, &str)] = &[("geometry", "geometry.py"), ("description", "description.py")];
+const ORACLES: &[(&str, &str)] =
+    &[("geometry", "geometry.py"), ("description", "description.py"), ("dynamics", "dynamics.py")];
 
 pub(crate) fn run(root: &Path, which: Option<&str>) -> Result<()> {
     let selected: Vec<&(&str, &str)> = match which {

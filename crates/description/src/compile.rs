@@ -251,6 +251,7 @@ pub(crate) fn compile(description: RobotDescription, root: RootJoint) -> Model {
         effort_limit,
         damping,
         friction,
+        armature: vec![0.0; nv],
         gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
         mimics,
         subtree_end,

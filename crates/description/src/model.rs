@@ -119,6 +119,7 @@ pub struct Model {
     pub(crate) effort_limit: Vec<f64>,
     pub(crate) damping: Vec<f64>,
     pub(crate) friction: Vec<f64>,
+    pub(crate) armature: Vec<f64>,
     pub(crate) gravity: Vector3<f64>,
     pub(crate) mimics: Vec<MimicJoint>,
     pub(crate) subtree_end: Vec<usize>,
@@ -301,6 +302,69 @@ impl Model {
     /// Coulomb friction per velocity coordinate (len [`nv`](Self::nv)), from `<dynamics>`.
     pub fn friction(&self) -> &[f64] {
         &self.friction
+    }
+
+    /// Armature per velocity coordinate (len [`nv`](Self::nv), kg·m² or kg): inertia that moves
+    /// with the joint coordinate alone, such as a motor rotor behind a gear, `I_m · η²` (the
+    /// notes' motor model). Zero unless set by [`with_armature`](Self::with_armature) or
+    /// [`with_rotor_inertia`](Self::with_rotor_inertia) — URDF has no element for it, and
+    /// Pinocchio's default is zero too. The dynamics algorithms add it to `M`'s diagonal.
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+
+    /// The same model with armature `armature` (len [`nv`](Self::nv), kg·m² or kg).
+    ///
+    /// # Errors
+    /// [`Error::Configuration`] for a wrong length or an entry that is negative or not finite,
+    /// naming the coordinate's joint.
+    pub fn with_armature(mut self, armature: &[f64]) -> Result<Model> {
+        if armature.len() != self.nv {
+            return Err(Error::Configuration(format!(
+                "armature has {} values, the model \"{}\" needs nv = {}",
+                armature.len(),
+                self.name(),
+                self.nv
+            )));
+        }
+        for (k, a) in armature.iter().enumerate() {
+            if !(a.is_finite() && *a >= 0.0) {
+                let joint = self.joints.iter().find(|j| (j.idx_v..j.idx_v + j.nv()).contains(&k));
+                return Err(Error::Configuration(format!(
+                    "armature[{k}] (joint \"{}\") = {a} must be finite and ≥ 0",
+                    joint.map_or("?", |j| j.name.as_str())
+                )));
+            }
+        }
+        self.armature.copy_from_slice(armature);
+        Ok(self)
+    }
+
+    /// The same model with the rotor of joint `joint` reflected through its gear: armature
+    /// `rotor_inertia · gear_ratio²` (kg·m²; `gear_ratio` = motor turns per joint turn) on each
+    /// of the joint's velocity coordinates.
+    ///
+    /// # Errors
+    /// [`Error::UnknownJoint`] for a missing joint, [`Error::Configuration`]
+    /// for a negative or non-finite inertia or ratio.
+    pub fn with_rotor_inertia(
+        self,
+        joint: &str,
+        rotor_inertia: f64,
+        gear_ratio: f64,
+    ) -> Result<Model> {
+        let i = self.joint_index(joint)?;
+        if !(rotor_inertia.is_finite() && rotor_inertia >= 0.0 && gear_ratio.is_finite()) {
+            return Err(Error::Configuration(format!(
+                "joint \"{joint}\": rotor inertia {rotor_inertia} kg·m² and gear ratio {gear_ratio} must be finite, the inertia ≥ 0"
+            )));
+        }
+        let mut armature = self.armature.clone();
+        let j = &self.joints[i];
+        for a in &mut armature[j.idx_v..j.idx_v + j.nv()] {
+            *a = rotor_inertia * gear_ratio * gear_ratio;
+        }
+        self.with_armature(&armature)
     }
 
     /// Gravity in the world frame, m/s² (default `[0, 0, −9.81]`).

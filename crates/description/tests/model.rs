@@ -56,6 +56,27 @@ fn mimic_joints_keep_their_coordinates_and_can_be_enforced() {
 }
 
 #[test]
+fn armature_is_zero_by_default_and_checked_when_set() {
+    let model = robots::load("puma560", &UrdfOptions::floating()).unwrap().model;
+    assert_eq!(model.armature(), vec![0.0; 12].as_slice());
+    // 2e-4 kg·m² rotor behind a 62.6:1 gear on joint 1 (v index 6 after the free flyer).
+    let geared = model.clone().with_rotor_inertia("joint1", 2e-4, 62.6).unwrap();
+    assert!((geared.armature()[6] - 2e-4 * 62.6 * 62.6).abs() < 1e-15);
+    assert_eq!(geared.armature().iter().filter(|a| **a != 0.0).count(), 1);
+    let err = model.clone().with_armature(&[0.1; 5]).unwrap_err().to_string();
+    assert!(err.contains("armature has 5 values") && err.contains("nv = 12"), "{err}");
+    let mut bad = vec![0.0; 12];
+    bad[8] = -1.0;
+    let err = model.clone().with_armature(&bad).unwrap_err().to_string();
+    assert!(err.contains("armature[8]") && err.contains("joint3"), "{err}");
+    bad[8] = f64::NAN;
+    assert!(model.clone().with_armature(&bad).is_err());
+    let err = model.clone().with_rotor_inertia("elbow", 1.0, 2.0).unwrap_err().to_string();
+    assert!(err.contains("elbow"), "{err}");
+    assert!(model.with_rotor_inertia("joint2", f64::INFINITY, 2.0).is_err());
+}
+
+#[test]
 fn limit_violations_name_the_joint_and_coordinate() {
     let model = robots::load("puma560", &UrdfOptions::floating()).unwrap().model;
     let mut q = model.neutral();
@@ -92,6 +113,27 @@ fn missing_meshes_are_warnings_and_found_ones_resolve() {
     };
     assert_eq!(m.resolved.as_deref(), Some(dir.join("pkg/meshes/a.stl").as_path()));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_mimic_on_a_fixed_joint_is_a_warning_when_read() {
+    // As in PAL's Talos grippers: urdfdom keeps it, Pinocchio ignores it.
+    let urdf = r#"<robot name="m"><link name="base"/><link name="a"/><link name="b"/>
+        <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+          <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        <joint name="f" type="fixed"><parent link="a"/><child link="b"/>
+          <mimic joint="j" multiplier="2"/></joint>
+        </robot>"#;
+    let loaded = read_urdf_str(urdf, "m.urdf", &UrdfOptions::default()).unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    let w = loaded.warnings[0].to_string();
+    assert!(w.contains("joint \"f\" <mimic>") && w.contains("the <mimic> is ignored"), "{w}");
+    assert_eq!(loaded.warnings[0].line, Some(5));
+    assert!(loaded.model.mimics().is_empty());
+    // Built in code, the same description is still invalid.
+    let mut d = loaded.model.description().clone();
+    d.joints[1].mimic = Some(Mimic { joint: "j".into(), multiplier: 2.0, offset: 0.0 });
+    assert!(Model::new(d, RootJoint::Fixed).is_err());
 }
 
 #[test]

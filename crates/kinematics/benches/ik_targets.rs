@@ -21,8 +21,15 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 fn main() {
-    // Cargo passes `--bench`; criterion-style filters are not used here.
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    // Cargo passes `--bench`. Criterion options (`cargo xtask bench kinematics -- --warm-up-time
+    // 1 …`) reach this harness too: with any of them the run uses the defaults.
+    let raw: Vec<String> = std::env::args().skip(1).collect();
+    let criterion_style = raw.iter().any(|a| a.starts_with("--") && a != "--bench");
+    let args: Vec<String> = if criterion_style {
+        Vec::new()
+    } else {
+        raw.into_iter().filter(|a| !a.starts_with("--")).collect()
+    };
     let n: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(10_000);
     let named: Vec<&str> = args.iter().skip(1).map(String::as_str).collect();
     let robots = if named.is_empty() { vec!["panda", "ur5", "puma560"] } else { named };

@@ -1,5 +1,7 @@
 //! Joint motions specialised by kind: the pose `placement · X_J(q)`, the motion subspace `S`
-//! (constant in the joint's own frame for every kind), and `S · q̇`.
+//! (constant in the joint's own frame for every kind), and `S · q̇`. The kernels that
+//! `linkwork-dynamics` shares are public; they do no checks (a slice of the wrong length panics
+//! on indexing).
 //!
 //! Velocities are expressed in the joint (child) frame, linear part first, as in Pinocchio:
 //! revolute `S = [0; a]`, prismatic `S = [a; 0]`, planar `S = [[u w 0]; [0 0 n]]` (body-frame
@@ -13,7 +15,7 @@ use nalgebra::Matrix3;
 /// `placement · X_J(q)` for a joint's slice `q` (len `kind.nq()`), with the coordinate axes
 /// done as column combinations (12 multiplications instead of a matrix product).
 #[inline(always)]
-pub(crate) fn transform(kind: &JointKind, placement: &Pose, q: &[f64]) -> Pose {
+pub fn transform(kind: &JointKind, placement: &Pose, q: &[f64]) -> Pose {
     match kind {
         JointKind::Universe => *placement,
         JointKind::Revolute(axis) => rotate(placement, axis, sin_cos(q[0])),
@@ -55,9 +57,10 @@ fn rotate(placement: &Pose, axis: &JointAxis, (s, c): (f64, f64)) -> Pose {
     Pose { rotation: Rotation3::from_matrix_unchecked(m), translation: placement.translation }
 }
 
-/// Column `k` of the joint's motion subspace `S` (in the joint frame, linear first).
+/// Column `k` (`k <` `kind.nv()`) of the joint's motion subspace `S` (in the joint frame,
+/// linear first).
 #[inline(always)]
-pub(crate) fn subspace(kind: &JointKind, k: usize) -> Motion {
+pub fn subspace(kind: &JointKind, k: usize) -> Motion {
     let z = Vector3::zeros();
     match kind {
         JointKind::Universe => Motion::zero(),
@@ -83,9 +86,10 @@ pub(crate) fn subspace(kind: &JointKind, k: usize) -> Motion {
     }
 }
 
-/// `S · q̇` for the joint's slice `v` of the velocity (len `kind.nv()`).
+/// `S · q̇` for the joint's slice `v` of the velocity (len `kind.nv()`): the joint's spatial
+/// velocity in its own frame, linear first.
 #[inline(always)]
-pub(crate) fn motion(kind: &JointKind, v: &[f64]) -> Motion {
+pub fn motion(kind: &JointKind, v: &[f64]) -> Motion {
     match kind {
         JointKind::Universe => Motion::zero(),
         JointKind::Revolute(a) | JointKind::Continuous(a) => {

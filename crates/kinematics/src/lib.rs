@@ -13,7 +13,7 @@ pub mod fk;
 pub mod hessian;
 pub mod ik;
 pub mod jacobian;
-mod joint;
+pub mod joint;
 pub mod workspace;
 
 pub use configuration::{clamp_to_limits, difference, integrate};

@@ -8,6 +8,9 @@ pub use linkwork_geometry as geometry;
 /// The robot model: links, joints, inertias, limits; URDF and DH tables in and out; built-in
 /// robots. See [`linkwork_description`].
 pub use linkwork_description as description;
+/// Rigid-body dynamics: inverse dynamics (RNEA), the mass matrix (CRBA), forward dynamics (ABA),
+/// `M⁻¹`, gravity, centre of mass and energies. See [`linkwork_dynamics`].
+pub use linkwork_dynamics as dynamics;
 /// Forward kinematics, Jacobians, singularities, inverse kinematics (closed-form and numerical)
 /// and workspaces. See [`linkwork_kinematics`].
 pub use linkwork_kinematics as kinematics;

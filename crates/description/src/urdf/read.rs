@@ -178,14 +178,41 @@ pub(crate) fn read_description(
         links: root.children_named("link").collect(),
         joints: root.children_named("joint").collect(),
     };
-    let description = convert(&robot, &root, &located, source)?;
+    let mut description = convert(&robot, &root, &located, source)?;
+    let mut warnings = drop_ignored_mimics(&mut description, &located);
     let problems = validate::check(&description, &located);
     if !problems.is_empty() {
         return Err(invalid(source, problems));
     }
-    let mut description = description;
-    let warnings = resolve_meshes(&mut description, &located, base_dir, &options.package_roots);
+    warnings.extend(resolve_meshes(&mut description, &located, base_dir, &options.package_roots));
     Ok((description, warnings))
+}
+
+/// A `<mimic>` on a joint that does not move (fixed, or floating/planar, which URDF mimic does
+/// not cover) has nothing to follow: urdfdom keeps it and Pinocchio ignores it, and real robot
+/// files have them (PAL's Talos grippers). The reader drops it with a warning; a description
+/// built in code with one is still rejected by validation.
+fn drop_ignored_mimics(d: &mut RobotDescription, at: &Located<'_>) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    for (i, j) in d.joints.iter_mut().enumerate() {
+        let moving = matches!(
+            j.joint_type,
+            JointType::Revolute | JointType::Continuous | JointType::Prismatic
+        );
+        if moving || j.mimic.is_none() {
+            continue;
+        }
+        let followed = j.mimic.take().map(|m| m.joint).unwrap_or_default();
+        warnings.push(Problem::new(
+            format!("joint \"{}\" <mimic>", j.name),
+            at.part_line(Kind::Joint, i, "mimic"),
+            format!(
+                "a {} joint cannot follow \"{followed}\"; the <mimic> is ignored",
+                j.joint_type.as_str()
+            ),
+        ));
+    }
+    warnings
 }
 
 fn origin(p: &urdf_rs::Pose) -> Origin {

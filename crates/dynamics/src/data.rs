@@ -1,0 +1,175 @@
+//! [`Data`]: the per-thread workspace of the dynamics algorithms.
+
+use linkwork_description::Model;
+use linkwork_geometry::{Force, Inertia, Motion, Pose, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6};
+
+use crate::inertia::BodyInertia;
+use crate::joint::Subspace;
+
+/// Marks "no parent degree of freedom" in [`Data::dof_parent`].
+pub(crate) const NO_DOF: usize = usize::MAX;
+
+/// Buffers sized once for a [`Model`] (`Data::new(&model)`), written by the algorithms and read
+/// by the caller: `algo(&model, &mut data, inputs…)`. One `Data` per thread; the algorithms
+/// allocate nothing.
+///
+/// Joint-indexed vectors have length [`Model::njoints`] (index 0 is the universe). Spatial
+/// vectors are linear first (`[v; ω]`, `[f; τ]`) and expressed in each body's joint frame.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// `X_parent_J(q)`: each joint frame in its parent joint's frame, motion included, from the
+    /// last algorithm that took `q`.
+    pub joint_in_parent: Vec<Pose>,
+    /// `X_WJ(q)`: each joint frame in the world, after the algorithms that need world positions
+    /// ([`center_of_mass`](crate::center_of_mass), [`potential_energy`](crate::potential_energy),
+    /// [`center_of_mass_jacobian`](crate::center_of_mass_jacobian)).
+    pub joint_in_world: Vec<Pose>,
+    /// Body spatial velocities in their joint frames (m/s, rad/s), after [`rnea`](crate::rnea),
+    /// [`nonlinear_effects`](crate::nonlinear_effects) or [`aba`](crate::aba).
+    pub velocity: Vec<Motion>,
+    /// Body spatial accelerations in their joint frames **with gravity**: `a_i − X_iW·g`
+    /// (m/s², rad/s²), after [`rnea`](crate::rnea) or [`aba`](crate::aba). Gravity enters as
+    /// the acceleration `−g` of the base (the usual trick), so these are what an accelerometer
+    /// on the body would read.
+    pub acceleration: Vec<Motion>,
+    /// After [`rnea`](crate::rnea): the spatial force each body's joint transmits to it from
+    /// its parent (N, N·m), in the joint frame.
+    pub force: Vec<Force>,
+    /// Joint torques (N·m) or forces (N), len nv: the output of [`rnea`](crate::rnea),
+    /// [`gravity`](crate::gravity) writes [`gravity_torque`](Self::gravity_torque) instead.
+    pub tau: DVector<f64>,
+    /// `C(q, v)·v + g(q)` (len nv), after [`nonlinear_effects`](crate::nonlinear_effects).
+    pub nle: DVector<f64>,
+    /// `g(q)` (len nv), after [`gravity`](crate::gravity).
+    pub gravity_torque: DVector<f64>,
+    /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), after
+    /// [`crba`](crate::crba).
+    pub mass_matrix: DMatrix<f64>,
+    /// `M(q)⁻¹` (nv × nv, symmetric, both triangles), after
+    /// [`inverse_mass_matrix`](crate::inverse_mass_matrix).
+    pub mass_matrix_inverse: DMatrix<f64>,
+    /// Joint accelerations (len nv), after [`aba`](crate::aba) or
+    /// [`forward_dynamics`](crate::forward_dynamics).
+    pub ddq: DVector<f64>,
+    /// Centre of mass of the whole robot in the world (m), after
+    /// [`center_of_mass`](crate::center_of_mass).
+    pub com: Vector3<f64>,
+    /// Its velocity (m/s) and acceleration (m/s², without gravity), after
+    /// [`center_of_mass_velocity`](crate::center_of_mass_velocity) and
+    /// [`center_of_mass_acceleration`](crate::center_of_mass_acceleration).
+    pub com_velocity: Vector3<f64>,
+    /// See [`com_velocity`](Self::com_velocity).
+    pub com_acceleration: Vector3<f64>,
+    /// The centre-of-mass Jacobian (3 × nv, world axes): `ċ = J_com · v`, after
+    /// [`center_of_mass_jacobian`](crate::center_of_mass_jacobian).
+    pub com_jacobian: Matrix3xX<f64>,
+    /// Mass (kg) of each joint's subtree (the body and everything it carries), after the
+    /// centre-of-mass functions; entry 0 is the mass of all moving bodies.
+    pub subtree_mass: Vec<f64>,
+    /// Kinetic energy (J), after [`kinetic_energy`](crate::kinetic_energy).
+    pub kinetic_energy: f64,
+    /// Potential energy in the model's gravity field (J), after
+    /// [`potential_energy`](crate::potential_energy).
+    pub potential_energy: f64,
+
+    // Model-derived constants.
+    pub(crate) subspace: Vec<Subspace>,
+    pub(crate) body: Vec<BodyInertia>,
+    /// For each velocity index, the velocity index it hangs from in the tree (its joint's
+    /// previous coordinate, or the parent joint's last), or [`NO_DOF`].
+    pub(crate) dof_parent: Vec<usize>,
+    /// Joint index owning each velocity index.
+    pub(crate) dof_joint: Vec<usize>,
+
+    // Scratch.
+    pub(crate) composite: Vec<BodyInertia>,
+    pub(crate) articulated: Vec<Matrix6<f64>>,
+    pub(crate) bias: Vec<Force>,
+    pub(crate) velocity_product: Vec<Motion>,
+    /// ABA: `U = I^A S` column per velocity index.
+    pub(crate) aba_u: Vec<Force>,
+    /// ABA: `D⁻¹` per joint (only the joint's nv × nv corner is used).
+    pub(crate) aba_d_inv: Vec<Matrix6<f64>>,
+    /// ABA: `u = τ − Sᵀ p^A` per velocity index.
+    pub(crate) aba_bias_torque: DVector<f64>,
+    /// First moment `Σ m c` (world) of each subtree.
+    pub(crate) subtree_moment: Vec<Vector3<f64>>,
+    /// The tree-sparse `Lᵀ D L` factor of `M` (see [`crate::cholesky`]).
+    pub(crate) factor: DMatrix<f64>,
+}
+
+impl Data {
+    /// Buffers for `model`.
+    pub fn new(model: &Model) -> Self {
+        let n = model.njoints();
+        let nv = model.nv();
+        let mut dof_parent = vec![NO_DOF; nv];
+        let mut dof_joint = vec![0; nv];
+        for (i, j) in model.joints().iter().enumerate().skip(1) {
+            for k in 0..j.nv() {
+                let dof = j.idx_v + k;
+                dof_joint[dof] = i;
+                dof_parent[dof] =
+                    if k > 0 { dof - 1 } else { last_dof_at_or_above(model, j.parent) };
+            }
+        }
+        Data {
+            joint_in_parent: vec![Pose::identity(); n],
+            velocity: vec![Motion::zero(); n],
+            acceleration: vec![Motion::zero(); n],
+            force: vec![Force::zero(); n],
+            tau: DVector::zeros(nv),
+            nle: DVector::zeros(nv),
+            gravity_torque: DVector::zeros(nv),
+            mass_matrix: DMatrix::zeros(nv, nv),
+            mass_matrix_inverse: DMatrix::zeros(nv, nv),
+            ddq: DVector::zeros(nv),
+            com: Vector3::zeros(),
+            com_velocity: Vector3::zeros(),
+            com_acceleration: Vector3::zeros(),
+            com_jacobian: Matrix3xX::zeros(nv),
+            subtree_mass: vec![0.0; n],
+            subtree_moment: vec![Vector3::zeros(); n],
+            kinetic_energy: 0.0,
+            potential_energy: 0.0,
+            subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
+            body: model.joints().iter().map(|j| BodyInertia::from_inertia(&j.inertia)).collect(),
+            dof_parent,
+            dof_joint,
+            joint_in_world: vec![Pose::identity(); n],
+            composite: vec![BodyInertia::zero(); n],
+            articulated: vec![Matrix6::zeros(); n],
+            bias: vec![Force::zero(); n],
+            velocity_product: vec![Motion::zero(); n],
+            aba_u: vec![Force::zero(); nv],
+            aba_d_inv: vec![Matrix6::zeros(); n],
+            aba_bias_torque: DVector::zeros(nv),
+            factor: DMatrix::zeros(nv, nv),
+        }
+    }
+}
+
+impl Data {
+    /// The composite inertia of joint `i`'s subtree (the body and everything it carries),
+    /// expressed in joint `i`'s frame, from the last [`crba`](crate::crba) call (Pinocchio's
+    /// `Ycrb[i]`).
+    ///
+    /// # Panics
+    /// If `i` is out of range.
+    pub fn composite_inertia(&self, i: usize) -> Inertia {
+        self.composite[i].to_inertia()
+    }
+}
+
+/// The last velocity index of joint `i` or of its nearest ancestor that has one.
+fn last_dof_at_or_above(model: &Model, mut i: usize) -> usize {
+    while i != 0 {
+        let j = model.joint(i);
+        if j.nv() > 0 {
+            return j.idx_v + j.nv() - 1;
+        }
+        i = j.parent;
+    }
+    NO_DOF
+}

@@ -1,0 +1,28 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+// The recursions index several joint-indexed buffers by the same joint index, and multiply
+// 96-byte poses by reference so that the hot loops do not copy them.
+#![allow(clippy::needless_range_loop, clippy::op_ref)]
+
+mod aba;
+mod cholesky;
+mod com;
+mod crba;
+mod data;
+mod error;
+mod friction;
+mod inertia;
+mod joint;
+mod rnea;
+
+pub use aba::{aba, aba_with_external_forces};
+pub use cholesky::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
+pub use com::{
+    center_of_mass, center_of_mass_acceleration, center_of_mass_jacobian, center_of_mass_velocity,
+    kinetic_energy, potential_energy,
+};
+pub use crba::crba;
+pub use data::Data;
+pub use error::{Error, Result, ensure_finite};
+pub use friction::joint_friction;
+pub use rnea::{gravity, nonlinear_effects, rnea, rnea_with_external_forces};

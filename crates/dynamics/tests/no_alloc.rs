@@ -1,0 +1,48 @@
+//! The hot paths allocate nothing (counting global allocator), on a floating-base biped and on
+//! a fixed-base tree with prismatic joints.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use linkwork_description::urdf::UrdfOptions;
+use linkwork_description::{RandomModel, robots};
+use linkwork_dynamics::*;
+use linkwork_geometry::Force;
+use linkwork_geometry::random::Rng;
+use linkwork_geometry::testing::{CountingAllocator, allocations_during};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+#[test]
+fn dynamics_algorithms_allocate_nothing() {
+    let models = [
+        robots::load("biped", &UrdfOptions::floating()).unwrap().model,
+        RandomModel::tree(12, 3).model(),
+    ];
+    for model in &models {
+        let mut data = Data::new(model);
+        let q = model.random_configuration(&mut Rng::seed_from_u64(1));
+        let v = vec![0.3; model.nv()];
+        let a = vec![-0.2; model.nv()];
+        let f_ext = vec![Force::zero(); model.njoints()];
+        let mut b = vec![1.0; model.nv()];
+        let count = allocations_during(|| {
+            for _ in 0..10 {
+                rnea(model, &mut data, &q, &v, &a);
+                rnea_with_external_forces(model, &mut data, &q, &v, &a, &f_ext);
+                nonlinear_effects(model, &mut data, &q, &v);
+                gravity(model, &mut data, &q);
+                crba(model, &mut data, &q);
+                aba(model, &mut data, &q, &v, &a);
+                aba_with_external_forces(model, &mut data, &q, &v, &a, &f_ext);
+                forward_dynamics(model, &mut data, &q, &v, &a).unwrap();
+                inverse_mass_matrix(model, &mut data, &q).unwrap();
+                solve_mass_matrix(model, &data, &mut b);
+                center_of_mass_acceleration(model, &mut data, &q, &v, &a);
+                center_of_mass_jacobian(model, &mut data, &q);
+                kinetic_energy(model, &mut data, &q, &v);
+                potential_energy(model, &mut data, &q);
+            }
+        });
+        assert_eq!(count, 0, "{}", model.name());
+    }
+}

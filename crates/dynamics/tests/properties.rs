@@ -1,0 +1,230 @@
+//! Cross-checks of the algorithms against each other and against dense oracles on seeded random
+//! models (chains and trees, fixed and floating base, revolute and prismatic joints).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+mod common;
+
+use common::{body_jacobians, dvec, mass_matrix_oracle, max_abs, random_models, random_state};
+use linkwork_description::{Model, RandomModel};
+use linkwork_dynamics::{
+    Data, aba, aba_with_external_forces, center_of_mass, center_of_mass_acceleration,
+    center_of_mass_jacobian, center_of_mass_velocity, crba, forward_dynamics, gravity,
+    inverse_mass_matrix, kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    rnea_with_external_forces, solve_mass_matrix,
+};
+use linkwork_geometry::random::Rng;
+use linkwork_geometry::{Force, Vector3};
+use nalgebra::{DMatrix, DVector};
+
+/// Relative closeness: |a − b| ≤ tol · (1 + |b|).
+fn close(a: &DVector<f64>, b: &DVector<f64>, tol: f64) -> bool {
+    (a - b).abs().max() <= tol * (1.0 + b.abs().max())
+}
+
+#[test]
+fn rnea_is_mass_matrix_times_acceleration_plus_nonlinear_effects() {
+    let mut rng = Rng::seed_from_u64(1);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        for _ in 0..5 {
+            let (q, v, a) = random_state(&model, &mut rng);
+            let tau = rnea(&model, &mut data, &q, &v, &a).clone();
+            let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+            let m = crba(&model, &mut data, &q).clone();
+            let want = &m * dvec(&a) + &nle;
+            assert!(close(&tau, &want, 1e-10), "{}: {tau} vs {want}", model.name());
+            let g = gravity(&model, &mut data, &q).clone();
+            let zero = vec![0.0; model.nv()];
+            assert!(close(&g, &rnea(&model, &mut data, &q, &zero, &zero).clone(), 1e-12));
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_is_the_kinetic_energy_form_and_positive_definite() {
+    let mut rng = Rng::seed_from_u64(2);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        for _ in 0..3 {
+            let (q, v, _) = random_state(&model, &mut rng);
+            let m = crba(&model, &mut data, &q).clone();
+            let oracle = mass_matrix_oracle(&model, &q);
+            assert!(
+                max_abs(&(&m - &oracle)) < 1e-10 * (1.0 + max_abs(&oracle)),
+                "{}",
+                model.name()
+            );
+            assert_eq!(m, m.transpose(), "exactly symmetric");
+            assert!(m.clone().cholesky().is_some(), "{}: M positive definite", model.name());
+            let t = kinetic_energy(&model, &mut data, &q, &v);
+            let vv = dvec(&v);
+            let want = 0.5 * vv.dot(&(&m * &vv));
+            assert!((t - want).abs() < 1e-10 * (1.0 + want.abs()));
+        }
+    }
+}
+
+#[test]
+fn forward_dynamics_inverts_inverse_dynamics() {
+    let mut rng = Rng::seed_from_u64(3);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        for _ in 0..5 {
+            let (q, v, a) = random_state(&model, &mut rng);
+            let tau = rnea(&model, &mut data, &q, &v, &a).clone();
+            let ddq = aba(&model, &mut data, &q, &v, tau.as_slice()).clone();
+            assert!(close(&ddq, &dvec(&a), 1e-9), "{}: aba {ddq} vs {a:?}", model.name());
+            let ddq2 = forward_dynamics(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
+            assert!(close(&ddq2, &dvec(&a), 1e-9), "{}: crba + LTDL", model.name());
+        }
+    }
+}
+
+#[test]
+fn inverse_mass_matrix_and_solve() {
+    let mut rng = Rng::seed_from_u64(4);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        let (q, _, a) = random_state(&model, &mut rng);
+        let inv = inverse_mass_matrix(&model, &mut data, &q).unwrap().clone();
+        let m = data.mass_matrix.clone();
+        let n = model.nv();
+        assert!(max_abs(&(&m * &inv - DMatrix::identity(n, n))) < 1e-9, "{}", model.name());
+        assert!(max_abs(&(&inv - inv.transpose())) < 1e-9 * (1.0 + max_abs(&inv)));
+        let mut x = (&m * dvec(&a)).as_slice().to_vec();
+        solve_mass_matrix(&model, &data, &mut x);
+        assert!(close(&dvec(&x), &dvec(&a), 1e-9));
+    }
+}
+
+#[test]
+fn external_forces_enter_through_the_body_jacobians() {
+    let mut rng = Rng::seed_from_u64(5);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        let (q, v, a) = random_state(&model, &mut rng);
+        let f_ext: Vec<Force> = (0..model.njoints()).map(|_| rng.force(3.0)).collect();
+        let plain = rnea(&model, &mut data, &q, &v, &a).clone();
+        let with = rnea_with_external_forces(&model, &mut data, &q, &v, &a, &f_ext).clone();
+        let mut want = plain.clone();
+        for (i, jac) in body_jacobians(&model, &q).iter().enumerate().skip(1) {
+            want -= jac.transpose() * f_ext[i].to_vector6();
+        }
+        assert!(close(&with, &want, 1e-10), "{}", model.name());
+        let ddq = aba_with_external_forces(&model, &mut data, &q, &v, with.as_slice(), &f_ext);
+        assert!(close(ddq, &dvec(&a), 1e-9), "{}", model.name());
+    }
+}
+
+/// Revolute and prismatic chains and trees only: their q is a vector space, so finite
+/// differences of q are plain differences.
+fn vector_space_models() -> Vec<Model> {
+    (0..4)
+        .flat_map(|s| {
+            [
+                RandomModel::chain(4 + s, 40 + s as u64).model(),
+                RandomModel::tree(6 + s, 50 + s as u64).model(),
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn gravity_is_the_gradient_of_the_potential_energy() {
+    let mut rng = Rng::seed_from_u64(6);
+    for model in vector_space_models() {
+        let mut data = Data::new(&model);
+        let (q, _, _) = random_state(&model, &mut rng);
+        let g = gravity(&model, &mut data, &q).clone();
+        let h = 1e-6;
+        for k in 0..model.nv() {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[k] += h;
+            qm[k] -= h;
+            let d = (potential_energy(&model, &mut data, &qp)
+                - potential_energy(&model, &mut data, &qm))
+                / (2.0 * h);
+            assert!(
+                (d - g[k]).abs() < 1e-6 * (1.0 + g[k].abs()),
+                "{} k={k}: {d} vs {}",
+                model.name(),
+                g[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn power_balance_along_a_motion() {
+    // d/dt (T + U) = q̇ᵀ τ along the motion that τ produces, by central differences of the
+    // trajectory q(t ± h) = q ± h q̇ + h²/2 q̈ (+ O(h³)), q̇(t ± h) = q̇ ± h q̈ (+ O(h²)).
+    let mut rng = Rng::seed_from_u64(7);
+    for model in vector_space_models() {
+        let mut data = Data::new(&model);
+        let (q, v, _) = random_state(&model, &mut rng);
+        let tau: Vec<f64> = (0..model.nv()).map(|_| rng.uniform_range(-3.0, 3.0)).collect();
+        let a = aba(&model, &mut data, &q, &v, &tau).clone();
+        let energy = |data: &mut Data, s: f64| {
+            let qs: Vec<f64> = (0..q.len()).map(|k| q[k] + s * v[k] + 0.5 * s * s * a[k]).collect();
+            let vs: Vec<f64> = (0..v.len()).map(|k| v[k] + s * a[k]).collect();
+            kinetic_energy(&model, data, &qs, &vs) + potential_energy(&model, data, &qs)
+        };
+        let h = 1e-5;
+        // The second-order terms of v(t) do not cancel in T: use a Richardson pair.
+        let d1 = (energy(&mut data, h) - energy(&mut data, -h)) / (2.0 * h);
+        let d2 = (energy(&mut data, 2.0 * h) - energy(&mut data, -2.0 * h)) / (4.0 * h);
+        let rate = (4.0 * d1 - d2) / 3.0;
+        let power: f64 = v.iter().zip(&tau).map(|(x, t)| x * t).sum();
+        assert!(
+            (rate - power).abs() < 1e-6 * (1.0 + power.abs()),
+            "{}: {rate} vs {power}",
+            model.name()
+        );
+    }
+}
+
+#[test]
+fn centre_of_mass_velocity_acceleration_and_jacobian_agree() {
+    let mut rng = Rng::seed_from_u64(8);
+    for model in vector_space_models() {
+        let mut data = Data::new(&model);
+        let (q, v, a) = random_state(&model, &mut rng);
+        let jac = center_of_mass_jacobian(&model, &mut data, &q).clone();
+        let c0 = data.com;
+        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v);
+        assert!((jac.clone() * dvec(&v) - vc).norm() < 1e-12 * (1.0 + vc.norm()));
+        let ac = *center_of_mass_acceleration(&model, &mut data, &q, &v, &a);
+        assert!((data.com_velocity - vc).norm() < 1e-14 * (1.0 + vc.norm()));
+        let h = 1e-6;
+        let at = |data: &mut Data, s: f64| -> (Vector3<f64>, Vector3<f64>) {
+            let qs: Vec<f64> = (0..q.len()).map(|k| q[k] + s * v[k] + 0.5 * s * s * a[k]).collect();
+            let vs: Vec<f64> = (0..v.len()).map(|k| v[k] + s * a[k]).collect();
+            let vc = *center_of_mass_velocity(&model, data, &qs, &vs);
+            (data.com, vc)
+        };
+        let ((cp, vp), (cm, vm)) = (at(&mut data, h), at(&mut data, -h));
+        assert!(((cp - cm) / (2.0 * h) - vc).norm() < 1e-6 * (1.0 + vc.norm()));
+        assert!(((vp - vm) / (2.0 * h) - ac).norm() < 1e-5 * (1.0 + ac.norm()), "{}", model.name());
+        assert!((center_of_mass(&model, &mut data, &q) - c0).norm() == 0.0);
+    }
+}
+
+#[test]
+fn armature_adds_reflected_rotor_inertia() {
+    let mut rng = Rng::seed_from_u64(9);
+    let base = RandomModel::tree(7, 77).model();
+    // A rotor of 2e-4 kg·m² behind a 50:1 gear on every joint: I_m·η² = 0.5 kg·m².
+    let armature = vec![2e-4 * 50.0 * 50.0; base.nv()];
+    let model = base.clone().with_armature(&armature).unwrap();
+    let (mut d0, mut d1) = (Data::new(&base), Data::new(&model));
+    let (q, v, a) = random_state(&model, &mut rng);
+    let tau0 = rnea(&base, &mut d0, &q, &v, &a).clone();
+    let tau1 = rnea(&model, &mut d1, &q, &v, &a).clone();
+    let want = &tau0 + DVector::from_iterator(a.len(), a.iter().zip(&armature).map(|(x, r)| x * r));
+    assert!(close(&tau1, &want, 1e-12));
+    let m0 = crba(&base, &mut d0, &q).clone();
+    let m1 = crba(&model, &mut d1, &q).clone();
+    assert!(max_abs(&(m1 - m0 - DMatrix::from_diagonal(&dvec(&armature)))) < 1e-12);
+    let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice());
+    assert!(close(ddq, &dvec(&a), 1e-9));
+}

@@ -72,7 +72,7 @@ def sym(m):
     return np.triu(m) + np.triu(m, 1).T
 
 
-def sample(model, data):
+def sample_state(model):
     q = pin.randomConfiguration(model)
     for j in model.joints[1:]:
         if j.shortname() == "JointModelFreeFlyer":
@@ -89,7 +89,12 @@ def sample(model, data):
     v = rng.uniform(-2, 2, model.nv)
     a = rng.uniform(-5, 5, model.nv)
     tau_in = rng.uniform(-10, 10, model.nv)
-    out = {"q": vec(q), "v": vec(v), "a": vec(a), "tau_in": vec(tau_in)}
+    return {"q": vec(q), "v": vec(v), "a": vec(a), "tau_in": vec(tau_in)}
+
+
+def sample(model, data):
+    out = sample_state(model)
+    q, v, a, tau_in = (np.array(out[k]) for k in ("q", "v", "a", "tau_in"))
     out["tau"] = vec(pin.rnea(model, data, q, v, a))
     out["ddq"] = vec(pin.aba(model, data, q, v, tau_in))
     out["M"] = mat(sym(pin.crba(model, data, q)))
@@ -134,6 +139,32 @@ def main():
         "models": models,
     }
     (FIXTURES / "pinocchio_dynamics.json").write_text(json.dumps(doc, indent=None) + "\n")
+    write_bench_inputs()
+
+
+def write_bench_inputs():
+    """The robots and random states of the dynamics benchmarks (criterion and bench-compare read
+    the same file): 16 states each, q within the limits, v ~ U[-2, 2], a ~ U[-5, 5],
+    tau ~ U[-10, 10]."""
+    robots = [
+        ("ur5", "crates/dynamics/tests/fixtures/erd/ur5_robot.urdf", False),
+        ("panda7", "crates/dynamics/tests/fixtures/erd/panda_arm.urdf", False),
+        ("panda9", "crates/dynamics/tests/fixtures/erd/panda.urdf", False),
+        ("talos", "crates/dynamics/tests/fixtures/erd/talos_reduced.urdf", False),
+        ("talos_ff", "crates/dynamics/tests/fixtures/erd/talos_reduced.urdf", True),
+    ]
+    out = {}
+    for name, file, floating in robots:
+        path = str(ROOT / file)
+        model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+        data = model.createData()
+        states = []
+        for _ in range(16):
+            s = sample_state(model)
+            states.append({k: s[k] for k in ("q", "v", "a", "tau_in")})
+        out[name] = {"file": file, "floating": floating, "nq": model.nq, "nv": model.nv, "states": states}
+    doc = {"generator": f"pinocchio {pin.__version__}, seed {SEED}", "robots": out}
+    (ROOT / "crates/dynamics/benches/inputs.json").write_text(json.dumps(doc, indent=1) + "\n")
 
 
 if __name__ == "__main__":

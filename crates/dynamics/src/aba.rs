@@ -16,7 +16,6 @@ use nalgebra::{DVector, Matrix6, Vector6};
 
 use crate::data::Data;
 use crate::inertia::add_articulated_to_parent;
-use crate::joint::Subspace;
 use crate::rnea::check_len;
 
 /// The joint accelerations `q̈ = M⁻¹ (τ − C q̇ − g)` (len nv) into `data.ddq`, for `q` (len nq),
@@ -102,9 +101,9 @@ fn aba_impl<'a>(
         let pa = data.bias[i];
         let mut d = Matrix6::<f64>::identity();
         for k in 0..nvi {
-            let u = match s {
-                Subspace::Unit(c) => ia.column(c).into_owned(),
-                _ => ia * s.column(k).to_vector6(),
+            let u = match s.unit_index() {
+                Some(c) => ia.column(c).into_owned(),
+                None => ia * s.column(k).to_vector6(),
             };
             data.aba_u[iv + k] = Force::from_vector6(&u);
             data.aba_bias_torque[iv + k] = tau[iv + k] - s.column_dot(k, &pa);

@@ -13,7 +13,7 @@ use crate::data::Data;
 use crate::rnea::{check_len, forward_pass};
 
 /// `joint_in_parent` and `joint_in_world` for `q`.
-fn placements(model: &Model, data: &mut Data, q: &[f64]) {
+pub(crate) fn placements(model: &Model, data: &mut Data, q: &[f64]) {
     check_len("q", q.len(), model.nq());
     for (i, j) in model.joints().iter().enumerate().skip(1) {
         let x = transform(&j.kind, &j.placement, &q[j.idx_q..j.idx_q + j.nq()]);
@@ -24,7 +24,7 @@ fn placements(model: &Model, data: &mut Data, q: &[f64]) {
 }
 
 /// World placements from the local ones already in `data`.
-fn world_from_local(model: &Model, data: &mut Data) {
+pub(crate) fn world_from_local(model: &Model, data: &mut Data) {
     for (i, j) in model.joints().iter().enumerate().skip(1) {
         data.joint_in_world[i] = if j.parent == 0 {
             data.joint_in_parent[i]

@@ -13,7 +13,6 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::DMatrix;
 
 use crate::data::Data;
-use crate::joint::Subspace;
 use crate::rnea::check_len;
 
 /// `M(q)` (nv × nv, kg·m² / kg, symmetric with both triangles filled) into
@@ -39,9 +38,9 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let s = &data.subspace[i];
         let ic = &data.composite[i];
         for (k, c) in cols.iter_mut().enumerate().take(nvi) {
-            *c = match s {
-                Subspace::Unit(u) => ic.column(*u),
-                _ => ic.mul_motion(&s.column(k)),
+            *c = match s.unit_index() {
+                Some(u) => ic.column(u),
+                None => ic.mul_motion(&s.column(k)),
             };
         }
         for k in 0..nvi {

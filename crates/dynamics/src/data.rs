@@ -2,7 +2,7 @@
 
 use linkwork_description::Model;
 use linkwork_geometry::{Force, Inertia, Motion, Pose, Vector3};
-use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6};
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX};
 
 use crate::inertia::BodyInertia;
 use crate::joint::Subspace;
@@ -67,6 +67,15 @@ pub struct Data {
     /// Mass (kg) of each joint's subtree (the body and everything it carries), after the
     /// centre-of-mass functions; entry 0 is the mass of all moving bodies.
     pub subtree_mass: Vec<f64>,
+    /// The Coriolis matrix `C(q, v)` (nv × nv, `Ṁ − 2C` skew-symmetric), after
+    /// [`coriolis_matrix`](crate::coriolis_matrix).
+    pub coriolis: DMatrix<f64>,
+    /// The centroidal momentum matrix `A_G` (6 × nv, linear rows first, about the centre of mass
+    /// in world axes), after [`centroidal_momentum_matrix`](crate::centroidal_momentum_matrix).
+    pub centroidal_matrix: Matrix6xX<f64>,
+    /// The centroidal momentum `h_G = [m ċ; L_G]` (kg·m/s, kg·m²/s; world axes, about the centre
+    /// of mass), after [`centroidal_momentum`](crate::centroidal_momentum).
+    pub centroidal_momentum: Force,
     /// Kinetic energy (J), after [`kinetic_energy`](crate::kinetic_energy).
     pub kinetic_energy: f64,
     /// Potential energy in the model's gravity field (J), after
@@ -93,6 +102,11 @@ pub struct Data {
     pub(crate) aba_d_inv: Vec<Matrix6<f64>>,
     /// ABA: `u = τ − Sᵀ p^A` per velocity index.
     pub(crate) aba_bias_torque: DVector<f64>,
+    /// World spatial velocity of each body (Coriolis matrix).
+    pub(crate) world_velocity: Vec<Motion>,
+    /// World motion-subspace columns `S` and their rates `v × S`, per velocity index.
+    pub(crate) world_columns: Vec<Motion>,
+    pub(crate) world_columns_dot: Vec<Motion>,
     /// First moment `Σ m c` (world) of each subtree.
     pub(crate) subtree_moment: Vec<Vector3<f64>>,
     /// The tree-sparse `Lᵀ D L` factor of `M` (see [`crate::cholesky`]).
@@ -131,6 +145,9 @@ impl Data {
             com_jacobian: Matrix3xX::zeros(nv),
             subtree_mass: vec![0.0; n],
             subtree_moment: vec![Vector3::zeros(); n],
+            coriolis: DMatrix::zeros(nv, nv),
+            centroidal_matrix: Matrix6xX::zeros(nv),
+            centroidal_momentum: Force::zero(),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
             subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
@@ -145,6 +162,9 @@ impl Data {
             aba_u: vec![Force::zero(); nv],
             aba_d_inv: vec![Matrix6::zeros(); n],
             aba_bias_torque: DVector::zeros(nv),
+            world_velocity: vec![Motion::zero(); n],
+            world_columns: vec![Motion::zero(); nv],
+            world_columns_dot: vec![Motion::zero(); nv],
             factor: DMatrix::zeros(nv, nv),
         }
     }

@@ -11,19 +11,36 @@ use linkwork_geometry::{Force, Matrix3, Motion, Vector3};
 
 use crate::inertia::cross_unit;
 
-/// The motion subspace of one joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Subspace {
+/// What a joint's motion subspace looks like.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
     /// The universe: no motion.
     Empty,
     /// `S = e_k` (k < 3: translation along axis k; else rotation about axis k − 3).
-    Unit(usize),
+    Unit,
     /// One general column `[v; ω]`.
-    Column(Motion),
+    Column,
     /// A planar joint: `[[u w 0]; [0 0 n]]` for the plane basis columns `u, w, n`.
-    Planar(Matrix3<f64>),
+    Planar,
     /// A free flyer: `S = 𝟙₆` (the body twist).
     Free,
+}
+
+/// The motion subspace of one joint.
+///
+/// A plain struct rather than an enum with payloads: every field holds valid numbers for every
+/// shape (the unit column of a `Unit` joint is in `first`, the basis is the identity unless
+/// planar). With an enum the optimiser evaluated the `Column` arm's arithmetic on the bits of a
+/// `Unit` index — subnormal floats — and the ABA spent half its time in microcode assists.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Subspace {
+    pub(crate) shape: Shape,
+    /// `k` of a `Unit` joint (0 otherwise).
+    pub(crate) unit: usize,
+    /// The first column of `S` (zero for the universe).
+    pub(crate) first: Motion,
+    /// The plane basis of a planar joint (identity otherwise).
+    pub(crate) basis: Matrix3<f64>,
 }
 
 #[inline(always)]
@@ -40,63 +57,87 @@ impl Subspace {
             JointAxis::Other(_) => None,
         };
         let z = Vector3::zeros();
+        let make = |shape, unit, first| Subspace { shape, unit, first, basis: Matrix3::identity() };
+        let unit_column = |k: usize| {
+            let mut m = Motion::zero();
+            if k < 3 {
+                m.linear[k] = 1.0;
+            } else {
+                m.angular[k - 3] = 1.0;
+            }
+            m
+        };
         match kind {
-            JointKind::Universe => Subspace::Empty,
+            JointKind::Universe => make(Shape::Empty, 0, Motion::zero()),
             JointKind::Revolute(a) | JointKind::Continuous(a) => match unit(a, 3) {
-                Some(k) => Subspace::Unit(k),
-                None => Subspace::Column(Motion::new(z, a.unit().into_inner())),
+                Some(k) => make(Shape::Unit, k, unit_column(k)),
+                None => make(Shape::Column, 0, Motion::new(z, a.unit().into_inner())),
             },
             JointKind::Prismatic(a) => match unit(a, 0) {
-                Some(k) => Subspace::Unit(k),
-                None => Subspace::Column(Motion::new(a.unit().into_inner(), z)),
+                Some(k) => make(Shape::Unit, k, unit_column(k)),
+                None => make(Shape::Column, 0, Motion::new(a.unit().into_inner(), z)),
             },
-            JointKind::Planar { basis } => Subspace::Planar(*basis.matrix()),
-            JointKind::FreeFlyer => Subspace::Free,
+            JointKind::Planar { basis } => {
+                let b = *basis.matrix();
+                Subspace {
+                    shape: Shape::Planar,
+                    unit: 0,
+                    first: Motion::new(b.column(0).into(), z),
+                    basis: b,
+                }
+            }
+            JointKind::FreeFlyer => make(Shape::Free, 0, unit_column(0)),
         }
+    }
+
+    /// `Some(k)` if `S = e_k`.
+    #[inline(always)]
+    pub(crate) fn unit_index(&self) -> Option<usize> {
+        (self.shape == Shape::Unit).then_some(self.unit)
     }
 
     /// Column `k` of `S`.
     #[inline(always)]
     pub(crate) fn column(&self, k: usize) -> Motion {
-        match self {
-            Subspace::Empty => Motion::zero(),
-            Subspace::Unit(u) => {
+        match self.shape {
+            Shape::Empty | Shape::Unit | Shape::Column => self.first,
+            Shape::Planar if k < 2 => Motion::new(self.basis.column(k).into(), Vector3::zeros()),
+            Shape::Planar => Motion::new(Vector3::zeros(), self.basis.column(2).into()),
+            Shape::Free => {
                 let mut m = Motion::zero();
-                if *u < 3 {
-                    m.linear[*u] = 1.0;
+                if k < 3 {
+                    m.linear[k] = 1.0;
                 } else {
-                    m.angular[*u - 3] = 1.0;
+                    m.angular[k - 3] = 1.0;
                 }
                 m
             }
-            Subspace::Column(c) => *c,
-            Subspace::Planar(b) if k < 2 => Motion::new(b.column(k).into(), Vector3::zeros()),
-            Subspace::Planar(b) => Motion::new(Vector3::zeros(), b.column(2).into()),
-            Subspace::Free => Subspace::Unit(k).column(0),
         }
     }
 
     /// `m += S · v` (`v`: the joint's slice, len nv).
     #[inline(always)]
     pub(crate) fn add_motion(&self, m: &mut Motion, v: &[f64]) {
-        match self {
-            Subspace::Empty => {}
-            Subspace::Unit(k) => {
-                if *k < 3 {
-                    m.linear[*k] += v[0];
+        let k = self.unit;
+        match self.shape {
+            Shape::Empty => {}
+            Shape::Unit => {
+                if k < 3 {
+                    m.linear[k] += v[0];
                 } else {
-                    m.angular[*k - 3] += v[0];
+                    m.angular[k - 3] += v[0];
                 }
             }
-            Subspace::Column(c) => {
-                m.linear += c.linear * v[0];
-                m.angular += c.angular * v[0];
+            Shape::Column => {
+                m.linear += self.first.linear * v[0];
+                m.angular += self.first.angular * v[0];
             }
-            Subspace::Planar(b) => {
+            Shape::Planar => {
+                let b = &self.basis;
                 m.linear += b.column(0) * v[0] + b.column(1) * v[1];
                 m.angular += b.column(2) * v[2];
             }
-            Subspace::Free => {
+            Shape::Free => {
                 m.linear += Vector3::new(v[0], v[1], v[2]);
                 m.angular += Vector3::new(v[3], v[4], v[5]);
             }
@@ -106,14 +147,15 @@ impl Subspace {
     /// `vel × (S · v)`: the velocity-product acceleration of the joint.
     #[inline(always)]
     pub(crate) fn cross(&self, vel: &Motion, v: &[f64]) -> Motion {
-        match self {
-            Subspace::Empty => Motion::zero(),
-            Subspace::Unit(k) if *k >= 3 => Motion {
-                linear: cross_unit(&vel.linear, *k - 3, v[0]),
-                angular: cross_unit(&vel.angular, *k - 3, v[0]),
+        let k = self.unit;
+        match self.shape {
+            Shape::Empty => Motion::zero(),
+            Shape::Unit if k >= 3 => Motion {
+                linear: cross_unit(&vel.linear, k - 3, v[0]),
+                angular: cross_unit(&vel.angular, k - 3, v[0]),
             },
-            Subspace::Unit(k) => {
-                Motion { linear: cross_unit(&vel.angular, *k, v[0]), angular: Vector3::zeros() }
+            Shape::Unit => {
+                Motion { linear: cross_unit(&vel.angular, k, v[0]), angular: Vector3::zeros() }
             }
             _ => {
                 let mut m = Motion::zero();
@@ -126,16 +168,17 @@ impl Subspace {
     /// `out = Sᵀ · f` (`out`: len nv).
     #[inline(always)]
     pub(crate) fn transpose_force(&self, f: &Force, out: &mut [f64]) {
-        match self {
-            Subspace::Empty => {}
-            Subspace::Unit(k) => out[0] = force_component(f, *k),
-            Subspace::Column(c) => out[0] = c.dot(f),
-            Subspace::Planar(b) => {
+        match self.shape {
+            Shape::Empty => {}
+            Shape::Unit => out[0] = force_component(f, self.unit),
+            Shape::Column => out[0] = self.first.dot(f),
+            Shape::Planar => {
+                let b = &self.basis;
                 out[0] = b.column(0).dot(&f.linear);
                 out[1] = b.column(1).dot(&f.linear);
                 out[2] = b.column(2).dot(&f.angular);
             }
-            Subspace::Free => {
+            Shape::Free => {
                 out[..3].copy_from_slice(f.linear.as_slice());
                 out[3..6].copy_from_slice(f.angular.as_slice());
             }
@@ -145,12 +188,12 @@ impl Subspace {
     /// `S_kᵀ · f` for one column.
     #[inline(always)]
     pub(crate) fn column_dot(&self, k: usize, f: &Force) -> f64 {
-        match self {
-            Subspace::Empty => 0.0,
-            Subspace::Unit(u) => force_component(f, *u),
-            Subspace::Column(c) => c.dot(f),
-            Subspace::Planar(_) => self.column(k).dot(f),
-            Subspace::Free => force_component(f, k),
+        match self.shape {
+            Shape::Empty => 0.0,
+            Shape::Unit => force_component(f, self.unit),
+            Shape::Column => self.first.dot(f),
+            Shape::Planar => self.column(k).dot(f),
+            Shape::Free => force_component(f, k),
         }
     }
 }

@@ -7,12 +7,14 @@
 mod aba;
 mod cholesky;
 mod com;
+mod coriolis;
 mod crba;
 mod data;
 mod error;
 mod friction;
 mod inertia;
 mod joint;
+pub mod lagrange;
 mod rnea;
 
 pub use aba::{aba, aba_with_external_forces};
@@ -21,6 +23,7 @@ pub use com::{
     center_of_mass, center_of_mass_acceleration, center_of_mass_jacobian, center_of_mass_velocity,
     kinetic_energy, potential_energy,
 };
+pub use coriolis::{centroidal_momentum, centroidal_momentum_matrix, coriolis_matrix};
 pub use crba::crba;
 pub use data::Data;
 pub use error::{Error, Result, ensure_finite};

@@ -39,6 +39,9 @@ fn dynamics_algorithms_allocate_nothing() {
                 solve_mass_matrix(model, &data, &mut b);
                 center_of_mass_acceleration(model, &mut data, &q, &v, &a);
                 center_of_mass_jacobian(model, &mut data, &q);
+                coriolis_matrix(model, &mut data, &q, &v);
+                centroidal_momentum_matrix(model, &mut data, &q);
+                centroidal_momentum(model, &mut data, &q, &v);
                 kinetic_energy(model, &mut data, &q, &v);
                 potential_energy(model, &mut data, &q);
             }

@@ -8,8 +8,9 @@
 use linkwork_description::Model;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 use linkwork_dynamics::{
-    Data, aba, center_of_mass_acceleration, center_of_mass_jacobian, crba, forward_dynamics,
-    gravity, inverse_mass_matrix, kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    Data, aba, center_of_mass_acceleration, center_of_mass_jacobian, centroidal_momentum,
+    centroidal_momentum_matrix, coriolis_matrix, crba, forward_dynamics, gravity,
+    inverse_mass_matrix, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
 use nalgebra::DMatrix;
 use serde_json::Value;
@@ -137,6 +138,13 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             let jcom = center_of_mass_jacobian(&model, &mut data, &q);
             let jcom = nalgebra::DMatrix::from_fn(3, model.nv(), |r, c| jcom[(r, c)]);
             record("Jcom", (jcom - matrix(&s["Jcom"])).abs().max());
+            let c = coriolis_matrix(&model, &mut data, &q, &v);
+            record("C", (c - matrix(&s["C"])).abs().max());
+            let ag = centroidal_momentum_matrix(&model, &mut data, &q);
+            let ag = nalgebra::DMatrix::from_fn(6, model.nv(), |r, c| ag[(r, c)]);
+            record("Ag", (ag - matrix(&s["Ag"])).abs().max());
+            let hg = centroidal_momentum(&model, &mut data, &q, &v).to_vector6();
+            record("hg", max_diff(hg.as_slice(), &floats(&s["hg"])));
             let t = kinetic_energy(&model, &mut data, &q, &v);
             record("kinetic", (t - s["kinetic_energy"].as_f64().unwrap()).abs());
             let u = potential_energy(&model, &mut data, &q);

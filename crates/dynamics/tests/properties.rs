@@ -8,7 +8,8 @@ use common::{body_jacobians, dvec, mass_matrix_oracle, max_abs, random_models, r
 use linkwork_description::{Model, RandomModel};
 use linkwork_dynamics::{
     Data, aba, aba_with_external_forces, center_of_mass, center_of_mass_acceleration,
-    center_of_mass_jacobian, center_of_mass_velocity, crba, forward_dynamics, gravity,
+    center_of_mass_jacobian, center_of_mass_velocity, centroidal_momentum,
+    centroidal_momentum_matrix, coriolis_matrix, crba, forward_dynamics, gravity,
     inverse_mass_matrix, kinetic_energy, nonlinear_effects, potential_energy, rnea,
     rnea_with_external_forces, solve_mass_matrix,
 };
@@ -227,4 +228,49 @@ fn armature_adds_reflected_rotor_inertia() {
     assert!(max_abs(&(m1 - m0 - DMatrix::from_diagonal(&dvec(&armature)))) < 1e-12);
     let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice());
     assert!(close(ddq, &dvec(&a), 1e-9));
+}
+
+#[test]
+fn coriolis_matrix_makes_mdot_minus_2c_skew_and_gives_the_velocity_terms() {
+    let mut rng = Rng::seed_from_u64(10);
+    for model in vector_space_models() {
+        let mut data = Data::new(&model);
+        let (q, v, _) = random_state(&model, &mut rng);
+        let c = coriolis_matrix(&model, &mut data, &q, &v).clone();
+        let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+        let g = gravity(&model, &mut data, &q).clone();
+        assert!(close(&(&c * dvec(&v)), &(nle - g), 1e-10), "{}", model.name());
+        // Ṁ along q̇ = v by central differences.
+        let h = 1e-6;
+        let shifted = |data: &mut Data, s: f64| {
+            let qs: Vec<f64> = q.iter().zip(&v).map(|(x, y)| x + s * y).collect();
+            crba(&model, data, &qs).clone()
+        };
+        let m_dot = (shifted(&mut data, h) - shifted(&mut data, -h)) / (2.0 * h);
+        let n = &m_dot - &c * 2.0;
+        let scale = 1.0 + max_abs(&m_dot);
+        assert!(max_abs(&(&n + n.transpose())) < 1e-6 * scale, "{}: Ṁ − 2C not skew", model.name());
+    }
+}
+
+#[test]
+fn centroidal_momentum_is_the_matrix_times_v_and_its_linear_part_is_m_cdot() {
+    let mut rng = Rng::seed_from_u64(11);
+    for model in random_models() {
+        let mut data = Data::new(&model);
+        let (q, v, _) = random_state(&model, &mut rng);
+        let ag = centroidal_momentum_matrix(&model, &mut data, &q).clone();
+        let com = data.com;
+        let h = centroidal_momentum(&model, &mut data, &q, &v).to_vector6();
+        assert!((data.com - com).norm() < 1e-14);
+        let hv = &ag * dvec(&v);
+        assert!(
+            (hv - dvec(h.as_slice())).abs().max() < 1e-10 * (1.0 + h.abs().max()),
+            "{}",
+            model.name()
+        );
+        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v);
+        let mass = data.subtree_mass[0];
+        assert!((h.fixed_rows::<3>(0) - vc * mass).norm() < 1e-10 * (1.0 + h.norm()));
+    }
 }

@@ -1,0 +1,172 @@
+//! Per-call benchmarks of the dynamics kernel on the robots and random states of `inputs.json`
+//! (written by `cargo xtask oracle dynamics` and read by the Pinocchio side of
+//! `cargo xtask bench-compare dynamics`, which times the same calls as
+//! `dynamics/<call>/<robot>/pinocchio`), and on synthetic chains of 6 … 100 revolute joints.
+//! Each iteration takes the next of 16 states, so no result is reused. Run with
+//! `cargo xtask bench dynamics`.
+//!
+//! | id | call | Pinocchio |
+//! | --- | --- | --- |
+//! | `rnea/R` | [`rnea`] | `rnea` |
+//! | `nle/R` | [`nonlinear_effects`] | `nonLinearEffects` |
+//! | `gravity/R` | [`gravity`] | `computeGeneralizedGravity` |
+//! | `crba/R` | [`crba`] (both triangles) | `crba` (upper triangle) |
+//! | `aba/R` | [`aba`] | `aba` |
+//! | `minv/R` | [`inverse_mass_matrix`] (both triangles) | `computeMinverse` (upper triangle) |
+//! | `fk/R` | `linkwork_kinematics::forward_kinematics` | `forwardKinematics` |
+//! | `chain/<call>/N` | rnea, crba, aba on a random chain of N joints | — |
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
+use linkwork_description::{Model, RandomModel};
+use linkwork_dynamics::{Data, aba, crba, gravity, inverse_mass_matrix, nonlinear_effects, rnea};
+use linkwork_geometry::random::Rng;
+
+/// One state: q, v, a, tau.
+type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+/// The robots of `inputs.json`: (name, model, states).
+fn robots() -> Vec<(String, Model, Vec<State>)> {
+    let doc: serde_json::Value = serde_json::from_str(include_str!("inputs.json")).unwrap();
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    doc["robots"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .map(|(name, r)| {
+            let path = format!("{root}/{}", r["file"].as_str().unwrap());
+            let options = if r["floating"].as_bool().unwrap() {
+                UrdfOptions::floating()
+            } else {
+                UrdfOptions::default()
+            };
+            let model = read_urdf_file(path.as_ref(), &options).unwrap().model;
+            let states = r["states"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]), floats(&s["tau_in"])))
+                .collect();
+            (name.clone(), model, states)
+        })
+        .collect()
+}
+
+fn random_states(model: &Model, seed: u64) -> Vec<State> {
+    let mut rng = Rng::seed_from_u64(seed);
+    let vector = |rng: &mut Rng, scale: f64| -> Vec<f64> {
+        (0..model.nv()).map(|_| rng.uniform_range(-scale, scale)).collect()
+    };
+    (0..16)
+        .map(|_| {
+            let q = model.random_configuration(&mut rng);
+            (q, vector(&mut rng, 2.0), vector(&mut rng, 5.0), vector(&mut rng, 10.0))
+        })
+        .collect()
+}
+
+/// Cycles through the states.
+struct Cycle<'a> {
+    states: &'a [State],
+    next: usize,
+}
+
+impl<'a> Cycle<'a> {
+    fn new(states: &'a [State]) -> Self {
+        Cycle { states, next: 0 }
+    }
+
+    #[inline(always)]
+    fn next(&mut self) -> &'a State {
+        let s = &self.states[self.next];
+        self.next = (self.next + 1) % self.states.len();
+        s
+    }
+}
+
+fn dynamics(c: &mut Criterion) {
+    let mut g = c.benchmark_group("dynamics");
+    for (name, model, states) in robots() {
+        let mut data = Data::new(&model);
+        let mut kin = linkwork_kinematics::Data::new(&model);
+        let mut s = Cycle::new(&states);
+        g.bench_function(format!("rnea/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, a, _) = s.next();
+                black_box(rnea(&model, &mut data, q, v, a));
+            })
+        });
+        g.bench_function(format!("nle/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, _, _) = s.next();
+                black_box(nonlinear_effects(&model, &mut data, q, v));
+            })
+        });
+        g.bench_function(format!("gravity/{name}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                black_box(gravity(&model, &mut data, q));
+            })
+        });
+        g.bench_function(format!("crba/{name}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                black_box(crba(&model, &mut data, q));
+            })
+        });
+        g.bench_function(format!("aba/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, _, tau) = s.next();
+                black_box(aba(&model, &mut data, q, v, tau));
+            })
+        });
+        g.bench_function(format!("minv/{name}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                black_box(inverse_mass_matrix(&model, &mut data, q).unwrap());
+            })
+        });
+        g.bench_function(format!("fk/{name}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                linkwork_kinematics::forward_kinematics(&model, &mut kin, q);
+                black_box(&kin.joint_in_world);
+            })
+        });
+    }
+    for n in [6, 12, 25, 50, 100] {
+        let model = RandomModel::chain(n, 600 + n as u64).model();
+        let states = random_states(&model, n as u64);
+        let mut data = Data::new(&model);
+        let mut s = Cycle::new(&states);
+        g.bench_function(format!("chain/rnea/{n}"), |b| {
+            b.iter(|| {
+                let (q, v, a, _) = s.next();
+                black_box(rnea(&model, &mut data, q, v, a));
+            })
+        });
+        g.bench_function(format!("chain/crba/{n}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                black_box(crba(&model, &mut data, q));
+            })
+        });
+        g.bench_function(format!("chain/aba/{n}"), |b| {
+            b.iter(|| {
+                let (q, v, _, tau) = s.next();
+                black_box(aba(&model, &mut data, q, v, tau));
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, dynamics);
+criterion_main!(benches);

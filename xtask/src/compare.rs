@@ -1,12 +1,14 @@
-//! `cargo xtask bench-compare [kinematics] [--rounds N] [-- ARGS]`: times Pinocchio (C++) next to
-//! linkwork's criterion benchmarks in the same run and prints the ratio table of
+//! `cargo xtask bench-compare [kinematics|dynamics] [--rounds N] [-- ARGS]`: times Pinocchio (C++)
+//! next to linkwork's criterion benchmarks in the same run and prints the ratio table of
 //! `cargo xtask bench`.
 //!
 //! Pinocchio comes from the `pin` wheel in `target/oracle-venv` (the environment of
 //! `cargo xtask oracle`), completed with the headers of `xtask/compare/requirements.txt`.
-//! `xtask/compare/pinocchio_kinematics.cpp` is compiled against it once into `target/compare/`
-//! and prints `kinematics/<call>/<robot>/pinocchio <median ns>`, which `bench_summary` takes as
-//! the reference of criterion's `kinematics/<call>/<robot>`. Each round runs the C++ timer, then
+//! `xtask/compare/pinocchio_<suite>.cpp` is compiled against it once into `target/compare/`
+//! and prints `<suite>/<call>/<robot>/pinocchio <median ns>`, which `bench_summary` takes as
+//! the reference of criterion's `<suite>/<call>/<robot>`. The kinematics timer reads the URDF
+//! files with Pinocchio's parser library; the dynamics timer uses Pinocchio's headers only and
+//! reads text archives that `xtask/compare/dynamics_models.py` writes from the same URDFs. Each round runs the C++ timer, then
 //! criterion, then the C++ timer again, and takes the mean of the two C++ medians (the median of
 //! two), so that a slow phase of a shared machine during the criterion run shows up on both sides
 //! rather than on one. Needs `python3`, PyPI (the first time) and `g++`; `cargo xtask ci` never
@@ -23,37 +25,110 @@ use serde_json::Value;
 use crate::bench_summary;
 use crate::{cargo, oracle, run_command};
 
-/// The Pinocchio timer's source, relative to the workspace root.
-const SOURCE: &str = "xtask/compare/pinocchio_kinematics.cpp";
 /// The headers the wheels lack, installed on top of the oracle's packages.
 const REQUIREMENTS: &str = "xtask/compare/requirements.txt";
-/// The robots, tool frames and configurations both sides time.
+/// The robots, tool frames and configurations both sides of the kinematics suite time.
 const CONFIGURATIONS: &str = "crates/kinematics/benches/configurations.json";
-/// The criterion benchmarks that have a Pinocchio counterpart; the IK benchmarks of the same
-/// target have none and would only lengthen the run.
-const CRITERION_FILTER: &str = "^kinematics/(fk|fk_frames|joint_jacobians|frame_jacobian)/";
+/// The robots and states of the dynamics suite.
+const DYNAMICS_INPUTS: &str = "crates/dynamics/benches/inputs.json";
+
+/// One suite: the C++ timer, the criterion benchmarks it faces, and its runs.
+struct Suite {
+    /// `kinematics` or `dynamics`: the timer is `xtask/compare/pinocchio_<name>.cpp`.
+    name: &'static str,
+    /// Whether the timer links Pinocchio's URDF parser library (and so must keep the Eigen
+    /// layout of the prebuilt libraries).
+    links_parsers: bool,
+    package: &'static str,
+    bench: &'static str,
+    /// The criterion benchmarks that have a Pinocchio counterpart.
+    filter: &'static str,
+    /// One timer run per robot: its name and the timer's arguments.
+    runs: Vec<(String, Vec<String>)>,
+}
+
+impl Suite {
+    fn kinematics(root: &Path) -> Result<Suite> {
+        let runs = configurations(root)?
+            .into_iter()
+            .map(|r| {
+                let mut args =
+                    vec![r.name.clone(), r.urdf.to_string_lossy().into_owned(), r.frame.clone()];
+                args.extend(r.q.iter().map(|v| format!("{v:?}")));
+                (r.name, args)
+            })
+            .collect();
+        Ok(Suite {
+            name: "kinematics",
+            links_parsers: true,
+            package: "linkwork-kinematics",
+            bench: "kinematics",
+            // The IK benchmarks of the same target have no counterpart and would only lengthen
+            // the run.
+            filter: "^kinematics/(fk|fk_frames|joint_jacobians|frame_jacobian)/",
+            runs,
+        })
+    }
+
+    fn dynamics(root: &Path, python: &Path) -> Result<Suite> {
+        let dir = root.join("target/compare/dynamics");
+        let script = root.join("xtask/compare/dynamics_models.py");
+        run_command(
+            root,
+            &python.to_string_lossy(),
+            &[&script.to_string_lossy(), &root.to_string_lossy(), &dir.to_string_lossy()],
+            &[],
+        )?;
+        let path = root.join(DYNAMICS_INPUTS);
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let value: Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not JSON", path.display()))?;
+        let robots = value["robots"]
+            .as_object()
+            .with_context(|| format!("{}: no \"robots\" object", path.display()))?;
+        let runs = robots
+            .keys()
+            .map(|name| {
+                let file = |ext: &str| {
+                    dir.join(format!("{name}.{ext}.txt")).to_string_lossy().into_owned()
+                };
+                (name.clone(), vec![name.clone(), file("model"), file("states")])
+            })
+            .collect();
+        Ok(Suite {
+            name: "dynamics",
+            links_parsers: false,
+            package: "linkwork-dynamics",
+            bench: "dynamics",
+            filter: "^dynamics/(rnea|nle|gravity|crba|aba|minv|fk)/",
+            runs,
+        })
+    }
+}
 
 pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
     let (rounds, rest) = crate::take_rounds(args)?;
-    let (suite, extra) = match rest.first() {
+    let (name, extra) = match rest.first() {
         Some(a) if *a != "--" => (*a, &rest[1..]),
         _ => ("kinematics", &rest[..]),
     };
-    if suite != "kinematics" {
-        bail!("bench-compare: unknown suite \"{suite}\"; known: kinematics");
-    }
     let extra: Vec<&str> = extra.iter().copied().filter(|a| *a != "--").collect();
 
     println!("load before: {}", load_average());
-    let robots = configurations(root)?;
-    let timer = build_timer(root)?;
+    let python = oracle::python_with(root, &[oracle::ORACLE_REQUIREMENTS, REQUIREMENTS])?;
+    let suite = match name {
+        "kinematics" => Suite::kinematics(root)?,
+        "dynamics" => Suite::dynamics(root, &python)?,
+        other => bail!("bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics"),
+    };
+    let timer = build_timer(root, &suite)?;
     // Compile the criterion target before the first round, so that no round's Pinocchio run sits
     // next to a compiler on the same two cores.
-    let mut bench_args =
-        vec!["bench", "-p", "linkwork-kinematics", "--bench", "kinematics", "--no-run"];
+    let mut bench_args = vec!["bench", "-p", suite.package, "--bench", suite.bench, "--no-run"];
     run_command(root, &cargo(), &bench_args, &[])?;
     bench_args.pop();
-    bench_args.extend(["--", CRITERION_FILTER]);
+    bench_args.extend(["--", suite.filter]);
     bench_args.extend(extra);
 
     let mut measured = Vec::new();
@@ -61,11 +136,11 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         if rounds > 1 {
             println!("\n==> round {round} of {rounds}");
         }
-        let before = time_pinocchio(root, &timer, &robots)?;
+        let before = time_pinocchio(root, &timer, &suite)?;
         let started = SystemTime::now();
         run_command(root, &cargo(), &bench_args, &[])?;
         let mut merged = bench_summary::collect_since(&root.join("target/criterion"), started)?;
-        let after = time_pinocchio(root, &timer, &robots)?;
+        let after = time_pinocchio(root, &timer, &suite)?;
         for (id, first) in &before {
             let second = after
                 .get(id)
@@ -142,37 +217,40 @@ fn cmeel_prefix(root: &Path) -> Result<PathBuf> {
 
 /// The compiler command line for `source` → `output` against the headers and libraries under
 /// `prefix`.
-fn compile_args(prefix: &Path, source: &Path, output: &Path) -> Vec<String> {
+fn compile_args(prefix: &Path, source: &Path, output: &Path, links_parsers: bool) -> Vec<String> {
     let include = prefix.join("include");
     let lib = prefix.join("lib");
-    let mut args: Vec<String> = [
-        "-O3",
-        "-march=native",
-        "-DNDEBUG",
-        "-std=c++17",
+    let mut args: Vec<String> = ["-O3", "-march=native", "-DNDEBUG", "-std=c++17"]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+    if links_parsers {
         // The libraries of the wheels are built for baseline x86-64, where Eigen allocates with
-        // plain malloc and aligns to 16 bytes. With -march=native (AVX, AVX-512) Eigen would align
-        // to 32 or 64 bytes with its own allocator, and a model filled in by libpinocchio_parsers
-        // would then be freed with the wrong one (a crash in ~Model). These two keep Eigen's
-        // memory layout that of the libraries while the algorithms still use the wider
-        // instructions.
-        "-DEIGEN_MAX_ALIGN_BYTES=16",
-        "-DEIGEN_MALLOC_ALREADY_ALIGNED=1",
-        // The interface definitions of pinocchio::pinocchio_headers and pinocchio_parsers in
-        // lib/cmake/pinocchio/pinocchioTargets.cmake: they size the variant of joint types, so
-        // they must match what the libraries were compiled with.
-        "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
-        "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
-        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-        "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
-        "-DPINOCCHIO_WITH_URDFDOM",
-        "-DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3",
-        "-DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0",
-        "-DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0",
-    ]
-    .iter()
-    .map(|s| (*s).to_owned())
-    .collect();
+        // plain malloc and aligns to 16 bytes. With -march=native (AVX, AVX-512) Eigen would
+        // align to 32 or 64 bytes with its own allocator, and a model filled in by
+        // libpinocchio_parsers would then be freed with the wrong one (a crash in ~Model). These
+        // two keep Eigen's memory layout that of the libraries while the algorithms still use the
+        // wider instructions. A timer that links no Pinocchio library does without them.
+        args.push("-DEIGEN_MAX_ALIGN_BYTES=16".to_owned());
+        args.push("-DEIGEN_MALLOC_ALREADY_ALIGNED=1".to_owned());
+    }
+    args.extend(
+        [
+            // The interface definitions of pinocchio::pinocchio_headers and pinocchio_parsers in
+            // lib/cmake/pinocchio/pinocchioTargets.cmake: they size the variant of joint types, so
+            // they must match what the libraries were compiled with.
+            "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+            "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
+            "-DPINOCCHIO_WITH_URDFDOM",
+            "-DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3",
+            "-DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0",
+            "-DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0",
+        ]
+        .iter()
+        .map(|s| (*s).to_owned()),
+    );
     // PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION is left out on purpose: the timed algorithms are
     // then instantiated from the headers in this program, with its flags, as in Pinocchio's own
     // benchmarks, instead of being called in the generic build inside libpinocchio_default.
@@ -186,26 +264,33 @@ fn compile_args(prefix: &Path, source: &Path, output: &Path) -> Vec<String> {
     args.push(format!("-L{}", lib.display()));
     // The rpath lets the program find the wheel's libraries without LD_LIBRARY_PATH.
     args.push(format!("-Wl,-rpath,{}", lib.display()));
-    for l in ["-lpinocchio_parsers", "-lpinocchio_default", "-lurdfdom_model"] {
-        args.push(l.to_owned());
-    }
+    let libs: &[&str] = if links_parsers {
+        &["-lpinocchio_parsers", "-lpinocchio_default", "-lurdfdom_model"]
+    } else {
+        // Text archives go through Boost.Serialization.
+        &["-lboost_serialization"]
+    };
+    args.extend(libs.iter().map(|l| (*l).to_owned()));
     args
 }
 
 /// Installs what the timer needs and compiles it, unless the program in `target/compare/` is newer
 /// than its source and was compiled with the same command line.
-fn build_timer(root: &Path) -> Result<PathBuf> {
-    oracle::python_with(root, &[oracle::ORACLE_REQUIREMENTS, REQUIREMENTS])?;
+fn build_timer(root: &Path, suite: &Suite) -> Result<PathBuf> {
     let prefix = cmeel_prefix(root)?;
-    let source = root.join(SOURCE);
+    let program = format!("pinocchio_{}", suite.name);
+    let source = root.join(format!("xtask/compare/{program}.cpp"));
     let dir = root.join("target/compare");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let output = dir.join("pinocchio_kinematics");
-    let stamp = dir.join("pinocchio_kinematics.cmd");
+    let output = dir.join(&program);
+    let stamp = dir.join(format!("{program}.cmd"));
     let compiler = std::env::var("CXX").unwrap_or_else(|_| "g++".to_owned());
-    let args = compile_args(&prefix, &source, &output);
+    let args = compile_args(&prefix, &source, &output, suite.links_parsers);
     let command = format!("{compiler} {}", args.join(" "));
-    if is_up_to_date(&output, &source, &stamp, &command) {
+    let header = root.join("xtask/compare/timer.hpp");
+    if is_up_to_date(&output, &source, &stamp, &command)
+        && is_up_to_date(&output, &header, &stamp, &command)
+    {
         return Ok(output);
     }
     println!("$ {command}");
@@ -246,31 +331,26 @@ fn is_up_to_date(output: &Path, source: &Path, stamp: &Path, command: &str) -> b
     newer && std::fs::read_to_string(stamp).is_ok_and(|s| s == command)
 }
 
-/// Runs the timer on every robot and returns its medians by benchmark id.
-fn time_pinocchio(root: &Path, timer: &Path, robots: &[Robot]) -> Result<BTreeMap<String, f64>> {
+/// Runs the timer on every robot of the suite and returns its medians by benchmark id.
+fn time_pinocchio(root: &Path, timer: &Path, suite: &Suite) -> Result<BTreeMap<String, f64>> {
     let mut medians = BTreeMap::new();
-    for robot in robots {
-        let mut args = vec![
-            robot.name.clone(),
-            robot.urdf.to_string_lossy().into_owned(),
-            robot.frame.clone(),
-        ];
-        args.extend(robot.q.iter().map(|v| format!("{v:?}")));
-        println!("$ pinocchio_kinematics {}", args.join(" "));
-        // The timer's standard error (the tool position it computed) goes straight to the
-        // terminal; its standard output is the measurement.
+    let shown = timer.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    for (robot, args) in &suite.runs {
+        println!("$ {shown} {}", args.join(" "));
+        // The timer's standard error (what it computed, for a reader to compare) goes straight
+        // to the terminal; its standard output is the measurement.
         let out = Command::new(timer)
-            .args(&args)
+            .args(args)
             .current_dir(root)
             .stderr(Stdio::inherit())
             .output()
             .with_context(|| format!("cannot run {}", timer.display()))?;
         if !out.status.success() {
-            bail!("{} failed on {} ({})", timer.display(), robot.name, out.status);
+            bail!("{} failed on {robot} ({})", timer.display(), out.status);
         }
         let text = String::from_utf8_lossy(&out.stdout);
-        let found = parse_timer_output(&text)
-            .with_context(|| format!("{} on {}", timer.display(), robot.name))?;
+        let found =
+            parse_timer_output(&text).with_context(|| format!("{} on {robot}", timer.display()))?;
         for (id, ns) in &found {
             println!("  {id:<50} {ns:>11.2} ns");
         }
@@ -362,6 +442,19 @@ mod tests {
     }
 
     #[test]
+    fn the_dynamics_inputs_name_existing_robots() {
+        let root = crate::workspace_root();
+        let text = std::fs::read_to_string(root.join(DYNAMICS_INPUTS)).unwrap();
+        let value: Value = serde_json::from_str(&text).unwrap();
+        let robots = value["robots"].as_object().unwrap();
+        assert!(robots.len() >= 5);
+        for (name, r) in robots {
+            assert!(root.join(r["file"].as_str().unwrap()).is_file(), "{name}");
+            assert_eq!(r["states"].as_array().unwrap().len(), 16, "{name}");
+        }
+    }
+
+    #[test]
     fn the_configurations_name_existing_robots() {
         let root = crate::workspace_root();
         let robots = configurations(&root).unwrap();
@@ -374,9 +467,14 @@ mod tests {
 
     #[test]
     fn the_compile_line_keeps_eigen_layout_of_the_libraries() {
-        let args = compile_args(Path::new("/p"), Path::new("a.cpp"), Path::new("a"));
+        let args = compile_args(Path::new("/p"), Path::new("a.cpp"), Path::new("a"), true);
         assert!(args.iter().any(|a| a == "-DEIGEN_MAX_ALIGN_BYTES=16"));
         assert!(args.iter().any(|a| a == "-Wl,-rpath,/p/lib"));
+        assert!(args.iter().any(|a| a == "-lpinocchio_parsers"));
         assert!(!args.iter().any(|a| a.contains("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION")));
+        // Headers only: no parser library, so no layout constraint either.
+        let args = compile_args(Path::new("/p"), Path::new("a.cpp"), Path::new("a"), false);
+        assert!(!args.iter().any(|a| a.contains("EIGEN_MAX_ALIGN") || a.contains("pinocchio_")));
+        assert!(args.iter().any(|a| a == "-lboost_serialization"));
     }
 }

@@ -5,7 +5,7 @@
 //! | `ci` | everything CI checks: fmt, clippy, tests, docs, tidy |
 //! | `tidy` | the architecture and hygiene rules of ARCHITECTURE.md |
 //! | `bench [CRATE] [-- ARGS]` | the criterion benchmarks of the workspace or of one crate, then a table of medians and of ratios to the side-by-side references |
-//! | `bench-compare [kinematics] [--rounds N] [-- ARGS]` | Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) timed before and after linkwork's criterion kinematics benchmarks, in the same table of medians and ratios |
+//! | `bench-compare [kinematics|dynamics] [--rounds N] [-- ARGS]` | Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) timed before and after linkwork's criterion kinematics or dynamics benchmarks, in the same table of medians and ratios |
 //! | `fuzz TARGET [--seconds N]` | a cargo-fuzz target of `fuzz/`, seeded from `robots/` |
 //! | `oracle [NAME]` | regenerate reference fixtures with Python packages in `target/oracle-venv` |
 #![allow(clippy::print_stdout, clippy::print_stderr)]
@@ -32,7 +32,7 @@ commands:
   bench [--rounds N] [CRATE] [-- ARGS]
                         run the criterion benchmarks (of linkwork-CRATE) N times (default 1)
                         and print medians and ratios to the references; ARGS go to criterion
-  bench-compare [kinematics] [--rounds N] [-- ARGS]
+  bench-compare [kinematics|dynamics] [--rounds N] [-- ARGS]
                         time Pinocchio's FK and Jacobians (C++, compiled once into
                         target/compare/ against the pin wheel of target/oracle-venv; needs
                         python3, PyPI and g++) before and after linkwork's criterion kinematics

@@ -84,6 +84,7 @@ pub struct Data {
 
     // Model-derived constants.
     pub(crate) subspace: Vec<Subspace>,
+
     pub(crate) body: Vec<BodyInertia>,
     /// For each velocity index, the velocity index it hangs from in the tree (its joint's
     /// previous coordinate, or the parent joint's last), or [`NO_DOF`].
@@ -107,6 +108,10 @@ pub struct Data {
     /// World motion-subspace columns `S` and their rates `v × S`, per velocity index.
     pub(crate) world_columns: Vec<Motion>,
     pub(crate) world_columns_dot: Vec<Motion>,
+    /// CRBA: the force columns `I^c S` of every velocity index (6 × nv, column-major).
+    pub(crate) crba_forces: Matrix6xX<f64>,
+    /// One past the last velocity index of each joint's subtree.
+    pub(crate) subtree_v_end: Vec<usize>,
     /// First moment `Σ m c` (world) of each subtree.
     pub(crate) subtree_moment: Vec<Vector3<f64>>,
     /// The tree-sparse `Lᵀ D L` factor of `M` (see [`crate::cholesky`]).
@@ -151,6 +156,7 @@ impl Data {
             kinetic_energy: 0.0,
             potential_energy: 0.0,
             subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
+
             body: model.joints().iter().map(|j| BodyInertia::from_inertia(&j.inertia)).collect(),
             dof_parent,
             dof_joint,
@@ -163,6 +169,13 @@ impl Data {
             aba_d_inv: vec![Matrix6::zeros(); n],
             aba_bias_torque: DVector::zeros(nv),
             world_velocity: vec![Motion::zero(); n],
+            crba_forces: Matrix6xX::zeros(nv),
+            subtree_v_end: (0..n)
+                .map(|i| {
+                    let end = model.subtree(i).end;
+                    if end < n { model.joint(end).idx_v } else { nv }
+                })
+                .collect(),
             world_columns: vec![Motion::zero(); nv],
             world_columns_dot: vec![Motion::zero(); nv],
             factor: DMatrix::zeros(nv, nv),

@@ -81,7 +81,7 @@ impl BodyInertia {
         let r = x.rotation.matrix();
         let p = &x.translation;
         let u = r * self.h;
-        let rot = r * self.rot * r.transpose();
+        let rot = rotate_symmetric(r, &self.rot);
         let s = 2.0 * u.dot(p) + self.mass * p.norm_squared();
         let pu = p * u.transpose();
         let mut rot = rot - pu - pu.transpose() - p * p.transpose() * self.mass;
@@ -108,6 +108,28 @@ impl BodyInertia {
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rot);
         m
     }
+}
+
+/// `R S Rᵀ` for a symmetric `S`, written out: nalgebra's generic 3 × 3 product is not inlined in
+/// these loops, and the symmetry halves the second product.
+#[inline(always)]
+pub(crate) fn rotate_symmetric(r: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = Matrix3::from_fn(|i, j| {
+        r[(i, 0)] * s[(0, j)] + r[(i, 1)] * s[(1, j)] + r[(i, 2)] * s[(2, j)]
+    });
+    let e =
+        |i: usize, j: usize| t[(i, 0)] * r[(j, 0)] + t[(i, 1)] * r[(j, 1)] + t[(i, 2)] * r[(j, 2)];
+    let (a01, a02, a12) = (e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(e(0, 0), a01, a02, a01, e(1, 1), a12, a02, a12, e(2, 2))
+}
+
+/// `R M Rᵀ` for a general `M`, written out.
+#[inline(always)]
+fn rotate_general(r: &Matrix3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = Matrix3::from_fn(|i, j| {
+        r[(i, 0)] * m[(0, j)] + r[(i, 1)] * m[(1, j)] + r[(i, 2)] * m[(2, j)]
+    });
+    Matrix3::from_fn(|i, j| t[(i, 0)] * r[(j, 0)] + t[(i, 1)] * r[(j, 1)] + t[(i, 2)] * r[(j, 2)])
 }
 
 /// `x × (s·e_a)` for a coordinate axis `a` (0, 1, 2).
@@ -137,13 +159,12 @@ fn cross_matrix_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
 #[inline(always)]
 pub(crate) fn add_articulated_to_parent(a: &Matrix6<f64>, x: &Pose, out: &mut Matrix6<f64>) {
     let r = x.rotation.matrix();
-    let rt = r.transpose();
     let a11: Matrix3<f64> = a.fixed_view::<3, 3>(0, 0).into_owned();
     let a12: Matrix3<f64> = a.fixed_view::<3, 3>(0, 3).into_owned();
     let a22: Matrix3<f64> = a.fixed_view::<3, 3>(3, 3).into_owned();
-    let b11 = r * a11 * rt;
-    let b12 = r * a12 * rt;
-    let b22 = r * a22 * rt;
+    let b11 = rotate_symmetric(r, &a11);
+    let b12 = rotate_general(r, &a12);
+    let b22 = rotate_symmetric(r, &a22);
     let p = &x.translation;
     let pb11 = cross_matrix_mul(p, &b11);
     let pb12 = cross_matrix_mul(p, &b12);

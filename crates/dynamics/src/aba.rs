@@ -94,17 +94,36 @@ fn aba_impl<'a>(
     let armature = model.armature();
     for i in (1..n).rev() {
         let j = &joints[i];
-        let nvi = j.nv();
         let iv = j.idx_v;
         let s = data.subspace[i];
+        if let Some(k) = s.unit_index() {
+            // S = e_k: U is column k of I^A, D its k-th entry, u one component of p^A.
+            let ia = &data.articulated[i];
+            let u = ia.column(k).into_owned();
+            let d_inv = 1.0 / (u[k] + armature[iv]);
+            let pa = data.bias[i].to_vector6();
+            let ui = tau[iv] - pa[k];
+            data.aba_u[iv] = Force::from_vector6(&u);
+            data.aba_bias_torque[iv] = ui;
+            data.aba_d_inv[i][(0, 0)] = d_inv;
+            if j.parent == 0 {
+                continue;
+            }
+            // I^a = I^A − U Uᵀ / D and p^a = p^A + I^a c + U u / D.
+            let scaled = u * d_inv;
+            let ia_art = ia - scaled * u.transpose();
+            let pa_art = pa + ia_art * data.velocity_product[i].to_vector6() + scaled * ui;
+            let x = data.joint_in_parent[i];
+            add_articulated_to_parent(&ia_art, &x, &mut data.articulated[j.parent]);
+            data.bias[j.parent] += x.act_force(&Force::from_vector6(&pa_art));
+            continue;
+        }
+        let nvi = j.nv();
         let ia = data.articulated[i];
         let pa = data.bias[i];
         let mut d = Matrix6::<f64>::identity();
         for k in 0..nvi {
-            let u = match s.unit_index() {
-                Some(c) => ia.column(c).into_owned(),
-                None => ia * s.column(k).to_vector6(),
-            };
+            let u = ia * s.column(k).to_vector6();
             data.aba_u[iv + k] = Force::from_vector6(&u);
             data.aba_bias_torque[iv + k] = tau[iv + k] - s.column_dot(k, &pa);
         }
@@ -114,13 +133,8 @@ fn aba_impl<'a>(
             }
             d[(k, k)] += armature[iv + k];
         }
-        let d_inv = if nvi == 1 {
-            let mut m = Matrix6::identity();
-            m[(0, 0)] = 1.0 / d[(0, 0)];
-            m
-        } else {
-            d.try_inverse().unwrap_or_else(|| Matrix6::from_element(f64::NAN))
-        };
+        // A singular D (no inertia moves with the joint) gives NaN accelerations, documented.
+        let d_inv = d.try_inverse().unwrap_or_else(|| Matrix6::from_element(f64::NAN));
         data.aba_d_inv[i] = d_inv;
         if j.parent == 0 {
             continue;
@@ -157,6 +171,15 @@ fn aba_impl<'a>(
         let s = data.subspace[i];
         let mut acc = data.joint_in_parent[i].inv_act_motion(&data.acceleration[j.parent])
             + data.velocity_product[i];
+        if s.unit_index().is_some() {
+            let a6 = acc.to_vector6();
+            let ddq = data.aba_d_inv[i][(0, 0)]
+                * (data.aba_bias_torque[iv] - data.aba_u[iv].to_vector6().dot(&a6));
+            data.ddq[iv] = ddq;
+            s.add_motion(&mut acc, &[ddq]);
+            data.acceleration[i] = acc;
+            continue;
+        }
         let mut rhs = [0.0; 6];
         for k in 0..nvi {
             rhs[k] = data.aba_bias_torque[iv + k]

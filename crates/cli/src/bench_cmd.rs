@@ -1,4 +1,5 @@
-//! `linkwork bench kinematics ROBOT`: a quick timing of the kinematics calls on this machine,
+//! `linkwork bench kinematics ROBOT` and `linkwork bench dynamics ROBOT`: a quick timing of the
+//! kinematics or dynamics calls on this machine,
 //! without criterion (for the statistics and the side-by-side references use
 //! `cargo xtask bench` and `cargo xtask bench-compare`).
 
@@ -27,6 +28,21 @@ pub(crate) enum BenchCommand {
     /// Medians (ns per call) of forward kinematics, all joint Jacobians, one frame Jacobian, and
     /// closed-form and numerical inverse kinematics.
     Kinematics(KinematicsArgs),
+    /// Medians (ns per call) of RNEA, nonlinear effects, gravity, CRBA, ABA, M⁻¹ and forward
+    /// kinematics, cycling through 16 random states.
+    Dynamics(DynamicsArgs),
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct DynamicsArgs {
+    /// A URDF file, a DH table (.json), or a built-in robot name.
+    robot: String,
+    /// Attach the root link by a free-flyer joint.
+    #[arg(long)]
+    floating: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -76,7 +92,110 @@ fn time_per_call(mut f: impl FnMut()) -> (f64, usize, usize) {
 }
 
 pub(crate) fn run(command: &BenchCommand, out: &mut dyn Write) -> Result<()> {
-    let BenchCommand::Kinematics(args) = command;
+    match command {
+        BenchCommand::Kinematics(args) => kinematics(args, out),
+        BenchCommand::Dynamics(args) => dynamics(args, out),
+    }
+}
+
+fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
+    use linkwork::dynamics as dy;
+    let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
+    let model = load_robot(&args.robot, root)?.model;
+    let mut data = dy::Data::new(&model);
+    let mut kin = Data::new(&model);
+    let mut rng = Rng::seed_from_u64(1);
+    let vector = |scale: f64, rng: &mut Rng| -> Vec<f64> {
+        (0..model.nv()).map(|_| rng.uniform_range(-scale, scale)).collect()
+    };
+    let states: Vec<[Vec<f64>; 4]> = (0..16)
+        .map(|_| {
+            let q = model.random_configuration(&mut rng);
+            [q, vector(2.0, &mut rng), vector(5.0, &mut rng), vector(10.0, &mut rng)]
+        })
+        .collect();
+    let mut k = 0;
+    let mut next = || {
+        k = (k + 1) % states.len();
+        &states[k]
+    };
+    let mut rows = Vec::new();
+    let mut push = |name, (median_ns, samples, calls_per_sample)| {
+        rows.push(Row { name, median_ns, samples, calls_per_sample })
+    };
+    push(
+        "rnea",
+        time_per_call(|| {
+            let [q, v, a, _] = next();
+            black_box(dy::rnea(&model, &mut data, q, v, a));
+        }),
+    );
+    push(
+        "nle",
+        time_per_call(|| {
+            let [q, v, _, _] = next();
+            black_box(dy::nonlinear_effects(&model, &mut data, q, v));
+        }),
+    );
+    push(
+        "gravity",
+        time_per_call(|| {
+            let [q, _, _, _] = next();
+            black_box(dy::gravity(&model, &mut data, q));
+        }),
+    );
+    push(
+        "crba",
+        time_per_call(|| {
+            let [q, _, _, _] = next();
+            black_box(dy::crba(&model, &mut data, q));
+        }),
+    );
+    push(
+        "aba",
+        time_per_call(|| {
+            let [q, v, _, tau] = next();
+            black_box(dy::aba(&model, &mut data, q, v, tau));
+        }),
+    );
+    let mut singular = false;
+    push(
+        "minv",
+        time_per_call(|| {
+            let [q, _, _, _] = next();
+            singular |= black_box(dy::inverse_mass_matrix(&model, &mut data, q)).is_err();
+        }),
+    );
+    push(
+        "fk",
+        time_per_call(|| {
+            let [q, _, _, _] = next();
+            forward_kinematics(&model, &mut kin, q);
+            black_box(&kin.joint_in_world);
+        }),
+    );
+    if singular {
+        anyhow::bail!("{}: the mass matrix is singular (a joint moves no inertia)", model.name());
+    }
+    if args.json {
+        let doc = serde_json::json!({
+            "robot": model.name(),
+            "floating": args.floating,
+            "nv": model.nv(),
+            "unit": "ns per call (median)",
+            "results": rows,
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        return Ok(());
+    }
+    writeln!(out, "{} (nv = {}), median ns per call on this machine:", model.name(), model.nv())?;
+    for r in &rows {
+        writeln!(out, "  {:<16} {:>12.1}", r.name, r.median_ns)?;
+    }
+    Ok(())
+}
+
+fn kinematics(args: &KinematicsArgs, out: &mut dyn Write) -> Result<()> {
     let model = load_robot(&args.robot, RootJoint::Fixed)?.model;
     let frame = match &args.frame {
         Some(name) => model.frame_index(name)?,

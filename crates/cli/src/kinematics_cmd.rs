@@ -119,17 +119,22 @@ pub(crate) struct IkArgs {
 pub(crate) struct JointOrder {
     names: Vec<String>,
     idx_q: Vec<usize>,
+    idx_v: Vec<usize>,
     continuous: Vec<bool>,
-    /// `perm[k]`: the model joint of the caller's value `k`.
+    /// `perm[k]`: the one-DoF joint (index into `names`) of the caller's value `k`.
     perm: Vec<usize>,
 }
 
 impl JointOrder {
     pub(crate) fn new(model: &Model, caller: Option<&[String]>) -> Result<Self> {
-        let (mut names, mut idx_q, mut continuous) = (Vec::new(), Vec::new(), Vec::new());
-        for j in &model.joints()[1..] {
+        let (mut names, mut idx_q, mut idx_v, mut continuous) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (i, j) in model.joints().iter().enumerate().skip(1) {
             match j.kind {
                 JointKind::Revolute(_) | JointKind::Prismatic(_) | JointKind::Continuous(_) => {}
+                // A free-flyer root is not a joint value: commands that take one (`dynamics
+                // --floating`) read its coordinates separately.
+                JointKind::FreeFlyer if i == 1 => continue,
                 _ => bail!(
                     "joint \"{}\" is {}: the command line takes robots whose joints have one degree of freedom",
                     j.name,
@@ -138,6 +143,7 @@ impl JointOrder {
             }
             names.push(j.name.clone());
             idx_q.push(j.idx_q);
+            idx_v.push(j.idx_v);
             continuous.push(matches!(j.kind, JointKind::Continuous(_)));
         }
         let perm = match caller {
@@ -167,7 +173,7 @@ impl JointOrder {
                 perm
             }
         };
-        Ok(JointOrder { names, idx_q, continuous, perm })
+        Ok(JointOrder { names, idx_q, idx_v, continuous, perm })
     }
 
     /// The joint names in the caller's order.
@@ -177,6 +183,42 @@ impl JointOrder {
 
     /// The model's `q` (len nq) from the caller's values.
     pub(crate) fn to_q(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
+        self.check(model, values, what)?;
+        let mut q = model.neutral();
+        for (k, &m) in self.perm.iter().enumerate() {
+            let i = self.idx_q[m];
+            if self.continuous[m] {
+                q[i] = values[k].cos();
+                q[i + 1] = values[k].sin();
+            } else {
+                q[i] = values[k];
+            }
+        }
+        Ok(q)
+    }
+
+    /// The model's velocity-like vector (len nv; a free-flyer root's part is left zero) from
+    /// the caller's values, one per joint.
+    pub(crate) fn to_v(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
+        self.check(model, values, what)?;
+        let mut v = vec![0.0; model.nv()];
+        for (k, &m) in self.perm.iter().enumerate() {
+            v[self.idx_v[m]] = values[k];
+        }
+        Ok(v)
+    }
+
+    /// The model's velocity index of the caller's value `k`.
+    pub(crate) fn v_index(&self, k: usize) -> usize {
+        self.idx_v[self.perm[k]]
+    }
+
+    /// The number of joint values the caller gives.
+    pub(crate) fn len(&self) -> usize {
+        self.perm.len()
+    }
+
+    fn check(&self, model: &Model, values: &[f64], what: &str) -> Result<()> {
         if values.len() != self.perm.len() {
             bail!(
                 "{what} has {} values, {} has {} joints ({})",
@@ -189,17 +231,7 @@ impl JointOrder {
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             bail!("{what}[{i}] = {} is not finite", values[i]);
         }
-        let mut q = model.neutral();
-        for (k, &m) in self.perm.iter().enumerate() {
-            let i = self.idx_q[m];
-            if self.continuous[m] {
-                q[i] = values[k].cos();
-                q[i + 1] = values[k].sin();
-            } else {
-                q[i] = values[k];
-            }
-        }
-        Ok(q)
+        Ok(())
     }
 
     /// The caller's values from the model's `q`.
@@ -258,7 +290,7 @@ struct FkInput {
     configurations: Vec<Vec<f64>>,
 }
 
-fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
+pub(crate) fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     serde_json::from_str(&text)
@@ -292,7 +324,7 @@ fn fk_one(
             compute_frame_jacobian(model, data, &q, f, reference.reference(), &mut j);
             // Columns in the caller's joint order.
             let rows = (0..6)
-                .map(|r| order.perm.iter().map(|&m| j[(r, model.joint(m + 1).idx_v)]).collect())
+                .map(|r| (0..order.len()).map(|k| j[(r, order.v_index(k))]).collect())
                 .collect();
             Some(JacobianOut { frame: name.clone(), reference: reference.name(), rows })
         }

@@ -10,6 +10,7 @@ mod bench_cmd;
 mod demo;
 mod demo_kinematics;
 mod description_cmd;
+mod dynamics_cmd;
 mod format;
 mod geometry_cmd;
 mod kinematics_cmd;
@@ -56,6 +57,9 @@ enum Command {
     /// Inverse kinematics: joint values that place a frame at a target pose (closed form or
     /// numerical).
     Ik(kinematics_cmd::IkArgs),
+    /// Rigid-body dynamics for a batch of states: inverse dynamics (RNEA), forward dynamics
+    /// (ABA), the mass matrix, gravity and nonlinear effects, centre of mass and energies.
+    Dynamics(dynamics_cmd::DynamicsArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -89,6 +93,7 @@ where
             }
             Err(e) => Err(e),
         },
+        Command::Dynamics(args) => dynamics_cmd::dynamics(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

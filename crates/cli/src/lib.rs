@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod bench_cmd;
 mod demo;
+mod demo_dynamics;
 mod demo_kinematics;
 mod description_cmd;
 mod dynamics_cmd;
@@ -37,8 +38,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// The guided tour of linkwork, on built-in defaults (lectures 1–5: rotations, transforms,
-    /// robot descriptions, forward and inverse kinematics, Jacobians and singularities).
+    /// The guided tour of linkwork, on built-in defaults (lectures 1–5 and 8: rotations,
+    /// transforms, robot descriptions, forward and inverse kinematics, Jacobians and
+    /// singularities, dynamics).
     Demo,
     /// Spatial maths: convert between rotation representations, solve transform equations.
     Geometry {

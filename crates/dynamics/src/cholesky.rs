@@ -98,6 +98,13 @@ pub fn forward_dynamics<'a>(
 /// `M(q)⁻¹` (nv × nv, symmetric, both triangles) into `data.mass_matrix_inverse`, by CRBA and
 /// the sparse factorisation, for `q` (len nq). Leaves `data.mass_matrix`.
 ///
+/// With `M = Lᵀ D L`, `M⁻¹ = N D⁻¹ Nᵀ` for `N = L⁻¹`, which keeps `L`'s pattern: row `k` of `N`
+/// is non-zero only at `k`'s ancestors and itself. Those rows are kept packed along each
+/// coordinate's ancestor list (root first), where an ancestor's list is a prefix of its
+/// descendant's, so row `k` is `e_k − Σ_j L_kj N_j` over `k`'s ancestors `j` with contiguous
+/// slices, and `(M⁻¹)_ab` is one short dot product over the common prefix of `a`'s and `b`'s lists
+/// (their common ancestors): O(n·d²) for `N` and O(n²·d) for the entries, d the tree depth.
+///
 /// # Errors
 /// [`Error::Singular`] if `M` is not positive definite.
 ///
@@ -111,11 +118,39 @@ pub fn inverse_mass_matrix<'a>(
     crba(model, data, q);
     factor(model, data)?;
     let n = model.nv();
+    let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
+    let rows = &mut data.inverse_rows;
+    let scaled = &mut data.inverse_rows_scaled;
+    for k in 0..n {
+        let (s, e) = (start[k], start[k + 1]);
+        let len = e - s;
+        rows[s..e].fill(0.0);
+        rows[e - 1] = 1.0;
+        for p in 0..len - 1 {
+            let j = anc[s + p];
+            let l = data.factor[(k, j)];
+            let sj = start[j];
+            // N_j occupies the first p + 1 places of k's list.
+            let (head, tail) = rows.split_at_mut(s);
+            for (x, y) in tail[..=p].iter_mut().zip(&head[sj..sj + p + 1]) {
+                *x -= l * y;
+            }
+        }
+        for p in 0..len {
+            scaled[s + p] = rows[s + p] / data.factor[(anc[s + p], anc[s + p])];
+        }
+    }
     let inv = &mut data.mass_matrix_inverse;
-    inv.fill(0.0);
-    for c in 0..n {
-        inv[(c, c)] = 1.0;
-        solve_in_place(&data.factor, &data.dof_parent, inv.column_mut(c).as_mut_slice());
+    for b in 0..n {
+        let (sb, eb) = (start[b], start[b + 1]);
+        for a in b..n {
+            let (sa, ea) = (start[a], start[a + 1]);
+            let m = anc[sa..ea].iter().zip(&anc[sb..eb]).take_while(|(x, y)| x == y).count();
+            let value: f64 =
+                rows[sa..sa + m].iter().zip(&scaled[sb..sb + m]).map(|(x, y)| x * y).sum();
+            inv[(a, b)] = value;
+            inv[(b, a)] = value;
+        }
     }
     Ok(&data.mass_matrix_inverse)
 }

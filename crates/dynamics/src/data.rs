@@ -89,6 +89,12 @@ pub struct Data {
     /// For each velocity index, the velocity index it hangs from in the tree (its joint's
     /// previous coordinate, or the parent joint's last), or [`NO_DOF`].
     pub(crate) dof_parent: Vec<usize>,
+    /// Each velocity index's ancestors and itself, root first, packed (`dof_ancestors_start[k]`
+    /// .. `[k + 1]`), and the rows of `L⁻¹` along them (M⁻¹).
+    pub(crate) dof_ancestors_start: Vec<usize>,
+    pub(crate) dof_ancestors: Vec<usize>,
+    pub(crate) inverse_rows: Vec<f64>,
+    pub(crate) inverse_rows_scaled: Vec<f64>,
     /// Joint index owning each velocity index.
     pub(crate) dof_joint: Vec<usize>,
 
@@ -133,7 +139,22 @@ impl Data {
                     if k > 0 { dof - 1 } else { last_dof_at_or_above(model, j.parent) };
             }
         }
+        let (mut dof_ancestors_start, mut dof_ancestors) = (Vec::with_capacity(nv + 1), Vec::new());
+        for k in 0..nv {
+            dof_ancestors_start.push(dof_ancestors.len());
+            let mut chain = vec![k];
+            while let Some(&p) = chain.last().map(|c| &dof_parent[*c]).filter(|p| **p != NO_DOF) {
+                chain.push(p);
+            }
+            dof_ancestors.extend(chain.iter().rev());
+        }
+        dof_ancestors_start.push(dof_ancestors.len());
+        let packed = dof_ancestors.len();
         Data {
+            dof_ancestors_start,
+            dof_ancestors,
+            inverse_rows: vec![0.0; packed],
+            inverse_rows_scaled: vec![0.0; packed],
             joint_in_parent: vec![Pose::identity(); n],
             velocity: vec![Motion::zero(); n],
             acceleration: vec![Motion::zero(); n],

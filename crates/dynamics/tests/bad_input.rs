@@ -1,0 +1,74 @@
+//! Caller bugs assert with a message that names the vector and both lengths; a free-flyer
+//! quaternion that is not unit is normalised (as by forward kinematics); a massless joint makes
+//! `forward_dynamics` and `inverse_mass_matrix` fail with a typed error naming it.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use linkwork_description::urdf::UrdfOptions;
+use linkwork_description::{ModelBuilder, RootJoint, robots};
+use linkwork_dynamics::{Data, Error, aba, crba, forward_dynamics, inverse_mass_matrix, rnea};
+use linkwork_geometry::{Inertia, Pose, Vector3};
+
+fn puma() -> linkwork_description::Model {
+    robots::load("puma560", &UrdfOptions::default()).unwrap().model
+}
+
+#[test]
+#[should_panic(expected = "q has length 5, the model needs 6")]
+fn rnea_rejects_a_short_q() {
+    let model = puma();
+    let mut data = Data::new(&model);
+    rnea(&model, &mut data, &[0.0; 5], &[0.0; 6], &[0.0; 6]);
+}
+
+#[test]
+#[should_panic(expected = "tau has length 7, the model needs 6")]
+fn aba_rejects_a_long_tau() {
+    let model = puma();
+    let mut data = Data::new(&model);
+    aba(&model, &mut data, &[0.0; 6], &[0.0; 6], &[0.0; 7]);
+}
+
+#[test]
+#[should_panic(expected = "q has length 0, the model needs 6")]
+fn crba_rejects_an_empty_q() {
+    let model = puma();
+    let mut data = Data::new(&model);
+    crba(&model, &mut data, &[]);
+}
+
+#[test]
+fn a_non_unit_base_quaternion_is_normalised() {
+    let model = robots::load("biped", &UrdfOptions::floating()).unwrap().model;
+    let mut data = Data::new(&model);
+    let mut q = model.neutral();
+    q[3..7].copy_from_slice(&[0.1, -0.2, 0.3, 0.9]);
+    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut unit = q.clone();
+    for x in &mut unit[3..7] {
+        *x /= norm;
+    }
+    let v = vec![0.2; model.nv()];
+    let a = vec![-0.3; model.nv()];
+    let scaled = rnea(&model, &mut data, &q, &v, &a).clone();
+    let want = rnea(&model, &mut data, &unit, &v, &a).clone();
+    assert!((scaled - want).abs().max() < 1e-12);
+}
+
+#[test]
+fn a_joint_that_moves_no_inertia_is_a_typed_error() {
+    let model = ModelBuilder::new("massless-tip")
+        .link("base")
+        .revolute("j1", "base", "l1", Pose::identity(), Vector3::z(), -1.0, 1.0)
+        .inertia("l1", Inertia::solid_sphere(1.0, 0.1).unwrap())
+        .revolute("j2", "l1", "l2", Pose::translation_xyz(0.3, 0.0, 0.0), Vector3::z(), -1.0, 1.0)
+        .build(RootJoint::Fixed)
+        .unwrap();
+    let mut data = Data::new(&model);
+    let err = forward_dynamics(&model, &mut data, &[0.1, 0.2], &[0.0; 2], &[0.0; 2]).unwrap_err();
+    assert!(matches!(err, Error::Singular { .. }));
+    assert!(err.to_string().contains("joint \"j2\""), "{err}");
+    assert!(inverse_mass_matrix(&model, &mut data, &[0.1, 0.2]).is_err());
+    // ABA has no error path: its result is documented as not finite.
+    let ddq = aba(&model, &mut data, &[0.1, 0.2], &[0.0; 2], &[0.0, 1.0]);
+    assert!(!ddq[1].is_finite());
+}

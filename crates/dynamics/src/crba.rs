@@ -83,8 +83,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         }
         if j.parent != 0 {
             act_force_columns(&data.joint_in_parent[i], &mut f[6 * iv..6 * end]);
-            let up = data.composite[i].expressed_in_parent(&data.joint_in_parent[i]);
-            data.composite[j.parent].add_assign(&up);
+            let child = data.composite[i];
+            child.add_expressed_in_parent(&data.joint_in_parent[i], &mut data.composite[j.parent]);
         }
     }
     let m = &mut data.mass_matrix;

@@ -78,17 +78,43 @@ impl BodyInertia {
     /// `u = R h` (the parallel-axis shift written without dividing by m).
     #[inline(always)]
     pub(crate) fn expressed_in_parent(&self, x: &Pose) -> BodyInertia {
+        let mut out = BodyInertia::zero();
+        self.add_expressed_in_parent(x, &mut out);
+        out
+    }
+
+    /// `out += ` this inertia expressed in the parent frame (see
+    /// [`expressed_in_parent`](Self::expressed_in_parent)), computing only the six distinct
+    /// entries of the symmetric part: with `w = u + m p = h'` the shift is
+    /// `(u·p + w·p) 𝟙 − (p wᵀ + u pᵀ)`.
+    #[inline(always)]
+    pub(crate) fn add_expressed_in_parent(&self, x: &Pose, out: &mut BodyInertia) {
         let r = x.rotation.matrix();
         let p = &x.translation;
         let u = r * self.h;
-        let rot = rotate_symmetric(r, &self.rot);
-        let s = 2.0 * u.dot(p) + self.mass * p.norm_squared();
-        let pu = p * u.transpose();
-        let mut rot = rot - pu - pu.transpose() - p * p.transpose() * self.mass;
-        rot[(0, 0)] += s;
-        rot[(1, 1)] += s;
-        rot[(2, 2)] += s;
-        BodyInertia { mass: self.mass, h: u + p * self.mass, rot }
+        let w = u + p * self.mass;
+        let sm = &self.rot;
+        let t = Matrix3::from_fn(|i, j| {
+            r[(i, 0)] * sm[(0, j)] + r[(i, 1)] * sm[(1, j)] + r[(i, 2)] * sm[(2, j)]
+        });
+        let diag = u.dot(p) + w.dot(p);
+        let entry = |i: usize, j: usize| {
+            t[(i, 0)] * r[(j, 0)] + t[(i, 1)] * r[(j, 1)] + t[(i, 2)] * r[(j, 2)]
+                - (p[i] * w[j] + u[i] * p[j])
+        };
+        let (e01, e02, e12) = (entry(0, 1), entry(0, 2), entry(1, 2));
+        let o = &mut out.rot;
+        o[(0, 0)] += entry(0, 0) + diag;
+        o[(1, 1)] += entry(1, 1) + diag;
+        o[(2, 2)] += entry(2, 2) + diag;
+        o[(0, 1)] += e01;
+        o[(1, 0)] += e01;
+        o[(0, 2)] += e02;
+        o[(2, 0)] += e02;
+        o[(1, 2)] += e12;
+        o[(2, 1)] += e12;
+        out.h += w;
+        out.mass += self.mass;
     }
 
     #[inline(always)]

@@ -136,11 +136,4 @@ int run(int argc, char **argv) {
 
 } // namespace
 
-int main(int argc, char **argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception &e) {
-    std::fprintf(stderr, "pinocchio_dynamics: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char **argv) { return timer::guarded_main("pinocchio_dynamics", run, argc, argv); }

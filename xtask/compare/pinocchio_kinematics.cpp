@@ -116,12 +116,4 @@ int run(int argc, char **argv) {
 
 } // namespace
 
-int main(int argc, char **argv) {
-  // Pinocchio reports a bad file or a bad call by throwing; one line on stderr is enough here.
-  try {
-    return run(argc, argv);
-  } catch (const std::exception &e) {
-    std::fprintf(stderr, "pinocchio_kinematics: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char **argv) { return timer::guarded_main("pinocchio_kinematics", run, argc, argv); }

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <exception>
 #include <vector>
 
 namespace timer {
@@ -69,6 +71,17 @@ template <typename Call, typename Read> double median_ns(const Call &call, const
   std::sort(samples.begin(), samples.end());
   const size_t n = samples.size();
   return n % 2 == 1 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+}
+
+// The body of `main`: runs `run(argc, argv)` and turns an exception (Pinocchio reports a bad
+// file or a bad call by throwing) into one line on stderr and exit code 1.
+template <typename Run> int guarded_main(const char *program, Run run, int argc, char **argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception &e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 } // namespace timer

@@ -35,11 +35,8 @@ pub(crate) enum BenchCommand {
 
 #[derive(Args, Debug)]
 pub(crate) struct DynamicsArgs {
-    /// A URDF file, a DH table (.json), or a built-in robot name.
-    robot: String,
-    /// Attach the root link by a free-flyer joint.
-    #[arg(long)]
-    floating: bool,
+    #[command(flatten)]
+    robot: crate::dynamics_cmd::RobotArg,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -100,8 +97,7 @@ pub(crate) fn run(command: &BenchCommand, out: &mut dyn Write) -> Result<()> {
 
 fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     use linkwork::dynamics as dy;
-    let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
-    let model = load_robot(&args.robot, root)?.model;
+    let model = args.robot.load()?;
     let mut data = dy::Data::new(&model);
     let mut kin = Data::new(&model);
     let mut rng = Rng::seed_from_u64(1);
@@ -180,7 +176,7 @@ fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     if args.json {
         let doc = serde_json::json!({
             "robot": model.name(),
-            "floating": args.floating,
+            "floating": args.robot.floating,
             "nv": model.nv(),
             "unit": "ns per call (median)",
             "results": rows,

@@ -17,15 +17,29 @@ use crate::description_cmd::load_robot;
 use crate::format;
 use crate::kinematics_cmd::{JointOrder, read_json};
 
+/// The robot of the dynamics commands, with or without a floating base.
 #[derive(Args, Debug)]
-pub(crate) struct DynamicsArgs {
+pub(crate) struct RobotArg {
     /// A URDF file, a DH table (.json), or a built-in robot name.
     robot: String,
     /// Attach the root link to the world by a free-flyer joint: each case's q then starts with
     /// the base position and unit quaternion `[x, y, z, qx, qy, qz, qw]`, and v, a, tau with the
     /// base's six body-frame components `[vx, vy, vz, ωx, ωy, ωz]`.
     #[arg(long)]
-    floating: bool,
+    pub(crate) floating: bool,
+}
+
+impl RobotArg {
+    pub(crate) fn load(&self) -> Result<Model> {
+        let root = if self.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
+        Ok(load_robot(&self.robot, root)?.model)
+    }
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct DynamicsArgs {
+    #[command(flatten)]
+    robot: RobotArg,
     /// The states, from a JSON file (schema in docs/cli.md).
     #[arg(long)]
     input: PathBuf,
@@ -170,10 +184,10 @@ fn one_case(
 }
 
 pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
-    let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
-    let model = load_robot(&args.robot, root)?.model;
+    let model = args.robot.load()?;
+    let floating = args.robot.floating;
     let input: Input = read_json(&args.input)?;
-    let order = StateOrder::new(&model, input.joint_names.as_deref(), args.floating)?;
+    let order = StateOrder::new(&model, input.joint_names.as_deref(), floating)?;
     let mut data = Data::new(&model);
     let results = input
         .cases
@@ -184,7 +198,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     if args.json {
         let doc = serde_json::json!({
             "robot": model.name(),
-            "floating": args.floating,
+            "floating": floating,
             "names": order.names(),
             "results": results,
         });

@@ -274,3 +274,50 @@ fn centroidal_momentum_is_the_matrix_times_v_and_its_linear_part_is_m_cdot() {
         assert!((h.fixed_rows::<3>(0) - vc * mass).norm() < 1e-10 * (1.0 + h.norm()));
     }
 }
+
+#[test]
+fn energy_balance_along_a_short_integration() {
+    // Δ(T + U) = ∫ q̇ᵀτ dt along the motion that a constant τ produces, integrated with RK4 on
+    // (q, q̇, work) over 0.2 s; the work integral is the fourth state.
+    let mut rng = Rng::seed_from_u64(12);
+    for model in vector_space_models() {
+        let mut data = Data::new(&model);
+        let n = model.nv();
+        let (q0, v0, _) = random_state(&model, &mut rng);
+        let tau: Vec<f64> = (0..n).map(|_| rng.uniform_range(-2.0, 2.0)).collect();
+        let energy = |data: &mut Data, q: &[f64], v: &[f64]| {
+            kinetic_energy(&model, data, q, v) + potential_energy(&model, data, q)
+        };
+        let e0 = energy(&mut data, &q0, &v0);
+        let (mut q, mut v, mut work) = (q0.clone(), v0.clone(), 0.0);
+        let dt = 1e-3;
+        let f = |data: &mut Data, q: &[f64], v: &[f64]| {
+            let a = aba(&model, data, q, v, &tau).as_slice().to_vec();
+            let power: f64 = v.iter().zip(&tau).map(|(x, t)| x * t).sum();
+            (a, power)
+        };
+        let step = |x: &[f64], k: &[f64], h: f64| -> Vec<f64> {
+            x.iter().zip(k).map(|(a, b)| a + h * b).collect()
+        };
+        for _ in 0..200 {
+            let (a1, p1) = f(&mut data, &q, &v);
+            let (q2, v2) = (step(&q, &v, dt / 2.0), step(&v, &a1, dt / 2.0));
+            let (a2, p2) = f(&mut data, &q2, &v2);
+            let (q3, v3) = (step(&q, &v2, dt / 2.0), step(&v, &a2, dt / 2.0));
+            let (a3, p3) = f(&mut data, &q3, &v3);
+            let (q4, v4) = (step(&q, &v3, dt), step(&v, &a3, dt));
+            let (a4, p4) = f(&mut data, &q4, &v4);
+            for k in 0..n {
+                q[k] += dt / 6.0 * (v[k] + 2.0 * v2[k] + 2.0 * v3[k] + v4[k]);
+                v[k] += dt / 6.0 * (a1[k] + 2.0 * a2[k] + 2.0 * a3[k] + a4[k]);
+            }
+            work += dt / 6.0 * (p1 + 2.0 * p2 + 2.0 * p3 + p4);
+        }
+        let gained = energy(&mut data, &q, &v) - e0;
+        assert!(
+            (gained - work).abs() < 1e-7 * (1.0 + work.abs() + e0.abs()),
+            "{}: ΔE = {gained}, work = {work}",
+            model.name()
+        );
+    }
+}

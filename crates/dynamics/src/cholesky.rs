@@ -10,17 +10,27 @@ use linkwork_description::Model;
 use nalgebra::{DMatrix, DVector};
 
 use crate::crba::crba;
-use crate::data::{Data, NO_DOF};
+use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::rnea::{check_len, nonlinear_effects};
 
-/// Factorises `data.mass_matrix` into `data.factor` (`D` on the diagonal, `L` below it).
+/// Factorises `data.mass_matrix` into `data.factor_rows`: row `k` of `H = L + D` packed along
+/// `k`'s ancestor list (root first, `D_k` last). An ancestor's list is a prefix of its
+/// descendant's, so eliminating `k` from ancestor `i` at place `p` is one contiguous
+/// `H_i[..=p] -= a · H_k[..=p]`.
 fn factor(model: &Model, data: &mut Data) -> Result<()> {
-    let h = &mut data.factor;
-    h.copy_from(&data.mass_matrix);
-    let parent = &data.dof_parent;
-    for k in (0..h.nrows()).rev() {
-        let d = h[(k, k)];
+    let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
+    let h = &mut data.factor_rows;
+    let m = &data.mass_matrix;
+    let n = start.len() - 1;
+    for k in 0..n {
+        for p in start[k]..start[k + 1] {
+            h[p] = m[(anc[p], k)];
+        }
+    }
+    for k in (0..n).rev() {
+        let (s, e) = (start[k], start[k + 1]);
+        let d = h[e - 1];
         if !(d > 0.0 && d.is_finite()) {
             let joint = model.joint(data.dof_joint[k]);
             return Err(Error::Singular {
@@ -30,40 +40,38 @@ fn factor(model: &Model, data: &mut Data) -> Result<()> {
                 ),
             });
         }
-        let mut i = parent[k];
-        while i != NO_DOF {
-            let a = h[(k, i)] / d;
-            let mut j = i;
-            while j != NO_DOF {
-                h[(i, j)] -= a * h[(k, j)];
-                j = parent[j];
+        for p in (0..e - s - 1).rev() {
+            let si = start[anc[s + p]];
+            let (head, tail) = h.split_at_mut(s);
+            let a = tail[p] / d;
+            for (x, y) in head[si..=si + p].iter_mut().zip(&tail[..=p]) {
+                *x -= a * y;
             }
-            h[(k, i)] = a;
-            i = parent[i];
+            tail[p] = a;
         }
     }
     Ok(())
 }
 
-/// Solves `M x = b` in place with the factor.
-fn solve_in_place(factor: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+/// Solves `M x = b` in place with the packed factor.
+fn solve_in_place(data: &Data, x: &mut [f64]) {
+    let (start, anc, h) = (&data.dof_ancestors_start, &data.dof_ancestors, &data.factor_rows);
     let n = x.len();
     for k in (0..n).rev() {
-        let mut i = parent[k];
-        while i != NO_DOF {
-            x[i] -= factor[(k, i)] * x[k];
-            i = parent[i];
+        let xk = x[k];
+        for p in start[k]..start[k + 1] - 1 {
+            x[anc[p]] -= h[p] * xk;
         }
     }
     for k in 0..n {
-        x[k] /= factor[(k, k)];
+        x[k] /= h[start[k + 1] - 1];
     }
     for k in 0..n {
-        let mut i = parent[k];
-        while i != NO_DOF {
-            x[k] -= factor[(k, i)] * x[i];
-            i = parent[i];
+        let mut sum = 0.0;
+        for p in start[k]..start[k + 1] - 1 {
+            sum += h[p] * x[anc[p]];
         }
+        x[k] -= sum;
     }
 }
 
@@ -91,7 +99,9 @@ pub fn forward_dynamics<'a>(
     for (d, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(data.nle.iter())) {
         *d = t - n;
     }
-    solve_in_place(&data.factor, &data.dof_parent, data.ddq.as_mut_slice());
+    let mut ddq = core::mem::take(&mut data.ddq);
+    solve_in_place(data, ddq.as_mut_slice());
+    data.ddq = ddq;
     Ok(&data.ddq)
 }
 
@@ -128,7 +138,7 @@ pub fn inverse_mass_matrix<'a>(
         rows[e - 1] = 1.0;
         for p in 0..len - 1 {
             let j = anc[s + p];
-            let l = data.factor[(k, j)];
+            let l = data.factor_rows[s + p];
             let sj = start[j];
             // N_j occupies the first p + 1 places of k's list.
             let (head, tail) = rows.split_at_mut(s);
@@ -137,19 +147,33 @@ pub fn inverse_mass_matrix<'a>(
             }
         }
         for p in 0..len {
-            scaled[s + p] = rows[s + p] / data.factor[(anc[s + p], anc[s + p])];
+            scaled[s + p] = rows[s + p] / data.factor_rows[start[anc[s + p] + 1] - 1];
         }
     }
     let inv = &mut data.mass_matrix_inverse;
+    let subtree_end = &data.dof_subtree_end;
     for b in 0..n {
         let (sb, eb) = (start[b], start[b + 1]);
-        for a in b..n {
-            let (sa, ea) = (start[a], start[a + 1]);
-            let m = anc[sa..ea].iter().zip(&anc[sb..eb]).take_while(|(x, y)| x == y).count();
-            let value: f64 =
-                rows[sa..sa + m].iter().zip(&scaled[sb..sb + m]).map(|(x, y)| x * y).sum();
-            inv[(a, b)] = value;
-            inv[(b, a)] = value;
+        // For a ≥ b the common ancestors of a and b are the first t + 1 of b's list, where
+        // anc_b[t] is the deepest of b's ancestors-or-self whose subtree holds a: walk b's
+        // list from itself to the root, each level covering the next range of a.
+        let mut a = b;
+        for t in (0..eb - sb).rev() {
+            let hi = subtree_end[anc[sb + t]];
+            let common = t + 1;
+            while a < hi {
+                let sa = start[a];
+                let value = dot(&rows[sa..sa + common], &scaled[sb..sb + common]);
+                inv[(a, b)] = value;
+                inv[(b, a)] = value;
+                a += 1;
+            }
+        }
+        // Coordinates in other root subtrees share no ancestor with b.
+        while a < n {
+            inv[(a, b)] = 0.0;
+            inv[(b, a)] = 0.0;
+            a += 1;
         }
     }
     Ok(&data.mass_matrix_inverse)
@@ -162,5 +186,20 @@ pub fn inverse_mass_matrix<'a>(
 /// If `b` has the wrong length.
 pub fn solve_mass_matrix(model: &Model, data: &Data, b: &mut [f64]) {
     check_len("b", b.len(), model.nv());
-    solve_in_place(&data.factor, &data.dof_parent, b);
+    solve_in_place(data, b);
+}
+
+/// `x · y` with four partial sums, so that a long product is not one chain of dependent
+/// additions.
+#[inline(always)]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xc.remainder().iter().zip(yc.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xc.zip(yc) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }

@@ -86,14 +86,13 @@ pub struct Data {
     pub(crate) subspace: Vec<Subspace>,
 
     pub(crate) body: Vec<BodyInertia>,
-    /// For each velocity index, the velocity index it hangs from in the tree (its joint's
-    /// previous coordinate, or the parent joint's last), or [`NO_DOF`].
-    pub(crate) dof_parent: Vec<usize>,
     /// Each velocity index's ancestors and itself, root first, packed (`dof_ancestors_start[k]`
     /// .. `[k + 1]`), and the rows of `L⁻¹` along them (M⁻¹).
     pub(crate) dof_ancestors_start: Vec<usize>,
     pub(crate) dof_ancestors: Vec<usize>,
     pub(crate) inverse_rows: Vec<f64>,
+    /// One past the last velocity index that descends from each velocity index.
+    pub(crate) dof_subtree_end: Vec<usize>,
     pub(crate) inverse_rows_scaled: Vec<f64>,
     /// Joint index owning each velocity index.
     pub(crate) dof_joint: Vec<usize>,
@@ -120,8 +119,9 @@ pub struct Data {
     pub(crate) subtree_v_end: Vec<usize>,
     /// First moment `Σ m c` (world) of each subtree.
     pub(crate) subtree_moment: Vec<Vector3<f64>>,
-    /// The tree-sparse `Lᵀ D L` factor of `M` (see [`crate::cholesky`]).
-    pub(crate) factor: DMatrix<f64>,
+    /// The tree-sparse `Lᵀ D L` factor of `M`, rows packed along the ancestor lists (see
+    /// `cholesky.rs`).
+    pub(crate) factor_rows: Vec<f64>,
 }
 
 impl Data {
@@ -150,7 +150,14 @@ impl Data {
         }
         dof_ancestors_start.push(dof_ancestors.len());
         let packed = dof_ancestors.len();
+        let subtree_v_end: Vec<usize> = (0..n)
+            .map(|i| {
+                let end = model.subtree(i).end;
+                if end < n { model.joint(end).idx_v } else { nv }
+            })
+            .collect();
         Data {
+            dof_subtree_end: dof_joint.iter().map(|&j| subtree_v_end[j]).collect(),
             dof_ancestors_start,
             dof_ancestors,
             inverse_rows: vec![0.0; packed],
@@ -179,7 +186,6 @@ impl Data {
             subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
 
             body: model.joints().iter().map(|j| BodyInertia::from_inertia(&j.inertia)).collect(),
-            dof_parent,
             dof_joint,
             joint_in_world: vec![Pose::identity(); n],
             composite: vec![BodyInertia::zero(); n],
@@ -191,15 +197,10 @@ impl Data {
             aba_bias_torque: DVector::zeros(nv),
             world_velocity: vec![Motion::zero(); n],
             crba_forces: Matrix6xX::zeros(nv),
-            subtree_v_end: (0..n)
-                .map(|i| {
-                    let end = model.subtree(i).end;
-                    if end < n { model.joint(end).idx_v } else { nv }
-                })
-                .collect(),
+            subtree_v_end,
             world_columns: vec![Motion::zero(); nv],
             world_columns_dot: vec![Motion::zero(); nv],
-            factor: DMatrix::zeros(nv, nv),
+            factor_rows: vec![0.0; packed],
         }
     }
 }

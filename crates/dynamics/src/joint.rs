@@ -58,23 +58,14 @@ impl Subspace {
         };
         let z = Vector3::zeros();
         let make = |shape, unit, first| Subspace { shape, unit, first, basis: Matrix3::identity() };
-        let unit_column = |k: usize| {
-            let mut m = Motion::zero();
-            if k < 3 {
-                m.linear[k] = 1.0;
-            } else {
-                m.angular[k - 3] = 1.0;
-            }
-            m
-        };
         match kind {
             JointKind::Universe => make(Shape::Empty, 0, Motion::zero()),
             JointKind::Revolute(a) | JointKind::Continuous(a) => match unit(a, 3) {
-                Some(k) => make(Shape::Unit, k, unit_column(k)),
+                Some(k) => make(Shape::Unit, k, Motion::unit(k)),
                 None => make(Shape::Column, 0, Motion::new(z, a.unit().into_inner())),
             },
             JointKind::Prismatic(a) => match unit(a, 0) {
-                Some(k) => make(Shape::Unit, k, unit_column(k)),
+                Some(k) => make(Shape::Unit, k, Motion::unit(k)),
                 None => make(Shape::Column, 0, Motion::new(a.unit().into_inner(), z)),
             },
             JointKind::Planar { basis } => {
@@ -86,7 +77,7 @@ impl Subspace {
                     basis: b,
                 }
             }
-            JointKind::FreeFlyer => make(Shape::Free, 0, unit_column(0)),
+            JointKind::FreeFlyer => make(Shape::Free, 0, Motion::unit(0)),
         }
     }
 
@@ -103,15 +94,7 @@ impl Subspace {
             Shape::Empty | Shape::Unit | Shape::Column => self.first,
             Shape::Planar if k < 2 => Motion::new(self.basis.column(k).into(), Vector3::zeros()),
             Shape::Planar => Motion::new(Vector3::zeros(), self.basis.column(2).into()),
-            Shape::Free => {
-                let mut m = Motion::zero();
-                if k < 3 {
-                    m.linear[k] = 1.0;
-                } else {
-                    m.angular[k - 3] = 1.0;
-                }
-                m
-            }
+            Shape::Free => Motion::unit(k),
         }
     }
 

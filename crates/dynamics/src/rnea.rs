@@ -36,13 +36,7 @@ pub fn rnea<'a>(
     v: &[f64],
     a: &[f64],
 ) -> &'a DVector<f64> {
-    check_len("a", a.len(), model.nv());
-    forward_pass(model, data, q, Some(v), Some(a));
-    backward_pass(model, data);
-    for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
-        *t += arm * ak;
-    }
-    &data.tau
+    rnea_impl(model, data, q, v, a, None)
 }
 
 /// [`rnea`] with external forces: `f_ext[i]` (len njoints; entry 0 unused) is the wrench the
@@ -59,11 +53,25 @@ pub fn rnea_with_external_forces<'a>(
     a: &[f64],
     f_ext: &[Force],
 ) -> &'a DVector<f64> {
-    check_len("a", a.len(), model.nv());
     check_len("f_ext", f_ext.len(), model.njoints());
+    rnea_impl(model, data, q, v, a, Some(f_ext))
+}
+
+#[inline(always)]
+fn rnea_impl<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    f_ext: Option<&[Force]>,
+) -> &'a DVector<f64> {
+    check_len("a", a.len(), model.nv());
     forward_pass(model, data, q, Some(v), Some(a));
-    for (f, e) in data.force.iter_mut().zip(f_ext).skip(1) {
-        *f -= *e;
+    if let Some(f_ext) = f_ext {
+        for (f, e) in data.force.iter_mut().zip(f_ext).skip(1) {
+            *f -= *e;
+        }
     }
     backward_pass(model, data);
     for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {

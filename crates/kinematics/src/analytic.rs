@@ -13,9 +13,32 @@ pub use spherical::{ArmConfiguration, Solutions, SphericalWristArm, WristSolutio
 pub use ur::UrArm;
 
 use linkwork_geometry::trig::{atan2, sin_cos};
-use linkwork_geometry::{Rotation3, Rpy};
+use linkwork_geometry::{Pose, Rotation3, Rpy};
 
 use crate::error::{Error, Result};
+
+/// `base · A₁(q₁) ⋯ A₆(q₆) · tool` for a six-row DH chain.
+pub(crate) fn dh_chain(
+    base: &Pose,
+    links: &[linkwork_description::dh::DhLink; 6],
+    tool: &Pose,
+    q: &[f64; 6],
+) -> Pose {
+    let mut x = *base;
+    for (l, &qi) in links.iter().zip(q) {
+        x = x * spherical::a_matrix(l, qi);
+    }
+    x * *tool
+}
+
+/// A closed-form solver's target must be finite: the error names the first entry that is not.
+pub(crate) fn check_target(target: &Pose) -> Result<()> {
+    match target.rotation.matrix().iter().chain(target.translation.iter()).find(|v| !v.is_finite())
+    {
+        Some(&v) => Err(Error::NotFinite { what: "target".into(), value: v }),
+        None => Ok(()),
+    }
+}
 
 /// `x` wrapped into `(−π, π]` (without a division for `|x| ≤ 3π`, the common case).
 pub(crate) fn wrap(x: f64) -> f64 {

@@ -74,15 +74,7 @@ pub fn subspace(kind: &JointKind, k: usize) -> Motion {
                 _ => Motion::new(z, b.column(2).into_owned()),
             }
         }
-        JointKind::FreeFlyer => {
-            let mut m = Motion::zero();
-            if k < 3 {
-                m.linear[k] = 1.0;
-            } else {
-                m.angular[k - 3] = 1.0;
-            }
-            m
-        }
+        JointKind::FreeFlyer => Motion::unit(k),
     }
 }
 

@@ -22,6 +22,22 @@ pub struct Motion {
 spatial_vector!(Motion, "[v; ω]");
 
 impl Motion {
+    /// The `k`-th unit motion, linear first: a unit velocity along axis `k` for `k < 3`, a unit
+    /// rotation about axis `k − 3` otherwise (the columns of the free-flyer subspace `S = 𝟙₆`).
+    ///
+    /// # Panics
+    /// If `k ≥ 6`.
+    #[inline]
+    pub fn unit(k: usize) -> Motion {
+        let mut m = Motion::zero();
+        if k < 3 {
+            m.linear[k] = 1.0;
+        } else {
+            m.angular[k - 3] = 1.0;
+        }
+        m
+    }
+
     /// The motion cross product `self × m` (spatial "crm"):
     /// `[v₁; ω₁] × [v₂; ω₂] = [ω₁ × v₂ + v₁ × ω₂;  ω₁ × ω₂]`. It is the derivative of a motion
     /// vector `m` carried along by a frame moving with `self`.

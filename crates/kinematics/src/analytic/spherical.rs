@@ -9,7 +9,7 @@ use linkwork_geometry::trig::{atan2, sin_cos};
 use linkwork_description::dh::{DhConvention, DhJoint, DhLink, DhTable};
 use linkwork_geometry::{EulerSequence, Pose, Rotation3, Vector3, rotation};
 
-use super::solve_trig;
+use super::{check_target, dh_chain, solve_trig};
 use crate::error::{Error, Result};
 
 /// The notes' arm configuration flags (lecture 3), each ±1.
@@ -182,11 +182,7 @@ impl SphericalWristArm {
 
     /// `base · A₁ ⋯ A₆ · tool` for `q`.
     pub fn forward(&self, q: &[f64; 6]) -> Pose {
-        let mut x = self.base;
-        for (i, l) in self.links.iter().enumerate() {
-            x = x * a_matrix(l, q[i]);
-        }
-        x * self.tool
+        dh_chain(&self.base, &self.links, &self.tool, q)
     }
 
     /// Every solution for the tool pose `target` (in the table's base frame): up to 8 — two
@@ -197,15 +193,7 @@ impl SphericalWristArm {
     /// [`Error::NotFinite`] for a NaN target; [`Error::Unreachable`] when no branch reaches the
     /// wrist centre.
     pub fn solve(&self, target: &Pose) -> Result<Solutions> {
-        if let Some(&v) = target
-            .rotation
-            .matrix()
-            .iter()
-            .chain(target.translation.iter())
-            .find(|v| !v.is_finite())
-        {
-            return Err(Error::NotFinite { what: "target".into(), value: v });
-        }
+        check_target(target)?;
         let [l1, l2, l3, l4, _, l6] = &self.links;
         // The flange (frame 6) in frame 0, and the wrist centre o5 from it.
         let x06 = self.base.inverse_mul(&(target * &self.tool.inverse()));

@@ -13,8 +13,8 @@ use linkwork_geometry::trig::{atan2, sin_cos};
 use linkwork_description::dh::{DhConvention, DhJoint, DhLink, DhTable};
 use linkwork_geometry::Pose;
 
-use super::solve_trig;
 use super::spherical::{Solutions, WristSolution, a_matrix};
+use super::{check_target, dh_chain, solve_trig};
 use crate::analytic::ArmConfiguration;
 use crate::error::{Error, Result};
 
@@ -62,11 +62,7 @@ impl UrArm {
 
     /// `base · A₁ ⋯ A₆ · tool` for `q`.
     pub fn forward(&self, q: &[f64; 6]) -> Pose {
-        let mut x = self.base;
-        for (i, l) in self.links.iter().enumerate() {
-            x = x * a_matrix(l, q[i]);
-        }
-        x * self.tool
+        dh_chain(&self.base, &self.links, &self.tool, q)
     }
 
     /// Every solution (up to 8) for the tool pose `target`. `config.arm` is the shoulder branch,
@@ -75,15 +71,7 @@ impl UrArm {
     /// # Errors
     /// [`Error::NotFinite`] for a NaN target, [`Error::Unreachable`] when no branch reaches it.
     pub fn solve(&self, target: &Pose) -> Result<Solutions> {
-        if let Some(&v) = target
-            .rotation
-            .matrix()
-            .iter()
-            .chain(target.translation.iter())
-            .find(|v| !v.is_finite())
-        {
-            return Err(Error::NotFinite { what: "target".into(), value: v });
-        }
+        check_target(target)?;
         let l = &self.links;
         let x06 = self.base.inverse_mul(&(target * &self.tool.inverse()));
         let r06 = x06.rotation.matrix();

@@ -1,6 +1,7 @@
-//! `cargo xtask bench-compare [kinematics|dynamics] [--rounds N] [-- ARGS]`: times Pinocchio (C++)
-//! next to linkwork's criterion benchmarks in the same run and prints the ratio table of
-//! `cargo xtask bench`.
+//! `cargo xtask bench-compare [kinematics|dynamics|trajectory] [--rounds N] [-- ARGS]`: times the
+//! outside reference — Pinocchio (C++) for kinematics and dynamics, TOPP-RA and Ruckig (their
+//! Python packages, `xtask/compare/trajectory_timer.py`) for trajectories — next to linkwork's
+//! criterion benchmarks in the same run and prints the ratio table of `cargo xtask bench`.
 //!
 //! Pinocchio comes from the `pin` wheel in `target/oracle-venv` (the environment of
 //! `cargo xtask oracle`), completed with the headers of `xtask/compare/requirements.txt`.
@@ -32,13 +33,22 @@ const CONFIGURATIONS: &str = "crates/kinematics/benches/configurations.json";
 /// The robots and states of the dynamics suite.
 const DYNAMICS_INPUTS: &str = "crates/dynamics/benches/inputs.json";
 
-/// One suite: the C++ timer, the criterion benchmarks it faces, and its runs.
+/// What times the outside reference of a suite.
+enum Timer {
+    /// `xtask/compare/pinocchio_<suite>.cpp`, compiled against the `pin` wheel; `links_parsers`:
+    /// whether it links Pinocchio's URDF parser library (and so must keep the Eigen layout of the
+    /// prebuilt libraries).
+    Pinocchio { links_parsers: bool },
+    /// A Python script under `xtask/compare/`, run by the oracle environment's Python (TOPP-RA
+    /// and Ruckig are timed through their Python packages).
+    Python { script: &'static str },
+}
+
+/// One suite: the outside timer, the criterion benchmarks it faces, and its runs.
 struct Suite {
-    /// `kinematics` or `dynamics`: the timer is `xtask/compare/pinocchio_<name>.cpp`.
+    /// `kinematics`, `dynamics` or `trajectory`.
     name: &'static str,
-    /// Whether the timer links Pinocchio's URDF parser library (and so must keep the Eigen
-    /// layout of the prebuilt libraries).
-    links_parsers: bool,
+    timer: Timer,
     package: &'static str,
     bench: &'static str,
     /// The criterion benchmarks that have a Pinocchio counterpart.
@@ -60,7 +70,7 @@ impl Suite {
             .collect();
         Ok(Suite {
             name: "kinematics",
-            links_parsers: true,
+            timer: Timer::Pinocchio { links_parsers: true },
             package: "linkwork-kinematics",
             bench: "kinematics",
             // The IK benchmarks of the same target have no counterpart and would only lengthen
@@ -98,13 +108,54 @@ impl Suite {
             .collect();
         Ok(Suite {
             name: "dynamics",
-            links_parsers: false,
+            timer: Timer::Pinocchio { links_parsers: false },
             package: "linkwork-dynamics",
             bench: "dynamics",
             filter: "^dynamics/(rnea|nle|gravity|crba|aba|minv|fk)/",
             runs,
         })
     }
+
+    /// TOPP-RA and Ruckig on the fixtures the trajectory benchmarks read.
+    fn trajectory(root: &Path) -> Suite {
+        Suite {
+            name: "trajectory",
+            timer: Timer::Python { script: "trajectory_timer.py" },
+            package: "linkwork-trajectory",
+            bench: "trajectory",
+            filter: "^trajectory/(time_optimal|time_optimal_torque|jerk_limited)/",
+            runs: vec![("fixtures".to_owned(), vec![root.to_string_lossy().into_owned()])],
+        }
+    }
+
+    /// Who the reference is, for the table's footnote.
+    fn reference(&self, root: &Path, python: &Path) -> String {
+        match self.timer {
+            Timer::Pinocchio { .. } => format!("Pinocchio {}", pinocchio_version(root)),
+            Timer::Python { .. } => {
+                let version = |package: &str| {
+                    Command::new(python)
+                        .args(["-c", &format!("from importlib.metadata import version; print(version('{package}'))")])
+                        .output()
+                        .ok()
+                        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+                        .filter(|v| !v.is_empty())
+                        .unwrap_or_else(|| "(version unknown)".to_owned())
+                };
+                format!(
+                    "toppra {} and ruckig {} through their Python packages",
+                    version("toppra"),
+                    version("ruckig")
+                )
+            }
+        }
+    }
+}
+
+/// How to start a suite's timer: the program and its first arguments.
+struct TimerCommand {
+    program: PathBuf,
+    args: Vec<String>,
 }
 
 pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
@@ -120,9 +171,21 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
     let suite = match name {
         "kinematics" => Suite::kinematics(root)?,
         "dynamics" => Suite::dynamics(root, &python)?,
-        other => bail!("bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics"),
+        "trajectory" => Suite::trajectory(root),
+        other => bail!(
+            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory"
+        ),
     };
-    let timer = build_timer(root, &suite)?;
+    let timer = match suite.timer {
+        Timer::Pinocchio { links_parsers } => TimerCommand {
+            program: build_timer(root, suite.name, links_parsers)?,
+            args: Vec::new(),
+        },
+        Timer::Python { script } => TimerCommand {
+            program: python.clone(),
+            args: vec![root.join("xtask/compare").join(script).to_string_lossy().into_owned()],
+        },
+    };
     // Compile the criterion target before the first round, so that no round's Pinocchio run sits
     // next to a compiler on the same two cores.
     let mut bench_args = vec!["bench", "-p", suite.package, "--bench", suite.bench, "--no-run"];
@@ -136,23 +199,23 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         if rounds > 1 {
             println!("\n==> round {round} of {rounds}");
         }
-        let before = time_pinocchio(root, &timer, &suite)?;
+        let before = time_reference(root, &timer, &suite)?;
         let started = SystemTime::now();
         run_command(root, &cargo(), &bench_args, &[])?;
         let mut merged = bench_summary::collect_since(&root.join("target/criterion"), started)?;
-        let after = time_pinocchio(root, &timer, &suite)?;
+        let after = time_reference(root, &timer, &suite)?;
         for (id, first) in &before {
             let second = after
                 .get(id)
-                .with_context(|| format!("the second Pinocchio run did not report {id}"))?;
+                .with_context(|| format!("the second reference run did not report {id}"))?;
             merged.insert(id.clone(), 0.5 * (first + second));
         }
         measured.push(merged);
     }
     bench_summary::print(&measured);
     println!(
-        "(reference = Pinocchio {}, the mean of its medians before and after criterion)",
-        pinocchio_version(root)
+        "(reference = {}, the mean of its medians before and after criterion)",
+        suite.reference(root, &python)
     );
     println!("load after: {}", load_average());
     Ok(())
@@ -276,16 +339,16 @@ fn compile_args(prefix: &Path, source: &Path, output: &Path, links_parsers: bool
 
 /// Installs what the timer needs and compiles it, unless the program in `target/compare/` is newer
 /// than its source and was compiled with the same command line.
-fn build_timer(root: &Path, suite: &Suite) -> Result<PathBuf> {
+fn build_timer(root: &Path, suite: &str, links_parsers: bool) -> Result<PathBuf> {
     let prefix = cmeel_prefix(root)?;
-    let program = format!("pinocchio_{}", suite.name);
+    let program = format!("pinocchio_{suite}");
     let source = root.join(format!("xtask/compare/{program}.cpp"));
     let dir = root.join("target/compare");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let output = dir.join(&program);
     let stamp = dir.join(format!("{program}.cmd"));
     let compiler = std::env::var("CXX").unwrap_or_else(|_| "g++".to_owned());
-    let args = compile_args(&prefix, &source, &output, suite.links_parsers);
+    let args = compile_args(&prefix, &source, &output, links_parsers);
     let command = format!("{compiler} {}", args.join(" "));
     let header = root.join("xtask/compare/timer.hpp");
     if is_up_to_date(&output, &source, &stamp, &command)
@@ -332,25 +395,37 @@ fn is_up_to_date(output: &Path, source: &Path, stamp: &Path, command: &str) -> b
 }
 
 /// Runs the timer on every robot of the suite and returns its medians by benchmark id.
-fn time_pinocchio(root: &Path, timer: &Path, suite: &Suite) -> Result<BTreeMap<String, f64>> {
+fn time_reference(
+    root: &Path,
+    timer: &TimerCommand,
+    suite: &Suite,
+) -> Result<BTreeMap<String, f64>> {
     let mut medians = BTreeMap::new();
-    let shown = timer.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let program = &timer.program;
+    let shown = std::iter::once(
+        program.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+    )
+    .chain(timer.args.iter().map(|a| {
+        Path::new(a).file_name().map_or_else(|| a.clone(), |n| n.to_string_lossy().into_owned())
+    }))
+    .collect::<Vec<_>>()
+    .join(" ");
     for (robot, args) in &suite.runs {
         println!("$ {shown} {}", args.join(" "));
         // The timer's standard error (what it computed, for a reader to compare) goes straight
         // to the terminal; its standard output is the measurement.
-        let out = Command::new(timer)
+        let out = Command::new(program)
+            .args(&timer.args)
             .args(args)
             .current_dir(root)
             .stderr(Stdio::inherit())
             .output()
-            .with_context(|| format!("cannot run {}", timer.display()))?;
+            .with_context(|| format!("cannot run {shown}"))?;
         if !out.status.success() {
-            bail!("{} failed on {robot} ({})", timer.display(), out.status);
+            bail!("{shown} failed on {robot} ({})", out.status);
         }
         let text = String::from_utf8_lossy(&out.stdout);
-        let found =
-            parse_timer_output(&text).with_context(|| format!("{} on {robot}", timer.display()))?;
+        let found = parse_timer_output(&text).with_context(|| format!("{shown} on {robot}"))?;
         for (id, ns) in &found {
             println!("  {id:<50} {ns:>11.2} ns");
         }

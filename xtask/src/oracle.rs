@@ -11,16 +11,17 @@ use crate::run_command;
 /// The pinned packages of the fixture generators, relative to the workspace root.
 pub(crate) const ORACLE_REQUIREMENTS: &str = "xtask/oracle/requirements.txt";
 
-/// The fixture generators: name and script under `xtask/oracle/`.
-const ORACLES: &[(&str, &str)] = &[
-    ("geometry", "geometry.py"),
-    ("description", "description.py"),
-    ("dynamics", "dynamics.py"),
-    ("trajectory", "trajectory.py"),
+/// The fixture generators: name and scripts under `xtask/oracle/`.
+const ORACLES: &[(&str, &[&str])] = &[
+    ("geometry", &["geometry.py"]),
+    ("description", &["description.py"]),
+    ("dynamics", &["dynamics.py"]),
+    // Ruckig's jerk-limited durations, then TOPP-RA's time-optimal ones.
+    ("trajectory", &["trajectory.py", "topp.py"]),
 ];
 
 pub(crate) fn run(root: &Path, which: Option<&str>) -> Result<()> {
-    let selected: Vec<&(&str, &str)> = match which {
+    let selected: Vec<&(&str, &[&str])> = match which {
         None | Some("all") => ORACLES.iter().collect(),
         Some(name) => {
             let found: Vec<_> = ORACLES.iter().filter(|(n, _)| *n == name).collect();
@@ -32,7 +33,7 @@ pub(crate) fn run(root: &Path, which: Option<&str>) -> Result<()> {
         }
     };
     let python = python_with(root, &[ORACLE_REQUIREMENTS])?;
-    for (_, script) in selected {
+    for script in selected.iter().flat_map(|(_, scripts)| scripts.iter()) {
         let script = root.join("xtask/oracle").join(script);
         run_command(
             root,

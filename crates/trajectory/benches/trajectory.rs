@@ -9,7 +9,11 @@
 //! | `trajectory/cubic_spline/7x20` | a C² cubic spline through 20 waypoints of 7 joints |
 //! | `trajectory/bspline_interpolate/200` | a cubic B-spline through 200 points of 7 coordinates |
 //! | `trajectory/bspline_fit/1000x30` | least squares with smoothing: 1000 points, 30 control points |
-//! | `trajectory/time_optimal/7dof_100` | [`TimeOptimal::new`] on a 7-joint spline through 8 waypoints, 100 grid intervals (TOPP-RA ≈ 3 ms here, per the issue) |
+//! | `trajectory/time_optimal/7dof_100` | [`TimeOptimal::new`] on the 12 velocity- and acceleration-limited paths of the TOPP-RA fixture (7 joints, splines through 8 waypoints), cycled, 100 grid intervals |
+//! | `trajectory/time_optimal_torque/panda_100` | [`TimeOptimal::with_options`] with the Panda's torque limits on the 4 torque paths of the fixture, cycled, 100 intervals |
+//!
+//! `cargo xtask bench-compare trajectory` times Ruckig (`jerk_limited/7dof/ruckig`) and TOPP-RA
+//! (`time_optimal…/toppra`) on the same problems in the same run.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -18,13 +22,16 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linkwork_geometry::random::Rng;
 use linkwork_trajectory::{
     BSpline, CubicSpline, JerkLimited, JerkLimits, Sample, State, Synchronization, TimeOptimal,
-    Trajectory, TrapezoidMove, WaypointVelocities,
+    TimeOptimalOptions, TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities,
 };
 
-// The bench times the problems; Ruckig's durations are read by the test only.
+// The bench times the problems; the references' durations are read by the tests only.
 #[allow(dead_code)]
 #[path = "../tests/common/ruckig_cases.rs"]
 mod ruckig_cases;
+#[allow(dead_code)]
+#[path = "../tests/common/toppra_cases.rs"]
+mod toppra_cases;
 
 fn trajectory(c: &mut Criterion) {
     let mut g = c.benchmark_group("trajectory");
@@ -85,14 +92,28 @@ fn trajectory(c: &mut Criterion) {
     g.bench_function("bspline_fit/1000x30", |b| {
         b.iter(|| black_box(BSpline::fit(&noisy, &t1000, 30, 4, 1e-3).unwrap()))
     });
-    let path_points: Vec<Vec<f64>> =
-        (0..8).map(|_| (0..7).map(|_| rng.uniform_range(-1.5, 1.5)).collect()).collect();
-    let path_times: Vec<f64> = (0..8).map(|i| i as f64).collect();
-    let path =
-        CubicSpline::new(&path_points, &path_times, WaypointVelocities::continuous_at_rest(7))
-            .unwrap();
+    let paths = toppra_cases::cases();
+    let (torque_cases, box_cases): (Vec<_>, Vec<_>) =
+        paths.iter().partition(|c| c.max_torque.is_some());
+    let mut next = 0;
     g.bench_function("time_optimal/7dof_100", |b| {
-        b.iter(|| black_box(TimeOptimal::new(&path, &vm, &am, 100).unwrap()))
+        b.iter(|| {
+            let c = box_cases[next];
+            next = (next + 1) % box_cases.len();
+            black_box(TimeOptimal::new(&c.path, &c.max_velocity, &c.max_acceleration, 100).unwrap())
+        })
+    });
+    let panda = toppra_cases::panda();
+    let mut next = 0;
+    g.bench_function("time_optimal_torque/panda_100", |b| {
+        b.iter(|| {
+            let c = torque_cases[next];
+            next = (next + 1) % torque_cases.len();
+            let mut options = TimeOptimalOptions::new(&c.max_velocity, &c.max_acceleration, 100);
+            let max_torque = c.max_torque.as_deref().unwrap();
+            options.torque = Some(TorqueLimits { model: &panda, max_torque });
+            black_box(TimeOptimal::with_options(&c.path, &options).unwrap())
+        })
     });
     g.finish();
 }

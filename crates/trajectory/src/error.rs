@@ -87,6 +87,15 @@ pub enum Error {
         /// The jump (rad or m).
         step: f64,
     },
+    /// A path the limits do not let traverse at some place (a time-optimal parameterisation
+    /// found no admissible path speed there).
+    #[error("the path cannot be traversed at s = {parameter}: {reason}")]
+    NotTraversable {
+        /// The path parameter `s` where it fails.
+        parameter: f64,
+        /// Why, with the numbers.
+        reason: String,
+    },
     /// Knots or times that must increase do not, or a sequence is too short.
     #[error("{what}: {reason}")]
     Sequence {

@@ -35,6 +35,6 @@ pub use pick_place::{PickAndPlace, PickAndPlaceSpec};
 pub use piecewise::Piecewise;
 pub use polynomial::{Blend, FormalTime, Polynomial, PolynomialSegment};
 pub use spline::{CubicSpline, WaypointVelocities};
-pub use topp::TimeOptimal;
+pub use topp::{TimeOptimal, TimeOptimalOptions, TorqueLimits};
 pub use trajectory::{Continuity, Sample, TimeSeries, Trajectory, sample_series};
 pub use trapezoid::{Synchronization, Trapezoid, TrapezoidMove};

@@ -1,0 +1,78 @@
+//! Time-optimal path parameterisation against TOPP-RA: on the 16 seeded 7-DoF paths of
+//! `tests/fixtures/toppra.json` (written by `cargo xtask oracle trajectory` with the `toppra`
+//! Python package; 12 under velocity and acceleration limits, 4 Panda paths with torque limits
+//! through Pinocchio's RNEA), linkwork builds the same spline (to 1e-9), its durations at 1000
+//! intervals are no longer than TOPP-RA's at 5000 gridpoints × 1.01, and no limit is exceeded
+//! anywhere: exactly on the polynomial pieces for velocity and acceleration, and on 10 000 torque
+//! samples (within 1e-6 relative; see the `topp` module docs for the torque bound).
+#![allow(missing_docs, clippy::unwrap_used, clippy::needless_range_loop)]
+
+mod common;
+
+use common::toppra_cases::{cases, panda};
+use linkwork_trajectory::limits::{Limits, first_violation};
+use linkwork_trajectory::torque::torques;
+use linkwork_trajectory::{TimeOptimal, TimeOptimalOptions, TorqueLimits, Trajectory};
+
+#[test]
+fn the_path_is_scipys_clamped_spline() {
+    for (i, c) in cases().iter().enumerate() {
+        let (s, [q, d1, d2]) = &c.probe;
+        for (k, &sk) in s.iter().enumerate() {
+            let p = c.path.sample(sk);
+            for j in 0..7 {
+                assert!((p.position[j] - q[k][j]).abs() < 1e-9, "case {i} s {sk} joint {j}");
+                assert!((p.velocity[j] - d1[k][j]).abs() < 1e-9, "case {i} s {sk} joint {j}");
+                assert!((p.acceleration[j] - d2[k][j]).abs() < 1e-9, "case {i} s {sk} joint {j}");
+            }
+        }
+    }
+}
+
+#[test]
+fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
+    let panda = panda();
+    let cases = cases();
+    assert!(cases.len() >= 10);
+    let (mut worst, mut worst_same_grid) = (0.0f64, 0.0f64);
+    for (i, c) in cases.iter().enumerate() {
+        let mut options = TimeOptimalOptions::new(&c.max_velocity, &c.max_acceleration, 1000);
+        options.torque =
+            c.max_torque.as_deref().map(|max_torque| TorqueLimits { model: &panda, max_torque });
+        let motion = TimeOptimal::with_options(&c.path, &options).unwrap();
+        let ratio = motion.duration() / c.toppra_5000;
+        assert!(
+            ratio <= 1.01,
+            "case {i}: {} s vs TOPP-RA's {} s",
+            motion.duration(),
+            c.toppra_5000
+        );
+        worst = worst.max(ratio);
+        worst_same_grid = worst_same_grid.max(motion.duration() / c.toppra_1000);
+        let end = motion.sample(motion.duration());
+        let last = c.waypoints.last().unwrap();
+        for j in 0..7 {
+            assert!((end.position[j] - last[j]).abs() < 1e-9, "case {i} joint {j}");
+            assert!(end.velocity[j].abs() < 1e-6, "case {i} joint {j}");
+        }
+        let limits = Limits {
+            velocity: Some(c.max_velocity.clone()),
+            acceleration: Some(c.max_acceleration.clone()),
+            jerk: None,
+        };
+        if let Some(v) = first_violation(&motion, &limits, 1e-9) {
+            panic!("case {i}: {v:?}");
+        }
+        if let Some(tmax) = &c.max_torque {
+            let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+            let report = torques(&panda, &motion, &loose, 10_000).unwrap();
+            assert_eq!(report.first_violation, None, "case {i}");
+            // The torque limits bind: the result is not merely kinematically limited.
+            let peak = report.max.iter().zip(tmax).map(|(m, t)| m / t).fold(0.0, f64::max);
+            assert!(peak > 0.99, "case {i}: peak torque ratio {peak}");
+        }
+    }
+    eprintln!(
+        "worst duration ratio to TOPP-RA at 5000 gridpoints: {worst:.5}, at 1000: {worst_same_grid:.5}"
+    );
+}

@@ -34,6 +34,7 @@ pub(crate) fn run(out: &mut dyn Write) -> Result<()> {
     crate::demo_kinematics::singularities(out)?;
     crate::demo_dynamics::torques(out)?;
     crate::demo_trajectory::profiles(out)?;
+    crate::demo_trajectory::time_optimal(out)?;
     writeln!(
         out,
         "All checks passed. Try `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork bench dynamics puma560` or `linkwork traj SPEC.json --svg plot.svg` (docs/cli.md) next."

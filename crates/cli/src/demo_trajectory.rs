@@ -1,7 +1,9 @@
 //! The trajectory part of `linkwork demo` (lectures 6–7): the PUMA 560 moves between two
 //! configurations by a phase-synchronised trapezoid and by a jerk-limited S-curve under the
 //! same velocity and acceleration limits; both are checked exactly against the limits, their
-//! torques computed by RNEA, and each is drawn as an SVG file the demo names.
+//! torques computed by RNEA, and each is drawn as an SVG file the demo names. Then a spline path
+//! through waypoints is timed optimally, first under velocity and acceleration limits, then with
+//! joint torque limits too, and drawn with its torque profile.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -9,10 +11,12 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, ensure};
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
+use linkwork::dynamics::{Data, rnea};
 use linkwork::trajectory::limits::{Limits, first_violation, max_abs_derivative};
 use linkwork::trajectory::torque::torques;
 use linkwork::trajectory::{
-    JerkLimited, JerkLimits, Synchronization, TimeSeries, Trajectory, TrapezoidMove, sample_series,
+    CubicSpline, JerkLimited, JerkLimits, Synchronization, TimeOptimal, TimeOptimalOptions,
+    TimeSeries, TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
 };
 
 use crate::demo::section;
@@ -25,19 +29,31 @@ fn plot_dir() -> Result<PathBuf> {
     Ok(dir)
 }
 
-fn draw(series: &TimeSeries, title: &str, path: &PathBuf) -> Result<()> {
-    let column = |m: &linkwork::geometry::nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
-        (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
-    };
+/// The columns of `m` (one per joint) as lines of a plot.
+fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
+}
+
+/// Position, velocity, acceleration and `last` (jerk unless given) of `series` as an SVG file.
+fn draw_with(
+    series: &TimeSeries,
+    title: &str,
+    path: &PathBuf,
+    last: Option<Panel<'_>>,
+) -> Result<()> {
     let panels = [
-        Panel { title: "position", unit: "rad", lines: column(&series.position) },
-        Panel { title: "velocity", unit: "rad/s", lines: column(&series.velocity) },
-        Panel { title: "acceleration", unit: "rad/s²", lines: column(&series.acceleration) },
-        Panel { title: "jerk", unit: "rad/s³", lines: column(&series.jerk) },
+        Panel { title: "position", unit: "rad", lines: columns(&series.position) },
+        Panel { title: "velocity", unit: "rad/s", lines: columns(&series.velocity) },
+        Panel { title: "acceleration", unit: "rad/s²", lines: columns(&series.acceleration) },
+        last.unwrap_or(Panel { title: "jerk", unit: "rad/s³", lines: columns(&series.jerk) }),
     ];
     let names: Vec<String> = (1..=series.position.ncols()).map(|k| format!("joint {k}")).collect();
     std::fs::write(path, svg(title, &series.times, &panels, &names))
         .with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn draw(series: &TimeSeries, title: &str, path: &PathBuf) -> Result<()> {
+    draw_with(series, title, path, None)
 }
 
 pub(crate) fn profiles(out: &mut dyn Write) -> Result<()> {
@@ -95,6 +111,96 @@ pub(crate) fn profiles(out: &mut dyn Write) -> Result<()> {
     )?;
     writeln!(out, "  plots: {}", a.display())?;
     writeln!(out, "         {}", b.display())?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// Section 11: a time-optimal traversal of a spline path, with and without torque limits.
+pub(crate) fn time_optimal(out: &mut dyn Write) -> Result<()> {
+    section(out, "11. Time-optimal path parameterisation of the PUMA 560 with torque limits")?;
+    let model = robots::load("puma560", &UrdfOptions::default())?.model;
+    let waypoints = vec![
+        vec![0.0, -0.8, 0.5, 0.0, 0.4, 0.0],
+        vec![0.5, -0.2, 0.1, 0.6, 0.1, 0.8],
+        vec![0.9, 0.1, -0.3, 1.2, -0.2, 1.5],
+        vec![1.2, 0.2, -0.4, 1.5, -0.3, 2.0],
+    ];
+    let path = CubicSpline::new(
+        &waypoints,
+        &[0.0, 1.0, 2.0, 3.0],
+        WaypointVelocities::continuous_at_rest(6),
+    )?;
+    let vmax = [2.0, 2.0, 2.0, 4.0, 4.0, 4.0];
+    let amax = [10.0, 10.0, 10.0, 20.0, 20.0, 20.0];
+    let tmax = [15.0, 45.0, 10.0, 1.0, 1.0, 1.0];
+    let intervals = 400;
+    let free = TimeOptimal::new(&path, &vmax, &amax, intervals)?;
+    let mut options = TimeOptimalOptions::new(&vmax, &amax, intervals);
+    options.torque = Some(TorqueLimits { model: &model, max_torque: &tmax });
+    let limited = TimeOptimal::with_options(&path, &options)?;
+    let limits =
+        Limits { velocity: Some(vmax.to_vec()), acceleration: Some(amax.to_vec()), jerk: None };
+    for (name, motion) in [("kinematic", &free), ("torque-limited", &limited)] {
+        ensure!(
+            first_violation(motion, &limits, 1e-9).is_none(),
+            "the {name} traversal breaks a velocity or acceleration limit"
+        );
+    }
+    let no_limit = [f64::INFINITY; 6];
+    let tau_free = torques(&model, &free, &no_limit, 4000)?;
+    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+    let tau_limited = torques(&model, &limited, &loose, 4000)?;
+    ensure!(tau_limited.first_violation.is_none(), "the torque-limited traversal breaks a limit");
+    ensure!(limited.duration() >= free.duration() - 1e-9, "torque limits cannot speed it up");
+    writeln!(
+        out,
+        "A C² spline through {} waypoints (s ∈ [0, 3]), {intervals} grid intervals, |Θ̇| ≤ {vmax:?}, |Θ̈| ≤ {amax:?}:",
+        waypoints.len()
+    )?;
+    writeln!(
+        out,
+        "  velocity and acceleration limits only: {:.3} s, peak |τ| (N·m) {:.2?}",
+        free.duration(),
+        tau_free.max
+    )?;
+    let share: Vec<f64> = tau_limited.max.iter().zip(&tmax).map(|(m, t)| m / t).collect();
+    writeln!(
+        out,
+        "  with |τ| ≤ {tmax:?} N·m: {:.3} s (+{:.1} %), peak |τ|/limit {:.3?}",
+        limited.duration(),
+        100.0 * (limited.duration() / free.duration() - 1.0),
+        share
+    )?;
+    writeln!(
+        out,
+        "  no limit exceeded anywhere: velocity and acceleration exactly (the polynomial pieces), torque on 4001 RNEA samples"
+    )?;
+    let series = sample_series(&limited, 0.002)?;
+    let mut data = Data::new(&model);
+    let mut torque = series.velocity.clone();
+    for r in 0..series.times.len() {
+        let row = |m: &linkwork::geometry::nalgebra::DMatrix<f64>| -> Vec<f64> {
+            m.row(r).iter().copied().collect()
+        };
+        let tau = rnea(
+            &model,
+            &mut data,
+            &row(&series.position),
+            &row(&series.velocity),
+            &row(&series.acceleration),
+        );
+        for k in 0..6 {
+            torque[(r, k)] = tau[k];
+        }
+    }
+    let file = plot_dir()?.join("puma_time_optimal.svg");
+    draw_with(
+        &series,
+        &format!("PUMA 560, time-optimal under torque limits, {:.3} s", limited.duration()),
+        &file,
+        Some(Panel { title: "torque", unit: "N·m", lines: columns(&torque) }),
+    )?;
+    writeln!(out, "  plots: {}", file.display())?;
     writeln!(out)?;
     Ok(())
 }

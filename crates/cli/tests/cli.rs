@@ -283,7 +283,7 @@ fn the_demo_runs_on_built_in_defaults() {
         })
         .map(str::trim)
         .collect();
-    assert_eq!(plots.len(), 2, "{plots:?}");
+    assert_eq!(plots.len(), 3, "{plots:?}");
     for p in plots {
         let svg = std::fs::read_to_string(p).unwrap();
         assert!(svg.starts_with("<svg"), "{p}");

@@ -1,7 +1,8 @@
 //! Time-optimal path parameterisation (beyond the notes): the PUMA 560 follows a C² cubic spline
 //! through five configurations as fast as its joint velocity and acceleration limits allow, and
 //! the result never exceeds them — checked exactly on the pieces, not only at the gridpoints.
-//! The torques along the motion come from inverse dynamics.
+//! The torques along the motion come from inverse dynamics; with joint torque limits added the
+//! motion slows where the arm needs more than they allow, and none is exceeded.
 //!
 //! `cargo run -p linkwork-trajectory --example time_optimal`
 #![allow(clippy::print_stdout)]
@@ -9,7 +10,9 @@
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_trajectory::limits::{Limits, first_violation, max_abs_derivative};
 use linkwork_trajectory::torque::torques;
-use linkwork_trajectory::{CubicSpline, TimeOptimal, Trajectory, WaypointVelocities};
+use linkwork_trajectory::{
+    CubicSpline, TimeOptimal, TimeOptimalOptions, TorqueLimits, Trajectory, WaypointVelocities,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
@@ -51,5 +54,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("  the path's own timing (its parameter as time) takes 4 s");
     let tau = torques(&model, &motion, &[f64::INFINITY; 6], 4000)?;
     println!("  peak |τ| (N·m) along the time-optimal motion: {:.2?}", tau.max);
+    // Torque limits below those peaks for the first three joints (above gravity on the path).
+    let tmax = [5.0, 40.5, 3.0, 1.0, 1.0, 1.0];
+    let mut options = TimeOptimalOptions::new(&vmax, &amax, 1000);
+    options.torque = Some(TorqueLimits { model: &model, max_torque: &tmax });
+    let limited = TimeOptimal::with_options(&path, &options)?;
+    assert_eq!(first_violation(&limited, &limits, 1e-9), None, "a limit is exceeded");
+    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+    let tau = torques(&model, &limited, &loose, 4000)?;
+    assert_eq!(tau.first_violation, None, "a torque limit is exceeded");
+    println!("  with |τ| ≤ {tmax:?} N·m: {:.4} s, peak |τ| {:.2?}", limited.duration(), tau.max);
     Ok(())
 }

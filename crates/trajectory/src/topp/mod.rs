@@ -238,17 +238,28 @@ impl TimeOptimal {
         let mut reach = vec![Interval { lo: x_end, hi: x_end }; stages + 1];
         for i in (0..stages).rev() {
             let delta = grid[i + 1] - grid[i];
-            reach[i] = controllable(stage(i), delta, reach[i + 1]).ok_or_else(|| {
+            let Some(set) = controllable(stage(i), delta, reach[i + 1]) else {
                 let why = if i + 1 == stages && x_end > 0.0 {
                     format!(
                         "the end speed {} cannot be reached within the limits",
                         options.end_speed
                     )
+                } else if let Some(why) = torque.as_mut().and_then(|(limits, data, node)| {
+                    geometry.gravity_beyond(
+                        geometry.piece_for(grid[i], grid[i + 1]),
+                        grid[i],
+                        limits,
+                        data,
+                        node,
+                    )
+                }) {
+                    why
                 } else {
                     "no path speed there keeps every limit and still reaches the end".to_owned()
                 };
-                Error::NotTraversable { parameter: grid[i], reason: why }
-            })?;
+                return Err(Error::NotTraversable { parameter: grid[i], reason: why });
+            };
+            reach[i] = set;
         }
         // Forward pass: the largest u keeping x_{i+1} controllable.
         let mut x = vec![0.0; stages + 1];

@@ -113,6 +113,30 @@ impl<'p> Geometry<'p> {
         }
     }
 
+    /// If some joint's gravity torque at `s` exceeds its limit (the robot cannot even hold still
+    /// there), a reason naming it.
+    pub(super) fn gravity_beyond(
+        &self,
+        piece: usize,
+        s: f64,
+        limits: &TorqueLimits<'_>,
+        data: &mut Data,
+        node: &mut Node,
+    ) -> Option<String> {
+        let local = s - self.pieces[piece].start;
+        for (j, q) in self.pieces[piece].polynomials.iter().enumerate() {
+            node.q[j] = q.eval(local);
+        }
+        let g = gravity(limits.model, data, &node.q);
+        (0..g.len()).find(|&j| g[j].abs() > limits.max_torque[j]).map(|j| {
+            format!(
+                "joint {j} needs |τ| = {:.6} to hold still there (gravity), above its limit {}",
+                g[j].abs(),
+                limits.max_torque[j]
+            )
+        })
+    }
+
     /// The torque rows on `[s0, s1]`: the torque's quadratic through both ends and the midpoint
     /// within the limits (see the module docs).
     #[allow(clippy::too_many_arguments)]

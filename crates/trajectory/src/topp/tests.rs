@@ -152,7 +152,10 @@ fn torque_limits_bind_and_gravity_beyond_them_is_not_traversable() {
     let weak = [0.5 * g0, tmax[1]];
     options.torque = Some(TorqueLimits { model: &model, max_torque: &weak });
     let err = TimeOptimal::with_options(&p, &options).unwrap_err();
-    assert!(matches!(err, Error::NotTraversable { .. }), "{err}");
+    assert!(
+        matches!(&err, Error::NotTraversable { reason, .. } if reason.contains("joint 0 needs")),
+        "{err}"
+    );
     // The model must match the path.
     let puma = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
     options.torque = Some(TorqueLimits { model: &puma, max_torque: &tmax });

@@ -1,6 +1,7 @@
 //! A straight line of the PUMA 560's tool in Cartesian space (lectures 6–7): the line timed by a
 //! trapezoid under linear and angular limits, then the notes' Bounded_Deviation turning it into
-//! joint-space knots whose straight joint-space segments stay within ε of the line.
+//! joint-space knots whose straight joint-space segments stay within ε of the line; and a path
+//! through three via poses with parabolic blends at the corners, followed by IK.
 //!
 //! `cargo run -p linkwork-trajectory --example cartesian_line`
 #![allow(clippy::print_stdout)]
@@ -8,7 +9,9 @@
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_kinematics::ik::{IkOptions, IkSolver};
 use linkwork_kinematics::{Data, forward_kinematics, frame_pose};
-use linkwork_trajectory::{CartesianLimits, CartesianLine, DeviationOptions, bounded_deviation};
+use linkwork_trajectory::{
+    CartesianLimits, CartesianLine, CartesianViaPath, DeviationOptions, bounded_deviation,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
@@ -51,5 +54,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         assert!(b.deviation < epsilon && b.parameters.len() > previous);
         previous = b.parameters.len();
     }
+    // Via points: w0 → a third pose → w1 → back near w0, corners rounded within 5 mm.
+    forward_kinematics(&model, &mut data, &[0.6, -0.2, 0.5, 0.3, 0.6, -0.2]);
+    let wm = frame_pose(&model, &data, tool);
+    let vias = [w0, wm, w1, w0];
+    let path = CartesianViaPath::new(&vias, &limits, Some(5e-3))?;
+    let deviations = path.deviations();
+    println!(
+        "via path through {} poses: {:.3} s; passes the via points at {:.2?} s, within {:.2?} mm",
+        vias.len(),
+        path.duration(),
+        path.via_times(),
+        deviations.iter().map(|d| d * 1e3).collect::<Vec<_>>()
+    );
+    assert!(deviations.iter().all(|d| *d <= 5e-3 + 1e-12));
+    // Follow it by IK every 20 ms, each solve seeded with the previous configuration.
+    let (mut q, mut worst_step, steps) = (qa.to_vec(), 0.0f64, (path.duration() / 0.02) as usize);
+    for i in 0..=steps {
+        let (target, _) = path.pose_at(i as f64 * 0.02);
+        let report = ik.solve(&model, tool, &target, &q)?;
+        assert!(report.converged, "IK failed at t = {}", i as f64 * 0.02);
+        let next = ik.solution().to_vec();
+        worst_step = next.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(worst_step, f64::max);
+        q = next;
+    }
+    println!("  tracked by IK at 50 Hz: largest joint step {worst_step:.4} rad");
     Ok(())
 }

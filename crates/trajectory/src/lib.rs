@@ -20,6 +20,7 @@ pub mod topp;
 pub mod torque;
 mod trajectory;
 pub mod trapezoid;
+pub mod via;
 
 pub use bezier::{Bezier, bernstein};
 pub use bspline::{BSpline, BSplineBasis, Knots};
@@ -38,3 +39,4 @@ pub use spline::{CubicSpline, WaypointVelocities};
 pub use topp::{TimeOptimal, TimeOptimalOptions, TorqueLimits};
 pub use trajectory::{Continuity, Sample, TimeSeries, Trajectory, sample_series};
 pub use trapezoid::{Synchronization, Trapezoid, TrapezoidMove};
+pub use via::CartesianViaPath;

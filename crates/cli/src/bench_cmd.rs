@@ -32,7 +32,8 @@ pub(crate) enum BenchCommand {
     /// kinematics, cycling through 16 random states.
     Dynamics(DynamicsArgs),
     /// Medians (ns per call) of building trajectories — jerk-limited 7-DoF state-to-state
-    /// motions, synchronised trapezoids, a cubic spline, a B-spline — and of sampling one.
+    /// motions, synchronised trapezoids, a cubic spline, a B-spline, a time-optimal traversal of
+    /// a spline path — and of sampling one.
     Trajectory(TrajectoryArgs),
 }
 
@@ -108,8 +109,8 @@ pub(crate) fn run(command: &BenchCommand, out: &mut dyn Write) -> Result<()> {
 
 fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
     use linkwork::trajectory::{
-        BSpline, CubicSpline, JerkLimited, JerkLimits, Sample, State, Synchronization, Trajectory,
-        TrapezoidMove, WaypointVelocities,
+        BSpline, CubicSpline, JerkLimited, JerkLimits, Sample, State, Synchronization, TimeOptimal,
+        Trajectory, TrapezoidMove, WaypointVelocities,
     };
     let mut rng = Rng::seed_from_u64(2);
     let mut vector =
@@ -195,6 +196,16 @@ fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
         "bspline_interpolate_200",
         time_per_call(|| {
             black_box(BSpline::interpolate(&points, &t200, 4).is_ok());
+        }),
+    );
+    // A 7-joint spline through 8 waypoints at unit knot spacing, 100 grid intervals.
+    let path_points: Vec<Vec<f64>> = (0..8).map(|_| vector(-1.5, 1.5)).collect();
+    let knots: Vec<f64> = (0..8).map(f64::from).collect();
+    let path = CubicSpline::new(&path_points, &knots, WaypointVelocities::continuous_at_rest(7))?;
+    push(
+        "time_optimal_7dof_100",
+        time_per_call(|| {
+            black_box(TimeOptimal::new(&path, &vm, &am, 100).is_ok());
         }),
     );
     if args.json {

@@ -11,13 +11,15 @@ use clap::Args;
 use linkwork::trajectory::limits::{PiecewisePolynomial, max_abs_derivative};
 use linkwork::trajectory::{
     BSpline, Blend, CubicSpline, FormalTime, JerkLimited, JerkLimits, LinearInterpolation,
-    PolynomialSegment, State, Synchronization, TimeSeries, Trajectory, TrapezoidMove,
-    WaypointVelocities, sample_series,
+    PolynomialSegment, State, Synchronization, TimeOptimal, TimeOptimalOptions, TimeSeries,
+    TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
 };
 use serde::{Deserialize, Serialize};
 
+use crate::description_cmd::load_robot;
 use crate::kinematics_cmd::read_json;
 use crate::plot::{Panel, svg};
+use linkwork::description::RootJoint;
 
 #[derive(Args, Debug)]
 pub(crate) struct TrajArgs {
@@ -136,6 +138,17 @@ enum Spec {
         times: Vec<f64>,
         order: Option<usize>,
     },
+    TimeOptimal {
+        waypoints: Vec<Vec<f64>>,
+        knots: Option<Vec<f64>>,
+        max_velocity: Vec<f64>,
+        max_acceleration: Vec<f64>,
+        robot: Option<String>,
+        max_torque: Option<Vec<f64>>,
+        start_speed: Option<f64>,
+        end_speed: Option<f64>,
+        intervals: Option<usize>,
+    },
 }
 
 /// The generator built from a spec, and whether its maxima are exact (polynomial pieces).
@@ -230,6 +243,37 @@ fn build(spec: &Spec) -> Result<Built> {
         }
         Spec::Bspline { points, times, order } => {
             Built::Sampled(Box::new(BSpline::interpolate(points, times, order.unwrap_or(4))?))
+        }
+        Spec::TimeOptimal {
+            waypoints,
+            knots,
+            max_velocity,
+            max_acceleration,
+            robot,
+            max_torque,
+            start_speed,
+            end_speed,
+            intervals,
+        } => {
+            let n = waypoints.first().map_or(0, Vec::len);
+            let knots: Vec<f64> =
+                knots.clone().unwrap_or_else(|| (0..waypoints.len()).map(|i| i as f64).collect());
+            let path =
+                CubicSpline::new(waypoints, &knots, WaypointVelocities::continuous_at_rest(n))?;
+            let mut options =
+                TimeOptimalOptions::new(max_velocity, max_acceleration, intervals.unwrap_or(1000));
+            options.start_speed = start_speed.unwrap_or(0.0);
+            options.end_speed = end_speed.unwrap_or(0.0);
+            let model = match (robot, max_torque) {
+                (Some(r), Some(_)) => Some(load_robot(r, RootJoint::Fixed)?.model),
+                (None, Some(_)) => bail!("max_torque needs a robot (a built-in name or a URDF)"),
+                (Some(_), None) => bail!("robot is only used with max_torque"),
+                (None, None) => None,
+            };
+            if let (Some(model), Some(max_torque)) = (&model, max_torque) {
+                options.torque = Some(TorqueLimits { model, max_torque });
+            }
+            Built::Exact(Box::new(TimeOptimal::with_options(&path, &options)?))
         }
     })
 }

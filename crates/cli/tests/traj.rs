@@ -83,6 +83,10 @@ fn every_generator_runs() {
             "bspline",
             r#"{"generator": "bspline", "points": [[0, 0], [1, 2], [2, 1], [3, 3], [4, 0]], "times": [0, 1, 2, 3, 4]}"#,
         ),
+        (
+            "time_optimal",
+            r#"{"generator": "time_optimal", "waypoints": [[0, 0], [0.5, 0.3], [1, 0]], "max_velocity": [1, 1], "max_acceleration": [2, 2], "intervals": 100}"#,
+        ),
     ] {
         let path = temp_file(&format!("{name}.json"), spec);
         let out = linkwork(&["traj", &path, "--dt", "0.05"]);
@@ -90,6 +94,32 @@ fn every_generator_runs() {
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(text.starts_with("duration "), "{name}: {text}");
     }
+}
+
+#[test]
+fn time_optimal_with_torque_limits_is_the_library_result() {
+    use linkwork::description::{robots, urdf::UrdfOptions};
+    use linkwork::trajectory::{
+        CubicSpline, TimeOptimal, TimeOptimalOptions, TorqueLimits, WaypointVelocities,
+    };
+    let spec = temp_file(
+        "time_optimal.json",
+        r#"{"generator": "time_optimal", "waypoints": [[1.0, 0.3], [1.6, -0.5], [2.2, 0.4]],
+            "knots": [0, 1, 2], "max_velocity": [3, 3], "max_acceleration": [20, 20],
+            "robot": "two_link", "max_torque": [25, 8], "intervals": 300, "end_speed": 0}"#,
+    );
+    let out = json(&linkwork(&["traj", &spec, "--dt", "0.01", "--json"]));
+    let model = robots::load("two_link", &UrdfOptions::default()).unwrap().model;
+    let waypoints = vec![vec![1.0, 0.3], vec![1.6, -0.5], vec![2.2, 0.4]];
+    let path =
+        CubicSpline::new(&waypoints, &[0.0, 1.0, 2.0], WaypointVelocities::continuous_at_rest(2))
+            .unwrap();
+    let mut options = TimeOptimalOptions::new(&[3.0, 3.0], &[20.0, 20.0], 300);
+    options.torque = Some(TorqueLimits { model: &model, max_torque: &[25.0, 8.0] });
+    let motion = TimeOptimal::with_options(&path, &options).unwrap();
+    assert_eq!(out["duration"].as_f64().unwrap(), motion.duration());
+    assert_eq!(out["maxima_method"], "exact");
+    assert_eq!(out["continuity"], "C1");
 }
 
 #[test]
@@ -108,6 +138,16 @@ fn bad_specs_are_one_line_errors() {
             r#"{"generator": "quintic", "q0": [0], "qf": [1], "duration": 1, "speed": 3}"#,
             "unknown field",
         ),
+        (
+            "torque",
+            r#"{"generator": "time_optimal", "waypoints": [[0], [1]], "max_velocity": [1], "max_acceleration": [1], "max_torque": [1]}"#,
+            "needs a robot",
+        ),
+        (
+            "gravity",
+            r#"{"generator": "time_optimal", "waypoints": [[0.3, 0.2], [1.0, 0.5]], "max_velocity": [1, 1], "max_acceleration": [2, 2], "robot": "two_link", "max_torque": [0.1, 0.1]}"#,
+            "to hold still",
+        ),
     ] {
         let path = temp_file(&format!("bad-{name}.json"), spec);
         let out = linkwork(&["traj", &path]);
@@ -123,7 +163,9 @@ fn bench_trajectory_reports_every_generator() {
     let out = json(&linkwork(&["bench", "trajectory", "--json"]));
     let names: Vec<&str> =
         out["results"].as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap()).collect();
-    assert!(names.contains(&"jerk_limited_7dof") && names.contains(&"bspline_interpolate_200"));
+    for name in ["jerk_limited_7dof", "bspline_interpolate_200", "time_optimal_7dof_100"] {
+        assert!(names.contains(&name), "{name} missing: {names:?}");
+    }
     for r in out["results"].as_array().unwrap() {
         assert!(r["median_ns"].as_f64().unwrap() > 0.0);
     }

@@ -34,7 +34,7 @@ fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
     let panda = panda();
     let cases = cases();
     assert!(cases.len() >= 10);
-    let (mut worst, mut worst_same_grid) = (0.0f64, 0.0f64);
+    let (mut ratios, mut same_grid) = (Vec::new(), Vec::new());
     for (i, c) in cases.iter().enumerate() {
         let mut options = TimeOptimalOptions::new(&c.max_velocity, &c.max_acceleration, 1000);
         options.torque =
@@ -47,8 +47,8 @@ fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
             motion.duration(),
             c.toppra_5000
         );
-        worst = worst.max(ratio);
-        worst_same_grid = worst_same_grid.max(motion.duration() / c.toppra_1000);
+        ratios.push(ratio);
+        same_grid.push(motion.duration() / c.toppra_1000);
         let end = motion.sample(motion.duration());
         let last = c.waypoints.last().unwrap();
         for j in 0..7 {
@@ -72,7 +72,10 @@ fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
             assert!(peak > 0.99, "case {i}: peak torque ratio {peak}");
         }
     }
-    eprintln!(
-        "worst duration ratio to TOPP-RA at 5000 gridpoints: {worst:.5}, at 1000: {worst_same_grid:.5}"
-    );
+    let summary = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        format!("min {:.5}, median {:.5}, max {:.5}", v[0], v[v.len() / 2], v[v.len() - 1])
+    };
+    eprintln!("duration / TOPP-RA's at 5000 gridpoints: {}", summary(ratios));
+    eprintln!("duration / TOPP-RA's at 1000 gridpoints: {}", summary(same_grid));
 }

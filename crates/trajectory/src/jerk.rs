@@ -53,6 +53,17 @@ pub struct JerkLimits {
     pub jerk: Vec<f64>,
 }
 
+/// A Ruckig instance and its input, kept per thread (see [`JerkLimited::new`]).
+struct Planner {
+    dofs: usize,
+    ruckig: Ruckig<0, ThrowErrorHandler>,
+    input: InputParameter<0>,
+}
+
+thread_local! {
+    static PLANNER: core::cell::RefCell<Option<Planner>> = const { core::cell::RefCell::new(None) };
+}
+
 /// A time-optimal jerk-limited motion between two states, class `C(2)` (jerk piecewise
 /// constant).
 pub struct JerkLimited {
@@ -123,28 +134,40 @@ impl JerkLimited {
         if n == 0 {
             return Err(Error::Dimension { what: "start position".into(), expected: 1, found: 0 });
         }
-        let mut input = InputParameter::<0>::new(Some(n));
-        for k in 0..n {
-            input.current_position[k] = start.position[k];
-            input.current_velocity[k] = start.velocity[k];
-            input.current_acceleration[k] = start.acceleration[k];
-            input.target_position[k] = target.position[k];
-            input.target_velocity[k] = target.velocity[k];
-            input.target_acceleration[k] = target.acceleration[k];
-            input.max_velocity[k] = limits.velocity[k];
-            input.max_acceleration[k] = limits.acceleration[k];
-            input.max_jerk[k] = limits.jerk[k];
-        }
-        input.synchronization = match sync {
+        let sync = match sync {
             Synchronization::None => RuckigSync::None,
             Synchronization::Time => RuckigSync::Time,
             Synchronization::Phase => RuckigSync::Phase,
         };
-        let mut ruckig = Ruckig::<0, ThrowErrorHandler>::new(Some(n), 0.001);
         let mut profiles = Profiles::<0>::new(Some(n));
-        ruckig.calculate(&input, &mut profiles).map_err(|e| Error::Infeasible {
-            joint: 0,
-            reason: format!("no jerk-limited motion reaches the target: {e}"),
+        PLANNER.with_borrow_mut(|slot| {
+            // One Ruckig instance and input per thread, rebuilt when the number of joints
+            // changes: building them is a sixth of a 7-DoF solve.
+            if slot.as_ref().is_some_and(|p| p.dofs != n) {
+                *slot = None;
+            }
+            let planner = slot.get_or_insert_with(|| Planner {
+                dofs: n,
+                ruckig: Ruckig::new(Some(n), 0.001),
+                input: InputParameter::new(Some(n)),
+            });
+            let input = &mut planner.input;
+            for k in 0..n {
+                input.current_position[k] = start.position[k];
+                input.current_velocity[k] = start.velocity[k];
+                input.current_acceleration[k] = start.acceleration[k];
+                input.target_position[k] = target.position[k];
+                input.target_velocity[k] = target.velocity[k];
+                input.target_acceleration[k] = target.acceleration[k];
+                input.max_velocity[k] = limits.velocity[k];
+                input.max_acceleration[k] = limits.acceleration[k];
+                input.max_jerk[k] = limits.jerk[k];
+            }
+            input.synchronization = sync;
+            planner.ruckig.calculate(&planner.input, &mut profiles).map_err(|e| Error::Infeasible {
+                joint: 0,
+                reason: format!("no jerk-limited motion reaches the target: {e}"),
+            })
         })?;
         Ok(JerkLimited { profiles, dim: n })
     }

@@ -70,9 +70,9 @@ pub(crate) fn profiles(out: &mut dyn Write) -> Result<()> {
     let s_curve = JerkLimited::rest_to_rest(&q0, &q1, &jerk, Synchronization::Phase)?;
     let limits =
         Limits { velocity: Some(vmax.to_vec()), acceleration: Some(amax.to_vec()), jerk: None };
-    ensure!(first_violation(&trapezoid, &limits, 1e-9).is_none(), "the trapezoid breaks a limit");
+    ensure!(first_violation(&trapezoid, &limits, 1e-9)?.is_none(), "the trapezoid breaks a limit");
     let with_jerk = Limits { jerk: Some(jmax.to_vec()), ..limits };
-    ensure!(first_violation(&s_curve, &with_jerk, 1e-9).is_none(), "the S-curve breaks a limit");
+    ensure!(first_violation(&s_curve, &with_jerk, 1e-9)?.is_none(), "the S-curve breaks a limit");
     writeln!(out, "From Θ = {q0:?} to {q1:?} (rad), |Θ̇| ≤ {vmax:?}, |Θ̈| ≤ {amax:?}:")?;
     let t_trap = trapezoid.duration();
     let t_jerk = s_curve.duration();
@@ -142,13 +142,13 @@ pub(crate) fn time_optimal(out: &mut dyn Write) -> Result<()> {
         Limits { velocity: Some(vmax.to_vec()), acceleration: Some(amax.to_vec()), jerk: None };
     for (name, motion) in [("kinematic", &free), ("torque-limited", &limited)] {
         ensure!(
-            first_violation(motion, &limits, 1e-9).is_none(),
+            first_violation(motion, &limits, 1e-9)?.is_none(),
             "the {name} traversal breaks a velocity or acceleration limit"
         );
     }
     let no_limit = [f64::INFINITY; 6];
     let tau_free = torques(&model, &free, &no_limit, 4000)?;
-    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-9)).collect();
     let tau_limited = torques(&model, &limited, &loose, 4000)?;
     ensure!(tau_limited.first_violation.is_none(), "the torque-limited traversal breaks a limit");
     ensure!(limited.duration() >= free.duration() - 1e-9, "torque limits cannot speed it up");

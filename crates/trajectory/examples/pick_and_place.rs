@@ -54,9 +54,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         jerk: Some(l.jerk.clone()),
     };
     let legs = motion.legs();
-    assert_eq!(first_violation(&legs[0], &bound(&approach), 1e-9), None);
-    assert_eq!(first_violation(&legs[legs.len() - 1], &bound(&approach), 1e-9), None);
-    assert_eq!(first_violation(&motion, &bound(&full), 1e-9), None);
+    assert_eq!(first_violation(&legs[0], &bound(&approach), 1e-9)?, None);
+    assert_eq!(first_violation(&legs[legs.len() - 1], &bound(&approach), 1e-9)?, None);
+    assert_eq!(first_violation(&motion, &bound(&full), 1e-9)?, None);
     // No stop at the waypoints of the transfer.
     assert!(motion.sample(motion.start(2)).velocity.norm() > 0.1);
     let tau = torques(&model, &motion, &[f64::INFINITY; 6], 4000)?;

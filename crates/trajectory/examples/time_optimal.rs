@@ -37,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut previous = f64::INFINITY;
     for intervals in [50, 200, 1000] {
         let motion = TimeOptimal::new(&path, &vmax, &amax, intervals)?;
-        assert_eq!(first_violation(&motion, &limits, 1e-9), None, "a limit is exceeded");
+        assert_eq!(first_violation(&motion, &limits, 1e-9)?, None, "a limit is exceeded");
         let v = max_abs_derivative(&motion, 1);
         let a = max_abs_derivative(&motion, 2);
         let saturated = (0..6)
@@ -59,8 +59,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut options = TimeOptimalOptions::new(&vmax, &amax, 1000);
     options.torque = Some(TorqueLimits { model: &model, max_torque: &tmax });
     let limited = TimeOptimal::with_options(&path, &options)?;
-    assert_eq!(first_violation(&limited, &limits, 1e-9), None, "a limit is exceeded");
-    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+    assert_eq!(first_violation(&limited, &limits, 1e-9)?, None, "a limit is exceeded");
+    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-9)).collect();
     let tau = torques(&model, &limited, &loose, 4000)?;
     assert_eq!(tau.first_violation, None, "a torque limit is exceeded");
     println!("  with |τ| ≤ {tmax:?} N·m: {:.4} s, peak |τ| {:.2?}", limited.duration(), tau.max);

@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{sync:?} finish (s): {finish}   total {:.3} s", m.duration());
         let limits =
             Limits { velocity: Some(vmax.to_vec()), acceleration: Some(amax.to_vec()), jerk: None };
-        assert_eq!(first_violation(&m, &limits, 1e-9), None, "{sync:?} keeps every limit");
+        assert_eq!(first_violation(&m, &limits, 1e-9)?, None, "{sync:?} keeps every limit");
         durations.push(m.duration());
         if sync == Synchronization::Phase {
             // A straight line: at mid-time every joint has covered the same fraction.

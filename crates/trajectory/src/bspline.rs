@@ -211,8 +211,9 @@ impl BSpline {
     /// The curve `Σ v_j N_{j,k}` for `control` points (len `basis.count()`, each len n).
     ///
     /// # Errors
-    /// [`Error::Sequence`] for order 1 or a count that is not the basis', [`Error::Dimension`]
-    /// or [`Error::NotFinite`] naming the control point.
+    /// [`Error::Sequence`] for order 1, a count that is not the basis', or an interior knot
+    /// repeated k times (the curve would be discontinuous); [`Error::Dimension`] or
+    /// [`Error::NotFinite`] naming the control point.
     pub fn new(basis: BSplineBasis, control: Vec<Vec<f64>>) -> Result<Self> {
         if basis.order < 2 {
             return Err(sequence(
@@ -224,6 +225,20 @@ impl BSpline {
             return Err(sequence(
                 "control points",
                 format!("the basis has {} functions, got {} points", basis.count(), control.len()),
+            ));
+        }
+        // A knot repeated k times inside the domain makes the curve jump there.
+        let (lo, hi) = basis.domain();
+        let inner: Vec<f64> = basis.knots.iter().copied().filter(|&t| t > lo && t < hi).collect();
+        if let Some(run) = inner.chunk_by(|a, b| a == b).find(|run| run.len() >= basis.order) {
+            return Err(sequence(
+                "knots",
+                format!(
+                    "knot {} repeats {} times inside the domain: a curve of order {} would jump there",
+                    run[0],
+                    run.len(),
+                    basis.order
+                ),
             ));
         }
         let n = control[0].len();

@@ -180,8 +180,8 @@ pub struct CartesianArc {
 }
 
 impl CartesianArc {
-    /// From `start` around the line through `center` along `axis` (need not be unit) by `angle`
-    /// (rad, signed by the right-hand rule).
+    /// From `start` (`X_W,tool`) around the line through `center` (m, world) along `axis`
+    /// (world, need not be unit) by `angle` (rad, signed by the right-hand rule).
     ///
     /// # Errors
     /// Values that are not finite, a zero axis or angle, limits that are not positive.
@@ -196,6 +196,7 @@ impl CartesianArc {
         ensure_finite("axis", axis.as_slice())?;
         ensure_finite("angle", &[angle])?;
         ensure_finite("start translation", start.translation.as_slice())?;
+        ensure_finite("start rotation", start.rotation.matrix().as_slice())?;
         let Some(unit) = Unit::try_new(*axis, 1e-12) else {
             return Err(Error::NotPositive { what: "axis norm".into(), value: axis.norm() });
         };
@@ -276,8 +277,8 @@ impl Default for DeviationOptions {
 /// "difficulties": unreachable waypoints, singular configurations, ambiguous solutions), and
 /// [`Error::Sequence`] when the recursion would go deeper than `max_depth`.
 ///
-/// # Panics
-/// If `seed` does not have length nq or `frame` is out of range (caller bugs).
+/// A `seed` of the wrong length or a `frame` out of range is [`Error::Dimension`]; options that
+/// are NaN, negative or (ε, the joint step) zero are [`Error::NotPositive`].
 pub fn bounded_deviation(
     model: &Model,
     frame: usize,
@@ -287,6 +288,28 @@ pub fn bounded_deviation(
     options: &DeviationOptions,
 ) -> Result<BoundedDeviation> {
     ensure_positive("epsilon", &[options.epsilon])?;
+    ensure_positive("max_joint_step", &[options.max_joint_step])?;
+    if !(options.singular_value.is_finite() && options.singular_value >= 0.0) {
+        return Err(Error::NotPositive {
+            what: "singular_value (≥ 0)".into(),
+            value: options.singular_value,
+        });
+    }
+    if seed.len() != model.nq() {
+        return Err(Error::Dimension {
+            what: "seed".into(),
+            expected: model.nq(),
+            found: seed.len(),
+        });
+    }
+    ensure_finite("seed", seed)?;
+    if frame >= model.frames().len() {
+        return Err(Error::Dimension {
+            what: format!("frame index {frame} (frames of the model)"),
+            expected: model.frames().len(),
+            found: frame + 1,
+        });
+    }
     let limits = CartesianLimits {
         linear_velocity: 1.0,
         linear_acceleration: 1.0,

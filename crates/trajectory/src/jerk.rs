@@ -53,6 +53,23 @@ pub struct JerkLimits {
     pub jerk: Vec<f64>,
 }
 
+/// Ruckig's error as ours: [`Error::Infeasible`] naming the joint where its message names a
+/// degree of freedom (without the input dump it appends), else [`Error::Sequence`].
+fn ruckig_failure(error: &rsruckig::prelude::RuckigError) -> Error {
+    let message = error.to_string();
+    let message = message.split(" input:").next().unwrap_or(&message).trim_end_matches(',');
+    let joint = ["DoF ", "dof: "].iter().find_map(|key| {
+        let rest = &message[message.find(key)? + key.len()..];
+        let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
+        digits.parse::<usize>().ok()
+    });
+    let reason = format!("no jerk-limited motion reaches the target ({message})");
+    match joint {
+        Some(joint) => Error::Infeasible { joint, reason },
+        None => Error::Sequence { what: "jerk-limited motion".into(), reason },
+    }
+}
+
 /// A Ruckig instance and its input, kept per thread (see [`JerkLimited::new`]).
 struct Planner {
     dofs: usize,
@@ -88,10 +105,15 @@ impl JerkLimited {
     /// synchronisation otherwise), with [`Synchronization::None`] each joint is time-optimal on
     /// its own.
     ///
+    /// A start velocity beyond its limit is allowed: the motion first brakes into the limits
+    /// (Ruckig's behaviour), so it exceeds the limit only until then.
+    ///
     /// # Errors
-    /// Lengths that differ, values that are not finite, limits that are not positive; a
-    /// boundary velocity or acceleration beyond its limit, or a state Ruckig cannot reach:
-    /// [`Error::Infeasible`] naming the joint.
+    /// Lengths that differ, values that are not finite, limits that are not positive; a target
+    /// velocity, or a start or target acceleration, beyond its limit, or a target state that
+    /// cannot be reached within the limits (e.g. one that must have come from beyond the velocity
+    /// limit): [`Error::Infeasible`] naming the joint ([`Error::Sequence`] when Ruckig's failure
+    /// names none).
     pub fn new(
         start: &State,
         target: &State,
@@ -164,10 +186,7 @@ impl JerkLimited {
                 input.max_jerk[k] = limits.jerk[k];
             }
             input.synchronization = sync;
-            planner.ruckig.calculate(&planner.input, &mut profiles).map_err(|e| Error::Infeasible {
-                joint: 0,
-                reason: format!("no jerk-limited motion reaches the target: {e}"),
-            })
+            planner.ruckig.calculate(&planner.input, &mut profiles).map_err(|e| ruckig_failure(&e))
         })?;
         Ok(JerkLimited { profiles, dim: n })
     }
@@ -268,7 +287,7 @@ mod tests {
             acceleration: Some(vec![2.0; 2]),
             jerk: Some(vec![10.0; 2]),
         };
-        assert_eq!(first_violation(&m, &l, 1e-9), None);
+        assert_eq!(first_violation(&m, &l, 1e-9).unwrap(), None);
         let vmax = max_abs_derivative(&m, 1);
         assert!((vmax[0].value - 1.0).abs() < 1e-9);
     }
@@ -319,5 +338,18 @@ mod tests {
             JerkLimited::rest_to_rest(&[0.0, f64::NAN], &[1.0, 1.0], &ok, Synchronization::Time)
                 .unwrap_err();
         assert!(matches!(err, Error::NotFinite { .. }));
+        // Within every limit, but arriving while still braking hard from beyond the velocity
+        // limit: Ruckig rejects it, and the error names the joint without Ruckig's input dump.
+        let mut target = State::at_rest(&[1.0, 1.0, 1.0]);
+        let three = limits(3);
+        target.velocity[2] = 0.95 * three.velocity[2];
+        target.acceleration[2] = -0.9 * three.acceleration[2];
+        let err =
+            JerkLimited::new(&State::at_rest(&[0.0; 3]), &target, &three, Synchronization::Time)
+                .unwrap_err();
+        assert!(
+            matches!(&err, Error::Infeasible { joint: 2, reason } if !reason.contains("input")),
+            "{err}"
+        );
     }
 }

@@ -7,6 +7,7 @@
 //! monotone, so each such interval holds at most one root, found by bisection to the last bit.
 
 use crate::bezier::binomial;
+use crate::error::{Error, Result, ensure_len};
 use crate::polynomial::Polynomial;
 use crate::spline::CubicSpline;
 use crate::trajectory::{Sample, Trajectory};
@@ -148,11 +149,12 @@ pub struct Violation {
 /// Per-joint limits (each `None` or len n, positive).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Limits {
-    /// `q̇_max`.
+    /// `q̇_max` per joint (rad/s or m/s, len = the trajectory's dimension; `f64::INFINITY`: no
+    /// limit); `None` checks no velocity.
     pub velocity: Option<Vec<f64>>,
-    /// `q̈_max`.
+    /// `q̈_max` per joint (rad/s² or m/s²).
     pub acceleration: Option<Vec<f64>>,
-    /// `q⃛_max`.
+    /// `q⃛_max` per joint (rad/s³ or m/s³).
     pub jerk: Option<Vec<f64>>,
 }
 
@@ -160,25 +162,37 @@ pub struct Limits {
 /// limit), or `None` if the trajectory keeps every limit everywhere. Exact: the first crossing
 /// of `|q⁽ʳ⁾| = limit` is a root of `q⁽ʳ⁾ ∓ limit` on a piece.
 ///
-/// # Panics
-/// If a limit vector's length is not the trajectory's dimension (a caller bug).
+/// # Errors
+/// A limit vector whose length is not the trajectory's dimension ([`Error::Dimension`]), a limit
+/// that is NaN or not positive (`f64::INFINITY` means no limit), or a tolerance that is negative
+/// or not finite ([`Error::NotPositive`]).
 pub fn first_violation(
     trajectory: &dyn PiecewisePolynomial,
     limits: &Limits,
     tolerance: f64,
-) -> Option<Violation> {
+) -> Result<Option<Violation>> {
     let n = trajectory.dim();
     let bounds = [
         (Quantity::Velocity, 1, &limits.velocity),
         (Quantity::Acceleration, 2, &limits.acceleration),
         (Quantity::Jerk, 3, &limits.jerk),
     ];
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(Error::NotPositive { what: "tolerance (≥ 0)".into(), value: tolerance });
+    }
+    for &(quantity, _, limit) in &bounds {
+        let Some(limit) = limit else { continue };
+        let what = format!("{quantity:?} limits").to_lowercase();
+        ensure_len(&what, limit, n)?;
+        if let Some(k) = limit.iter().position(|l| l.is_nan() || *l <= 0.0) {
+            return Err(Error::NotPositive { what: format!("{what}[{k}]"), value: limit[k] });
+        }
+    }
     let mut first: Option<Violation> = None;
     for piece in trajectory.pieces() {
         let length = piece.end - piece.start;
         for &(quantity, order, limit) in &bounds {
             let Some(limit) = limit else { continue };
-            assert_eq!(limit.len(), n, "{quantity:?} limits: one per joint");
             for (joint, p) in piece.polynomials.iter().enumerate() {
                 let d = nth_derivative(p, order);
                 let bound = limit[joint] * (1.0 + tolerance);
@@ -220,10 +234,10 @@ pub fn first_violation(
         }
         if first.is_some() {
             // Pieces come in time order: a later piece cannot break earlier.
-            return first;
+            return Ok(first);
         }
     }
-    first
+    Ok(first)
 }
 
 /// The pieces of a trajectory whose pieces have degree ≤ 3 between `breaks` (sorted, from 0 to
@@ -400,10 +414,10 @@ mod tests {
             acceleration: Some(vec![2.0, 2.0]),
             jerk: None,
         };
-        assert_eq!(first_violation(&m, &fine, 1e-9), None);
+        assert_eq!(first_violation(&m, &fine, 1e-9).unwrap(), None);
         // A tighter velocity limit on joint 0: crossed while accelerating, at t = v/a.
         let tight = Limits { velocity: Some(vec![0.8, 1.0]), acceleration: None, jerk: None };
-        let v = first_violation(&m, &tight, 0.0).unwrap();
+        let v = first_violation(&m, &tight, 0.0).unwrap().unwrap();
         assert_eq!((v.joint, v.quantity), (0, Quantity::Velocity));
         assert!((v.time - 0.4).abs() < 1e-8, "{v:?}");
         let max = max_abs_derivative(&m, 1);
@@ -421,9 +435,22 @@ mod tests {
             &Limits { acceleration: Some(vec![5.0]), ..Limits::default() },
             0.0,
         )
+        .unwrap()
         .unwrap();
         assert_eq!(v.time, 0.0);
         assert!((v.value - 6.0).abs() < 1e-12);
+        // Bad limits are errors; an infinite one is no limit.
+        let none = Limits { velocity: Some(vec![f64::INFINITY, 1.0]), ..Limits::default() };
+        assert_eq!(first_violation(&m, &none, 0.0).unwrap(), None);
+        let short = Limits { velocity: Some(vec![1.0]), ..Limits::default() };
+        assert!(matches!(first_violation(&m, &short, 0.0), Err(Error::Dimension { .. })));
+        let nan = Limits { jerk: Some(vec![1.0, f64::NAN]), ..Limits::default() };
+        let err = first_violation(&m, &nan, 0.0).unwrap_err();
+        assert!(
+            matches!(&err, Error::NotPositive { what, .. } if what == "jerk limits[1]"),
+            "{err}"
+        );
+        assert!(first_violation(&m, &fine, f64::NAN).is_err());
     }
 
     #[test]

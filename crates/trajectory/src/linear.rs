@@ -11,10 +11,17 @@
 use crate::error::{Result, ensure_duration, ensure_finite, ensure_len, ensure_positive};
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 
-/// The velocity (per s, len n) the naive approach commands when it jumps from `a` to `b` within
-/// one control period `dt` (s): `(b − a)/dt`. Shown to be avoided, not used.
-pub fn naive_velocity(a: &[f64], b: &[f64], dt: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(a, b)| (b - a) / dt).collect()
+/// The velocity (per s, len n) the naive approach commands when it jumps from `a` to `b` (len
+/// n each) within one control period `dt` (s): `(b − a)/dt`. Shown to be avoided, not used.
+///
+/// # Errors
+/// Lengths that differ, values that are not finite, or a period that is not positive.
+pub fn naive_velocity(a: &[f64], b: &[f64], dt: f64) -> Result<Vec<f64>> {
+    ensure_len("b", b, a.len())?;
+    ensure_finite("a", a)?;
+    ensure_finite("b", b)?;
+    ensure_duration("dt", dt)?;
+    Ok(a.iter().zip(b).map(|(a, b)| (b - a) / dt).collect())
 }
 
 /// A straight line from `A` to `B` cut into `steps` sub-distances of one control period each,
@@ -111,7 +118,9 @@ mod tests {
         assert_eq!(w[0], vec![0.0, 1.0]);
         assert_eq!(w[200], vec![1.0, -1.0]);
         // The naive jump asks for 100 rad/s in one 10 ms period.
-        assert_eq!(naive_velocity(&[0.0], &[1.0], 0.01), vec![100.0]);
+        assert_eq!(naive_velocity(&[0.0], &[1.0], 0.01).unwrap(), vec![100.0]);
+        assert!(naive_velocity(&[0.0], &[1.0], 0.0).is_err());
+        assert!(naive_velocity(&[0.0, 1.0], &[1.0], 0.01).is_err());
         assert_eq!(line.continuity(), Continuity::C(0));
     }
 }

@@ -220,8 +220,8 @@ mod tests {
         let legs = m.legs();
         for (i, leg) in legs.iter().enumerate() {
             let l = if i == 0 || i == legs.len() - 1 { &approach } else { &full };
-            assert_eq!(first_violation(leg, &bound(l), 1e-9), None, "leg {i}");
+            assert_eq!(first_violation(leg, &bound(l), 1e-9).unwrap(), None, "leg {i}");
         }
-        assert_eq!(first_violation(&m, &bound(&full), 1e-9), None);
+        assert_eq!(first_violation(&m, &bound(&full), 1e-9).unwrap(), None);
     }
 }

@@ -37,7 +37,7 @@ pub struct TorqueReport {
 /// # Errors
 /// [`Error::Dimension`] if the trajectory's dimension is not the model's nq or nv (free-flyer and
 /// continuous joints are not trajectory coordinates), a limit that is not positive, or fewer than
-/// two samples.
+/// two samples or more than 10⁷.
 pub fn torques(
     model: &Model,
     trajectory: &dyn Trajectory,
@@ -51,6 +51,12 @@ pub fn torques(
     crate::error::ensure_len("max_torque", max_torque, n)?;
     if let Some(k) = max_torque.iter().position(|t| t.is_nan() || *t <= 0.0) {
         ensure_positive(&format!("max_torque[{k}] (NaN or ≤ 0)"), &[max_torque[k]])?;
+    }
+    if samples > 10_000_000 {
+        return Err(Error::Sequence {
+            what: "samples".into(),
+            reason: format!("at most 10⁷, got {samples}"),
+        });
     }
     if samples < 2 {
         return Err(Error::Sequence {
@@ -110,20 +116,23 @@ mod tests {
         let limits =
             JerkLimits { velocity: vec![1.0; 6], acceleration: vec![3.0; 6], jerk: vec![20.0; 6] };
         let m = JerkLimited::rest_to_rest(&q0, &q1, &limits, Synchronization::Time).unwrap();
-        let coarse = torques(&model, &m, &[f64::INFINITY; 6], 200).unwrap();
+        // 199 samples: not a subset of the 4001, so the coarse grid can miss the peaks.
+        let coarse = torques(&model, &m, &[f64::INFINITY; 6], 199).unwrap();
         let fine = torques(&model, &m, &[f64::INFINITY; 6], 4000).unwrap();
         for k in 0..6 {
-            // The fine maximum lies within the coarse bound, and the coarse maximum below it.
+            // The fine maximum lies within the coarse bound, and the margin is not empty talk:
+            // it is small next to the torque (the grid resolves the motion).
             assert!(fine.max[k] <= coarse.bound[k] + 1e-9, "joint {k}");
-            assert!(coarse.max[k] <= fine.max[k] + 1e-12);
+            assert!(coarse.bound[k] - coarse.max[k] <= 0.05 * fine.max[k] + 1e-9, "joint {k}");
         }
+        assert!((0..6).any(|k| fine.max[k] > coarse.max[k]), "the coarse grid misses some peak");
         assert_eq!(coarse.first_violation, None);
         // A limit below the shoulder's gravity torque is broken at the very start.
         let mut limits = [f64::INFINITY; 6];
         limits[1] = 0.5 * fine.max[1];
         let r = torques(&model, &m, &limits, 500).unwrap();
         let v = r.first_violation.unwrap();
-        assert_eq!((v.joint, v.quantity), (1, Quantity::Torque));
+        assert_eq!((v.joint, v.quantity, v.time), (1, Quantity::Torque, 0.0));
         assert!(v.value.abs() > limits[1]);
         assert!(torques(&model, &m, &[1.0; 5], 10).is_err());
         assert!(torques(&model, &m, &[0.0; 6], 10).is_err());

@@ -119,12 +119,13 @@ pub struct TimeSeries {
 ///
 /// # Errors
 /// [`Error::NotPositive`](crate::Error::NotPositive) if `dt` is not positive and finite, or so
-/// small that the series would exceed 10⁸ samples.
+/// small that the series would hold more than 2.5 · 10⁷ values per quantity (samples × joints;
+/// 800 MB for the four matrices).
 pub fn sample_series(trajectory: &dyn Trajectory, dt: f64) -> Result<TimeSeries> {
     ensure_duration("dt", dt)?;
     let duration = trajectory.duration();
     let steps = (duration / dt).floor();
-    if steps > 1e8 {
+    if steps * trajectory.dim().max(1) as f64 > 2.5e7 {
         return Err(crate::Error::NotPositive {
             what: format!("dt (too small for a duration of {duration} s)"),
             value: dt,

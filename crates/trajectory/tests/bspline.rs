@@ -170,4 +170,14 @@ fn bad_knots_and_orders_are_typed_errors() {
     assert!(matches!(err, Error::Sequence { .. }));
     let basis = BSplineBasis::new(1, 3, (0.0, 1.0), Knots::Clamped).unwrap();
     assert!(BSpline::new(basis, vec![vec![0.0]; 3]).is_err(), "order 1 is not a curve");
+    // An interior knot repeated k = 3 times is a valid basis but a discontinuous curve; k − 1
+    // times leaves it C⁰.
+    let jump = vec![0.0, 0.0, 0.0, 0.5, 0.5, 0.5, 1.0, 1.0, 1.0];
+    let basis = BSplineBasis::new(3, 6, (0.0, 1.0), Knots::Custom(jump)).unwrap();
+    let err = BSpline::new(basis, vec![vec![0.0]; 6]).unwrap_err();
+    assert!(matches!(&err, Error::Sequence { reason, .. } if reason.contains("jump")), "{err}");
+    let kink = vec![0.0, 0.0, 0.0, 0.5, 0.5, 1.0, 1.0, 1.0];
+    let basis = BSplineBasis::new(3, 5, (0.0, 1.0), Knots::Custom(kink)).unwrap();
+    let curve = BSpline::new(basis, vec![vec![0.0], vec![1.0], vec![0.0], vec![1.0], vec![0.0]]);
+    assert_eq!(curve.unwrap().continuity(), Continuity::C(0));
 }

@@ -67,23 +67,37 @@ fn lines_interpolate_position_and_orientation_within_the_limits() {
 fn arcs_keep_their_radius() {
     let start = Pose::new(Rotation3::identity(), Vector3::new(0.5, 0.0, 0.2));
     let center = Vector3::new(0.3, 0.0, 0.2);
-    let arc = CartesianArc::new(
-        &start,
-        &center,
-        &Vector3::z(),
-        std::f64::consts::FRAC_PI_2,
-        &limits(None),
-    )
-    .unwrap();
-    for i in 0..=100 {
-        let (pose, v) = arc.pose_at(arc.duration() * i as f64 / 100.0);
-        assert!(((pose.translation - center).norm() - 0.2).abs() < 1e-12);
-        assert!(v.linear.dot(&(pose.translation - center)).abs() < 1e-12, "tangent");
-        assert!(v.linear.norm() <= 0.5 + 1e-9);
+    let mut durations = Vec::new();
+    for jerk in [None, Some((2.0, 4.0))] {
+        let arc = CartesianArc::new(
+            &start,
+            &center,
+            &Vector3::z(),
+            std::f64::consts::FRAC_PI_2,
+            &limits(jerk),
+        )
+        .unwrap();
+        let n = 2000;
+        let h = arc.duration() / n as f64;
+        let mut previous = None;
+        for i in 0..=n {
+            let (pose, v) = arc.pose_at(h * i as f64);
+            assert!(((pose.translation - center).norm() - 0.2).abs() < 1e-12);
+            assert!(v.linear.dot(&(pose.translation - center)).abs() < 1e-12, "tangent");
+            assert!(v.linear.norm() <= 0.5 + 1e-9 && v.angular.norm() <= 1.0 + 1e-9);
+            if let Some(w) = previous {
+                // Tangential acceleration within the linear limit, the jerk-limited one smooth.
+                let dv: f64 = v.linear.norm() - w;
+                assert!(dv.abs() / h <= 1.0 + 1e-6, "{jerk:?} at step {i}");
+            }
+            previous = Some(v.linear.norm());
+        }
+        let (end, _) = arc.pose_at(arc.duration());
+        assert!((end.translation - Vector3::new(0.3, 0.2, 0.2)).norm() < 1e-12);
+        assert!((end.rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        durations.push(arc.duration());
     }
-    let (end, _) = arc.pose_at(arc.duration());
-    assert!((end.translation - Vector3::new(0.3, 0.2, 0.2)).norm() < 1e-12);
-    assert!((end.rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!(durations[1] > durations[0], "limiting the jerk takes longer: {durations:?}");
     assert!(CartesianArc::new(&start, &center, &Vector3::zeros(), 1.0, &limits(None)).is_err());
 }
 
@@ -130,4 +144,43 @@ fn bounded_deviation_on_the_puma() {
         bounded_deviation(&model, tool, (&w0, &far), &qa, &mut ik, &DeviationOptions::default())
             .unwrap_err();
     assert!(matches!(err, Error::Unreachable { .. }), "{err}");
+    // The notes' other difficulties. A start at the wrist singularity (θ5 = 0):
+    let mut q_sing = qa;
+    q_sing[4] = 0.0;
+    forward_kinematics(&model, &mut data, &q_sing);
+    let w_sing = frame_pose(&model, &data, tool);
+    let err = bounded_deviation(
+        &model,
+        tool,
+        (&w_sing, &w1),
+        &q_sing,
+        &mut ik,
+        &DeviationOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::Singular { parameter, .. } if parameter == 0.0), "{err}");
+    // A knot whose IK solution lands away from its joint-space seed counts as a branch change
+    // (made certain here by allowing no step at all).
+    let strict =
+        DeviationOptions { epsilon: 1e-6, max_joint_step: 1e-12, ..DeviationOptions::default() };
+    let err = bounded_deviation(&model, tool, (&w0, &w1), &qa, &mut ik, &strict).unwrap_err();
+    assert!(
+        matches!(err, Error::ConfigurationChange { parameter, .. } if parameter == 0.5),
+        "{err}"
+    );
+    // Bad input is an error, not a panic.
+    let nan = DeviationOptions { singular_value: f64::NAN, ..DeviationOptions::default() };
+    assert!(matches!(
+        bounded_deviation(&model, tool, (&w0, &w1), &qa, &mut ik, &nan),
+        Err(Error::NotPositive { .. })
+    ));
+    let options = DeviationOptions::default();
+    assert!(matches!(
+        bounded_deviation(&model, tool, (&w0, &w1), &qa[..5], &mut ik, &options),
+        Err(Error::Dimension { .. })
+    ));
+    assert!(matches!(
+        bounded_deviation(&model, 10_000, (&w0, &w1), &qa, &mut ik, &options),
+        Err(Error::Dimension { .. })
+    ));
 }

@@ -40,7 +40,7 @@ fn durations_match_ruckig_and_limits_hold() {
         };
         // The fixtures keep starts from which every limit can hold (a start whose acceleration
         // carries the velocity past its limit forces an overshoot while braking).
-        if let Some(v) = first_violation(&motion, &bounds, 1e-12) {
+        if let Some(v) = first_violation(&motion, &bounds, 1e-12).unwrap() {
             panic!("case {i}: {v:?}");
         }
     }

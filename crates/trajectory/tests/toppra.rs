@@ -4,7 +4,8 @@
 //! through Pinocchio's RNEA), linkwork builds the same spline (to 1e-9), its durations at 1000
 //! intervals are no longer than TOPP-RA's at 5000 gridpoints × 1.01, and no limit is exceeded
 //! anywhere: exactly on the polynomial pieces for velocity and acceleration, and on 10 000 torque
-//! samples (within 1e-6 relative; see the `topp` module docs for the torque bound).
+//! samples (to rounding, 1e-9 relative; also at 100 intervals; see the `topp` module docs for the
+//! torque bound).
 #![allow(missing_docs, clippy::unwrap_used, clippy::needless_range_loop)]
 
 mod common;
@@ -60,13 +61,20 @@ fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
             acceleration: Some(c.max_acceleration.clone()),
             jerk: None,
         };
-        if let Some(v) = first_violation(&motion, &limits, 1e-9) {
+        if let Some(v) = first_violation(&motion, &limits, 1e-9).unwrap() {
             panic!("case {i}: {v:?}");
         }
         if let Some(tmax) = &c.max_torque {
-            let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+            // Rounding only: the torque bound keeps a margin for the cubic remainder.
+            let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-9)).collect();
             let report = torques(&panda, &motion, &loose, 10_000).unwrap();
             assert_eq!(report.first_violation, None, "case {i}");
+            // Also on a coarse grid, where the remainder is a thousand times larger.
+            let mut coarse = options;
+            coarse.intervals = 100;
+            let rough = TimeOptimal::with_options(&c.path, &coarse).unwrap();
+            let report_coarse = torques(&panda, &rough, &loose, 10_000).unwrap();
+            assert_eq!(report_coarse.first_violation, None, "case {i} at 100 intervals");
             // The torque limits bind: the result is not merely kinematically limited.
             let peak = report.max.iter().zip(tmax).map(|(m, t)| m / t).fold(0.0, f64::max);
             assert!(peak > 0.99, "case {i}: peak torque ratio {peak}");

@@ -134,6 +134,42 @@ fn synchronised_joints_finish_together_and_phase_sync_stays_on_the_line() {
 }
 
 #[test]
+fn time_synchronised_moves_between_moving_states() {
+    let mut rng = Rng::seed_from_u64(5);
+    let mut checked = 0;
+    for _ in 0..200 {
+        let n = 5;
+        let q0: Vec<f64> = (0..n).map(|_| rng.uniform_range(-2.0, 2.0)).collect();
+        let q1: Vec<f64> = (0..n).map(|_| rng.uniform_range(-2.0, 2.0)).collect();
+        let vm: Vec<f64> = (0..n).map(|_| rng.uniform_range(0.5, 3.0)).collect();
+        let am: Vec<f64> = (0..n).map(|_| rng.uniform_range(0.5, 6.0)).collect();
+        // Boundary velocities within a third of the limit.
+        let v0: Vec<f64> = vm.iter().map(|v| v * rng.uniform_range(-0.3, 0.3)).collect();
+        let v1: Vec<f64> = vm.iter().map(|v| v * rng.uniform_range(-0.3, 0.3)).collect();
+        let Ok(m) = TrapezoidMove::new((&q0, &v0), (&q1, &v1), &vm, &am, Synchronization::Time)
+        else {
+            // Some boundary pairs leave no common duration (a joint that must overshoot
+            // cannot be slowed to every time); those are typed errors, checked below.
+            continue;
+        };
+        checked += 1;
+        let slowest = (0..n)
+            .map(|k| Trapezoid::new(q0[k], q1[k], v0[k], v1[k], vm[k], am[k]).unwrap().duration())
+            .fold(0.0, f64::max);
+        assert!(m.duration() >= slowest - 1e-12);
+        for k in 0..n {
+            let p = m.profile(k);
+            assert!((p.duration() - m.duration()).abs() < 1e-9, "joint {k} arrives with the rest");
+            let (start, end) = (p.eval(0.0), p.eval(m.duration()));
+            assert!((start[0] - q0[k]).abs() < 1e-12 && (start[1] - v0[k]).abs() < 1e-12);
+            assert!((end[0] - q1[k]).abs() < 1e-9 && (end[1] - v1[k]).abs() < 1e-9, "joint {k}");
+            check_limits(p, vm[k], am[k]);
+        }
+    }
+    assert!(checked > 100, "only {checked} of 200 moves were feasible");
+}
+
+#[test]
 fn bad_input_names_the_joint() {
     let ok = [1.0, 1.0];
     let err = TrapezoidMove::rest_to_rest(

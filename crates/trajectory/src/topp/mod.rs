@@ -24,13 +24,16 @@
 //! **Torque.** With the robot's inverse dynamics the torque along the path is
 //! `τ(s) = a(s) u + b(s) x + c(s)` with `a = M(q) q′`, `b = M(q) q″ + C(q, q′) q′` and `c = g(q)`,
 //! each from one RNEA call (`a = RNEA(q, 0, q′) − g`, `b = RNEA(q, q′, q″) − g`). These are not
-//! polynomials, so on each interval they are evaluated at both ends and the midpoint, and the
-//! torque's quadratic through those three values is kept within the limit everywhere: a quadratic
-//! exceeds the largest of its three node values by at most `|τ₀ − 2τ_m + τ₁| / 8` (its deviation
-//! from the chords), so `±τ_k ± (τ₀ − 2τ_m + τ₁)/8 ≤ τ_max` at the three nodes — still linear in
-//! `(x_i, u_i)`. What remains is the cubic remainder of `τ(s)`, third order in the interval length;
-//! the tests re-sample the torque densely and find it within 1e-6 relative on the reference paths
-//! at 1000 intervals (see `tests/toppra.rs`).
+//! polynomials, so on each interval they are evaluated at both ends, the midpoint and a quarter
+//! point, and three terms keep the torque within its limit, all linear in `(x_i, u_i)`: the values
+//! at the ends and the midpoint; the excess of the quadratic through them over its node values,
+//! at most `|τ₀ − 2τ_m + τ₁| / 8` (its deviation from the chords); and the quadratic's
+//! interpolation error `|τ‴| h³/(9√3)` (`h = Δ/2`), with `τ‴` estimated by the third divided
+//! difference over the four nodes and taken four times over. The last is an estimate, not a
+//! proof — `τ(s)` is not a polynomial — but it is third order in the interval length and
+//! overestimates the remainder fourfold: on the reference paths no torque sample exceeds its
+//! limit beyond rounding (1e-9 relative) at 100 or 1000 intervals (`tests/toppra.rs`), where the
+//! quadratic alone went 1.2e-7 over at 1000.
 
 mod rows;
 mod stage;
@@ -47,6 +50,9 @@ use stage::{Constraints, Interval, controllable, u_range};
 
 #[cfg(doc)]
 use crate::CubicSpline;
+
+/// The most grid intervals [`TimeOptimal`] takes (its stage constraints need a few kB each).
+pub const MAX_INTERVALS: usize = 100_000;
 
 /// Joint torque limits for [`TimeOptimal`]: the robot whose inverse dynamics gives the torques
 /// (its nq = nv = the path's dimension: revolute and prismatic joints) and the largest `|τ_j|`
@@ -72,7 +78,8 @@ pub struct TimeOptimalOptions<'a> {
     pub start_speed: f64,
     /// `ṡ` at the end (≥ 0).
     pub end_speed: f64,
-    /// Grid intervals of uniform length in `s` (the pieces' joins are added to the grid).
+    /// Grid intervals of uniform length in `s` (the pieces' joins are added to the grid), 1 to
+    /// [`MAX_INTERVALS`].
     pub intervals: usize,
 }
 
@@ -149,10 +156,10 @@ impl TimeOptimal {
                 return Err(Error::NotPositive { what: format!("{what} (≥ 0)"), value: v });
             }
         }
-        if options.intervals == 0 {
+        if !(1..=MAX_INTERVALS).contains(&options.intervals) {
             return Err(Error::Sequence {
                 what: "intervals".into(),
-                reason: "need at least one".into(),
+                reason: format!("need 1 to {MAX_INTERVALS}, got {}", options.intervals),
             });
         }
         if path.continuity() < Continuity::C(1) {
@@ -181,8 +188,26 @@ impl TimeOptimal {
                 });
             }
         }
-        let pieces = path.pieces();
+        // Zero-length pieces (a phase of duration 0) carry nothing.
+        let pieces: Vec<PolynomialPiece> =
+            path.pieces().into_iter().filter(|p| p.end != p.start).collect();
+        if pieces.is_empty() {
+            return Err(Error::Sequence { what: "path".into(), reason: "has no pieces".into() });
+        }
         for (p, piece) in pieces.iter().enumerate() {
+            if piece.polynomials.len() != n {
+                return Err(Error::Dimension {
+                    what: format!("path piece {p}"),
+                    expected: n,
+                    found: piece.polynomials.len(),
+                });
+            }
+            if !(piece.start.is_finite() && piece.end.is_finite() && piece.end > piece.start) {
+                return Err(Error::Sequence {
+                    what: "path".into(),
+                    reason: format!("piece {p} spans [{}, {}]", piece.start, piece.end),
+                });
+            }
             for (k, poly) in piece.polynomials.iter().enumerate() {
                 if poly.coefficients().iter().any(|c| !c.is_finite()) {
                     return Err(Error::NotFinite {

@@ -25,17 +25,21 @@ pub(super) struct Geometry<'p> {
     derivatives: Vec<Vec<(Polynomial, Polynomial)>>,
 }
 
-/// Scratch for the torque coefficients at one node: `q`, `q′`, `q″`, zeros.
+/// Scratch for the torque coefficients at one node: `q`, `q′`, `q″`, zeros, and `g(q)`,
+/// `RNEA(q, 0, q′)`.
 pub(super) struct Node {
     q: Vec<f64>,
     d1: Vec<f64>,
     d2: Vec<f64>,
     zero: Vec<f64>,
+    c: Vec<f64>,
+    a: Vec<f64>,
 }
 
 impl Node {
     pub(super) fn new(n: usize) -> Self {
-        Node { q: vec![0.0; n], d1: vec![0.0; n], d2: vec![0.0; n], zero: vec![0.0; n] }
+        let zeros = || vec![0.0; n];
+        Node { q: zeros(), d1: zeros(), d2: zeros(), zero: zeros(), c: zeros(), a: zeros() }
     }
 }
 
@@ -152,48 +156,68 @@ impl<'p> Geometry<'p> {
     ) {
         let n = node.q.len();
         let delta = s1 - s0;
-        // τ_k = α x_i + β u + γ at the three nodes, per joint.
-        let mut tau = vec![[(0.0f64, 0.0f64, 0.0f64); 3]; n];
-        for (k, (s, dx)) in
-            [(s0, 0.0), (0.5 * (s0 + s1), delta), (s1, 2.0 * delta)].into_iter().enumerate()
-        {
-            let local = s - self.pieces[piece].start;
+        // The nodes in σ = s − s0: both ends, the midpoint, and a quarter point for the
+        // third-difference estimate of the cubic remainder.
+        let sigma = [0.0, 0.5 * delta, delta, 0.25 * delta];
+        // τ_k = α x_i + β u + γ at each node, per joint.
+        let mut tau = vec![[(0.0f64, 0.0f64, 0.0f64); 4]; n];
+        for (k, &t) in sigma.iter().enumerate() {
+            let local = s0 + t - self.pieces[piece].start;
             for j in 0..n {
                 let [p, d1, d2, _] = self.pieces[piece].polynomials[j].eval_derivatives(local);
                 node.q[j] = p;
                 node.d1[j] = d1;
                 node.d2[j] = d2;
             }
-            let c: Vec<f64> = gravity(limits.model, data, &node.q).iter().copied().collect();
-            let a: Vec<f64> =
-                rnea(limits.model, data, &node.q, &node.zero, &node.d1).iter().copied().collect();
-            let b: Vec<f64> =
-                rnea(limits.model, data, &node.q, &node.d1, &node.d2).iter().copied().collect();
+            node.c.copy_from_slice(gravity(limits.model, data, &node.q).as_slice());
+            node.a.copy_from_slice(
+                rnea(limits.model, data, &node.q, &node.zero, &node.d1).as_slice(),
+            );
+            let b = rnea(limits.model, data, &node.q, &node.d1, &node.d2);
             for j in 0..n {
-                let (aj, bj) = (a[j] - c[j], b[j] - c[j]);
-                // x at the node is x_i + dx·u.
-                tau[j][k] = (bj, aj + bj * dx, c[j]);
+                let (aj, bj, cj) = (node.a[j] - node.c[j], b[j] - node.c[j], node.c[j]);
+                // x at the node is x_i + 2σu.
+                tau[j][k] = (bj, aj + bj * 2.0 * t, cj);
             }
         }
+        // The third divided difference over the four nodes estimates τ‴/6; the quadratic
+        // through the three constrained nodes (h = Δ/2 apart) is then off by at most
+        // |τ‴| h³/(9√3) — taken four times over as the margin.
+        let weights: Vec<f64> = (0..4)
+            .map(|k| 1.0 / (0..4).filter(|&i| i != k).map(|i| sigma[k] - sigma[i]).product::<f64>())
+            .collect();
+        let h = 0.5 * delta;
+        let scale = 4.0 * 6.0 * h.powi(3) / (9.0 * 3f64.sqrt());
         for j in 0..n {
             let limit = limits.max_torque[j];
             if !limit.is_finite() {
                 continue;
             }
-            let [t0, tm, t1] = tau[j];
-            let d2 = (
-                (t0.0 - 2.0 * tm.0 + t1.0) / 8.0,
-                (t0.1 - 2.0 * tm.1 + t1.1) / 8.0,
-                (t0.2 - 2.0 * tm.2 + t1.2) / 8.0,
-            );
+            let [t0, tm, t1, _] = tau[j];
+            let combine = |w: [f64; 4]| {
+                let mut out = (0.0, 0.0, 0.0);
+                for (wk, t) in w.iter().zip(&tau[j]) {
+                    out.0 += wk * t.0;
+                    out.1 += wk * t.1;
+                    out.2 += wk * t.2;
+                }
+                out
+            };
+            // The quadratic's excess over its nodes (|τ₀ − 2τ_m + τ₁|/8) and the remainder.
+            let d2 = combine([0.125, -0.25, 0.125, 0.0]);
+            let w =
+                [weights[0] * scale, weights[1] * scale, weights[2] * scale, weights[3] * scale];
+            let d3 = combine(w);
             for t in [t0, tm, t1] {
                 for sign in [1.0, -1.0] {
                     for curve in [1.0, -1.0] {
-                        rows.push(Row {
-                            alpha: sign * t.0 + curve * d2.0,
-                            beta: sign * t.1 + curve * d2.1,
-                            gamma: limit - sign * t.2 - curve * d2.2,
-                        });
+                        for rest in [1.0, -1.0] {
+                            rows.push(Row {
+                                alpha: sign * t.0 + curve * d2.0 + rest * d3.0,
+                                beta: sign * t.1 + curve * d2.1 + rest * d3.1,
+                                gamma: limit - sign * t.2 - curve * d2.2 - rest * d3.2,
+                            });
+                        }
                     }
                 }
             }

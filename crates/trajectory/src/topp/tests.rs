@@ -31,7 +31,7 @@ fn never_exceeds_a_limit_and_converges_with_the_grid() {
     for intervals in [50, 200, 1000, 4000] {
         let t = TimeOptimal::new(&p, &vm, &am, intervals).unwrap();
         // Exact on the composed pieces, and densely sampled.
-        assert_eq!(first_violation(&t, &limits, 1e-9), None, "{intervals} intervals");
+        assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None, "{intervals} intervals");
         let mut s = Sample::zeros(3);
         for i in 0..=5_000 {
             t.sample_into(t.duration() * i as f64 / 5_000.0, &mut s);
@@ -60,7 +60,7 @@ fn given_path_speeds_at_both_ends() {
     let t = TimeOptimal::with_options(&p, &options).unwrap();
     let limits =
         Limits { velocity: Some(vm.to_vec()), acceleration: Some(am.to_vec()), jerk: None };
-    assert_eq!(first_violation(&t, &limits, 1e-9), None);
+    assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
     // q̇ = q′(s) ṡ at both ends.
     let (start, end) = (t.sample(0.0), t.sample(t.duration()));
     let (q0, q1) = (p.sample(0.0), p.sample(p.duration()));
@@ -103,8 +103,20 @@ fn any_c1_polynomial_path_and_bad_input() {
     let t = TimeOptimal::new(&bezier, &vm, &am, 200).unwrap();
     let limits =
         Limits { velocity: Some(vm.to_vec()), acceleration: Some(am.to_vec()), jerk: None };
-    assert_eq!(first_violation(&t, &limits, 1e-9), None);
+    assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
     assert!((t.sample(t.duration()).position[1] - 1.5).abs() < 1e-9);
+    // A trapezoidal move (C¹, quadratic pieces, zero-length phases dropped) is a path too.
+    let trapezoid = crate::TrapezoidMove::rest_to_rest(
+        &[0.0, 0.0],
+        &[1.0, 0.5],
+        &[1.0, 1.0],
+        &[1.0, 1.0],
+        crate::Synchronization::Phase,
+    )
+    .unwrap();
+    let t = TimeOptimal::new(&trapezoid, &vm, &am, 100).unwrap();
+    assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
+    assert!((t.sample(t.duration()).position[0] - 1.0).abs() < 1e-9);
     // A path whose tangent jumps is refused, as are bad limits and grids.
     let line = crate::LinearInterpolation::new(&[0.0, 0.0], &[1.0, 1.0], &[1.0, 1.0], 0.1).unwrap();
     assert!(matches!(TimeOptimal::new(&line, &vm, &am, 10), Err(Error::Sequence { .. })));
@@ -144,7 +156,7 @@ fn torque_limits_bind_and_gravity_beyond_them_is_not_traversable() {
     options.torque = Some(TorqueLimits { model: &model, max_torque: &tmax });
     let slow = TimeOptimal::with_options(&p, &options).unwrap();
     assert!(slow.duration() > free.duration());
-    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-6)).collect();
+    let loose: Vec<f64> = tmax.iter().map(|t| t * (1.0 + 1e-9)).collect();
     let report = crate::torque::torques(&model, &slow, &loose, 8000).unwrap();
     assert_eq!(report.first_violation, None);
     assert!(report.max.iter().zip(&tmax).any(|(m, t)| m / t > 0.99), "{:?}", report.max);

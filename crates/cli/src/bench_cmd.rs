@@ -172,6 +172,8 @@ fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
         ("trapezoid_phase_7dof", Synchronization::Phase),
         ("trapezoid_time_7dof", Synchronization::Time),
     ] {
+        // Each timed call repeats one that has succeeded, so the timing is of real work.
+        TrapezoidMove::rest_to_rest(&q0, &q1, &vm, &am, sync)?;
         push(
             name,
             time_per_call(|| {
@@ -181,6 +183,7 @@ fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
     }
     let waypoints: Vec<Vec<f64>> = (0..20).map(|_| vector(-2.0, 2.0)).collect();
     let times: Vec<f64> = (0..20).map(|i| i as f64 * 0.5).collect();
+    CubicSpline::new(&waypoints, &times, WaypointVelocities::continuous_at_rest(7))?;
     push(
         "cubic_spline_7x20",
         time_per_call(|| {
@@ -192,6 +195,7 @@ fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
     );
     let points: Vec<Vec<f64>> = (0..200).map(|_| vector(-2.0, 2.0)).collect();
     let t200: Vec<f64> = (0..200).map(|i| i as f64 * 0.05).collect();
+    BSpline::interpolate(&points, &t200, 4)?;
     push(
         "bspline_interpolate_200",
         time_per_call(|| {
@@ -202,6 +206,7 @@ fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {
     let path_points: Vec<Vec<f64>> = (0..8).map(|_| vector(-1.5, 1.5)).collect();
     let knots: Vec<f64> = (0..8).map(f64::from).collect();
     let path = CubicSpline::new(&path_points, &knots, WaypointVelocities::continuous_at_rest(7))?;
+    TimeOptimal::new(&path, &vm, &am, 100)?;
     push(
         "time_optimal_7dof_100",
         time_per_call(|| {

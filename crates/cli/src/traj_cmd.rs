@@ -151,40 +151,25 @@ enum Spec {
     },
 }
 
-/// The generator built from a spec, and whether its maxima are exact (polynomial pieces).
-enum Built {
-    Exact(Box<dyn PiecewisePolynomial>),
-    Sampled(Box<dyn Trajectory>),
-}
-
-impl Built {
-    fn trajectory(&self) -> &dyn Trajectory {
-        match self {
-            Built::Exact(t) => t.as_ref() as &dyn PiecewisePolynomial as &dyn Trajectory,
-            Built::Sampled(t) => t.as_ref(),
-        }
-    }
-}
-
 fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
     v.clone().unwrap_or_else(|| vec![0.0; n])
 }
 
-fn build(spec: &Spec) -> Result<Built> {
+fn build(spec: &Spec) -> Result<Box<dyn PiecewisePolynomial>> {
     Ok(match spec {
         Spec::Linear { a, b, max_velocity, period } => {
-            Built::Exact(Box::new(LinearInterpolation::new(a, b, max_velocity, *period)?))
+            Box::new(LinearInterpolation::new(a, b, max_velocity, *period)?)
         }
         Spec::Trapezoid { q0, q1, v0, v1, max_velocity, max_acceleration, sync } => {
             let n = q0.len();
             let sync = sync.map_or(Synchronization::Time, Into::into);
-            Built::Exact(Box::new(TrapezoidMove::new(
+            Box::new(TrapezoidMove::new(
                 (q0, &or_zeros(v0, n)),
                 (q1, &or_zeros(v1, n)),
                 max_velocity,
                 max_acceleration,
                 sync,
-            )?))
+            )?)
         }
         Spec::JerkLimited { start, target, max_velocity, max_acceleration, max_jerk, sync } => {
             let limits = JerkLimits {
@@ -193,30 +178,25 @@ fn build(spec: &Spec) -> Result<Built> {
                 jerk: max_jerk.clone(),
             };
             let sync = sync.map_or(Synchronization::Time, Into::into);
-            Built::Exact(Box::new(JerkLimited::new(
-                &start.state(),
-                &target.state(),
-                &limits,
-                sync,
-            )?))
+            Box::new(JerkLimited::new(&start.state(), &target.state(), &limits, sync)?)
         }
         Spec::Cubic { q0, qf, v0, vf, duration } => {
             let n = q0.len();
-            Built::Exact(Box::new(PolynomialSegment::cubic(
+            Box::new(PolynomialSegment::cubic(
                 q0,
                 qf,
                 &or_zeros(v0, n),
                 &or_zeros(vf, n),
                 *duration,
-            )?))
+            )?)
         }
         Spec::Quintic { q0, qf, v0, vf, a0, af, duration } => {
             let n = q0.len();
-            Built::Exact(Box::new(PolynomialSegment::quintic(
+            Box::new(PolynomialSegment::quintic(
                 (q0, &or_zeros(v0, n), &or_zeros(a0, n)),
                 (qf, &or_zeros(vf, n), &or_zeros(af, n)),
                 *duration,
-            )?))
+            )?)
         }
         Spec::FormalTime { a, b, duration, blend } => {
             let blend = match blend.as_deref() {
@@ -224,7 +204,7 @@ fn build(spec: &Spec) -> Result<Built> {
                 Some("cubic") => Blend::Cubic,
                 Some(other) => bail!("unknown blend \"{other}\" (cubic or quintic)"),
             };
-            Built::Sampled(Box::new(FormalTime::new(a, b, *duration, blend)?))
+            Box::new(FormalTime::new(a, b, *duration, blend)?)
         }
         Spec::Spline { waypoints, times, velocities } => {
             let n = waypoints.first().map_or(0, Vec::len);
@@ -239,10 +219,10 @@ fn build(spec: &Spec) -> Result<Built> {
                 },
                 Some(VelocitiesSpec::Given(v)) => WaypointVelocities::Given(v.clone()),
             };
-            Built::Exact(Box::new(CubicSpline::new(waypoints, times, v)?))
+            Box::new(CubicSpline::new(waypoints, times, v)?)
         }
         Spec::Bspline { points, times, order } => {
-            Built::Sampled(Box::new(BSpline::interpolate(points, times, order.unwrap_or(4))?))
+            Box::new(BSpline::interpolate(points, times, order.unwrap_or(4))?)
         }
         Spec::TimeOptimal {
             waypoints,
@@ -273,7 +253,7 @@ fn build(spec: &Spec) -> Result<Built> {
             if let (Some(model), Some(max_torque)) = (&model, max_torque) {
                 options.torque = Some(TorqueLimits { model, max_torque });
             }
-            Built::Exact(Box::new(TimeOptimal::with_options(&path, &options)?))
+            Box::new(TimeOptimal::with_options(&path, &options)?)
         }
     })
 }
@@ -307,44 +287,22 @@ fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
 }
 
-fn sampled_maxima(times: &[f64], m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Maximum> {
-    (0..m.ncols())
-        .map(|k| {
-            let (i, v) = m.column(k).iter().enumerate().fold((0, 0.0f64), |(bi, bv), (i, v)| {
-                if v.abs() > bv.abs() { (i, *v) } else { (bi, bv) }
-            });
-            Maximum { value: v.abs(), time: times[i] }
-        })
-        .collect()
-}
-
 pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
     if !(args.dt.is_finite() && args.dt > 0.0) {
         bail!("--dt must be positive, got {}", args.dt);
     }
     let spec: Spec = read_json(&args.spec)?;
     let built = build(&spec).with_context(|| format!("{}", args.spec.display()))?;
-    let t = built.trajectory();
+    let t: &dyn Trajectory = built.as_ref();
     let series: TimeSeries = sample_series(t, args.dt)?;
-    let (method, maxima) = match &built {
-        Built::Exact(p) => {
-            let exact = |order| {
-                max_abs_derivative(p.as_ref(), order)
-                    .into_iter()
-                    .map(|e| Maximum { value: e.value.abs(), time: e.time })
-                    .collect::<Vec<_>>()
-            };
-            ("exact", [exact(1), exact(2), exact(3)])
-        }
-        Built::Sampled(_) => (
-            "sampled",
-            [
-                sampled_maxima(&series.times, &series.velocity),
-                sampled_maxima(&series.times, &series.acceleration),
-                sampled_maxima(&series.times, &series.jerk),
-            ],
-        ),
+    // Exact for every generator: each is made of polynomial pieces.
+    let exact = |order| {
+        max_abs_derivative(built.as_ref(), order)
+            .into_iter()
+            .map(|e| Maximum { value: e.value.abs(), time: e.time })
+            .collect::<Vec<_>>()
     };
+    let (method, maxima) = ("exact", [exact(1), exact(2), exact(3)]);
     let [max_velocity, max_acceleration, max_jerk] = maxima;
     let output = Output {
         duration: t.duration(),

@@ -2,7 +2,7 @@
 //!
 //! | name | what |
 //! | --- | --- |
-//! | `trajectory/jerk_limited/7dof` | [`JerkLimited::new`] on the 300 Ruckig fixture problems, cycled (Ruckig ≈ 8 µs per 7-DoF case on this machine, per the issue) |
+//! | `trajectory/jerk_limited/7dof` | [`JerkLimited::new`] on the 300 Ruckig fixture problems, cycled |
 //! | `trajectory/jerk_limited_sample/7dof` | one `sample_into` of such a motion |
 //! | `trajectory/trapezoid_phase/7dof` | a phase-synchronised trapezoidal move |
 //! | `trajectory/trapezoid_time/7dof` | a time-synchronised one (per-joint bisection) |

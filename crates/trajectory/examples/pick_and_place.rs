@@ -34,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         motion.legs().len()
     );
     for (k, leg) in motion.legs().iter().enumerate() {
-        let t = motion.start(k);
+        let t = motion.starts()[k];
         let s = motion.sample(t);
         forward_kinematics(&model, &mut data, s.position.as_slice());
         let p = frame_pose(&model, &data, tool).translation;
@@ -58,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     assert_eq!(first_violation(&legs[legs.len() - 1], &bound(&approach), 1e-9)?, None);
     assert_eq!(first_violation(&motion, &bound(&full), 1e-9)?, None);
     // No stop at the waypoints of the transfer.
-    assert!(motion.sample(motion.start(2)).velocity.norm() > 0.1);
+    assert!(motion.sample(motion.starts()[2]).velocity.norm() > 0.1);
     let tau = torques(&model, &motion, &[f64::INFINITY; 6], 4000)?;
     println!("  peak |τ| (N·m): {:.2?}", tau.max);
     Ok(())

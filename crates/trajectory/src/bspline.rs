@@ -12,6 +12,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result, ensure_finite};
+use crate::polynomial::Polynomial;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 
 /// The highest order (degree + 1) supported: evaluation works in fixed stack buffers.
@@ -38,8 +39,9 @@ pub struct BSplineBasis {
 }
 
 impl BSplineBasis {
-    /// The basis of `order` (1 ≤ k ≤ [`MAX_ORDER`]) for `count` control points (≥ k) on
-    /// `range = [start, end]` with the given knot layout.
+    /// The basis of `order` (1 ≤ k ≤ [`MAX_ORDER`]) for `count` control points (≥ k) on the
+    /// parameter `range = [start, end]` (s, when the curve is a trajectory: its time runs from 0
+    /// at `start`) with the given knot layout.
     ///
     /// # Errors
     /// [`Error::Sequence`] for an order out of range, too few control points, a range that is
@@ -294,7 +296,8 @@ impl BSpline {
 
     /// Least-squares approximation of `data` at `times` with `count` control points of order
     /// `order` on clamped uniform knots over the data's range, minimising
-    /// `Σ |r(t_i) − q_i|² + λ ∫ |r''(t)|² dt` (`smoothing` = λ ≥ 0; 0 is plain least squares).
+    /// `Σ |r(t_i) − q_i|² + λ ∫ |r''(t)|² dt` (`smoothing` = λ ≥ 0, in s³ when the times are in
+    /// s, so that both terms are in squared data units; 0 is plain least squares).
     ///
     /// # Errors
     /// As [`interpolate`](Self::interpolate), and [`Error::Sequence`] when the data cannot
@@ -525,6 +528,50 @@ fn bending_gram(basis: &BSplineBasis) -> DMatrix<f64> {
         }
     }
     g
+}
+
+impl crate::limits::PiecewisePolynomial for BSpline {
+    /// One piece per knot span of the domain: coordinate c is `Σ_i x⁽ⁱ⁾(t_j) (t − t_j)^i / i!`,
+    /// the span's Taylor expansion (degree k − 1), from the derivative curves.
+    fn pieces(&self) -> Vec<crate::limits::PolynomialPiece> {
+        let k = self.basis().order;
+        // Derivative curves up to order k − 1 (four are kept; higher orders are built here).
+        let mut levels: Vec<(BSplineBasis, Vec<Vec<f64>>)> = self.levels.clone();
+        while levels.len() < k {
+            let (b, c) = match levels.last() {
+                Some((b, c)) => derivative(b, c),
+                None => return Vec::new(),
+            };
+            levels.push((b, c));
+        }
+        let (lo, hi) = self.basis().domain();
+        let mut breaks: Vec<f64> =
+            self.basis().knots.iter().copied().filter(|&t| t >= lo && t <= hi).collect();
+        breaks.dedup();
+        let n = self.dim();
+        let mut value = vec![0.0; n];
+        breaks
+            .windows(2)
+            .map(|w| {
+                let mut coefficients = vec![vec![0.0; k]; n];
+                let mut factorial = 1.0;
+                for (i, level) in levels.iter().take(k).enumerate() {
+                    if i > 0 {
+                        factorial *= i as f64;
+                    }
+                    eval_level(level, w[0], &mut value);
+                    for c in 0..n {
+                        coefficients[c][i] = value[c] / factorial;
+                    }
+                }
+                crate::limits::PolynomialPiece {
+                    start: w[0] - lo,
+                    end: w[1] - lo,
+                    polynomials: coefficients.into_iter().map(Polynomial::new).collect(),
+                }
+            })
+            .collect()
+    }
 }
 
 impl Trajectory for BSpline {

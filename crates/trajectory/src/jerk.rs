@@ -205,9 +205,10 @@ impl JerkLimited {
     }
 
     /// Per joint, the durations (s) of its seven phases, after any braking phase Ruckig adds
-    /// when the start state is beyond the limits' reach.
-    pub fn phases(&self, joint: usize) -> [f64; 7] {
-        self.profiles.get_profiles()[0][joint].t
+    /// when the start state is beyond the limits' reach; `None` for a joint index ≥ the
+    /// dimension.
+    pub fn phases(&self, joint: usize) -> Option<[f64; 7]> {
+        self.profiles.get_profiles().first()?.get(joint).map(|p| p.t)
     }
 }
 
@@ -275,7 +276,8 @@ mod tests {
         // a/j + v/a = 0.2 + 0.5 = 0.7 s, covering 0.7 rad on each ramp; the cruise is
         // (2 − 0.7)/1 = 1.3 s: T = 2.7 s.
         assert!((m.duration() - 2.7).abs() < 1e-9, "{}", m.duration());
-        let p = m.phases(0);
+        let p = m.phases(0).unwrap();
+        assert!(m.phases(2).is_none());
         assert!(
             (p[0] - 0.2).abs() < 1e-9 && (p[1] - 0.3).abs() < 1e-9 && (p[3] - 1.3).abs() < 1e-9
         );

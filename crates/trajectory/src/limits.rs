@@ -462,4 +462,51 @@ mod tests {
             assert!((piece.polynomials[0].eval(t) - b.sample(t).position[0]).abs() < 1e-13);
         }
     }
+
+    /// The pieces of `t` reproduce its samples: position, velocity, acceleration and jerk.
+    fn pieces_match_samples(t: &dyn PiecewisePolynomial, tolerance: f64) {
+        let pieces = t.pieces();
+        assert!((pieces[0].start).abs() < 1e-15);
+        assert!((pieces[pieces.len() - 1].end - t.duration()).abs() < 1e-12);
+        for piece in &pieces {
+            for i in 0..=20 {
+                let time =
+                    piece.start + (piece.end - piece.start) * (0.01 + 0.98 * i as f64 / 20.0);
+                let s = t.sample(time);
+                for (k, p) in piece.polynomials.iter().enumerate() {
+                    let d = p.eval_derivatives(time - piece.start);
+                    let want = [s.position[k], s.velocity[k], s.acceleration[k], s.jerk[k]];
+                    for order in 0..4 {
+                        let scale = 1.0 + want[order].abs();
+                        assert!(
+                            (d[order] - want[order]).abs() < tolerance * scale,
+                            "order {order} at {time}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn formal_time_and_b_splines_are_polynomial_pieces() {
+        for blend in [crate::Blend::Cubic, crate::Blend::Quintic] {
+            let f = crate::FormalTime::new(&[0.0, 1.0], &[2.0, -1.0], 1.5, blend).unwrap();
+            pieces_match_samples(&f, 1e-12);
+            // Its largest velocity, exactly: the blend's peak slope times |B − A| / T.
+            let peak = match blend {
+                crate::Blend::Cubic => 1.5,
+                crate::Blend::Quintic => 1.875,
+            };
+            let v = max_abs_derivative(&f, 1);
+            assert!((v[0].value.abs() - peak * 2.0 / 1.5).abs() < 1e-12, "{blend:?}");
+        }
+        let points: Vec<Vec<f64>> =
+            (0..9).map(|i| vec![(i as f64).sin(), (0.5 * i as f64).cos()]).collect();
+        let times: Vec<f64> = (0..9).map(|i| 0.3 * i as f64).collect();
+        for order in [2, 3, 4, 5, 6] {
+            let b = crate::BSpline::interpolate(&points, &times, order).unwrap();
+            pieces_match_samples(&b, 1e-9);
+        }
+    }
 }

@@ -12,25 +12,28 @@ use crate::trajectory::{Sample, Trajectory};
 /// The relative tolerance of the adaptive quadratures.
 pub const QUADRATURE_TOLERANCE: f64 = 1e-12;
 
-/// Curvature from velocity and acceleration of any dimension (len n each), the notes' second
-/// form: `κ = √(|q̇|² |q̈|² − (q̇·q̈)²) / |q̇|³`. `None` where the velocity vanishes (the curve
-/// has no tangent there).
+/// Curvature from velocity and acceleration of any dimension (len n each, in units of q per s
+/// and per s²), the notes' second form: `κ = √(|q̇|² |q̈|² − (q̇·q̈)²) / |q̇|³`, in 1 per unit of
+/// q (1/m for a tool path). `Ok(None)` where the velocity vanishes (the curve has no tangent
+/// there).
 ///
-/// # Panics
-/// If the lengths differ (a caller bug).
-pub fn curvature(velocity: &[f64], acceleration: &[f64]) -> Option<f64> {
-    assert_eq!(velocity.len(), acceleration.len(), "velocity and acceleration lengths differ");
+/// # Errors
+/// [`Error::Dimension`] if the lengths differ; [`Error::NotFinite`] for NaN or infinities.
+pub fn curvature(velocity: &[f64], acceleration: &[f64]) -> Result<Option<f64>> {
+    crate::error::ensure_len("acceleration", acceleration, velocity.len())?;
+    crate::error::ensure_finite("velocity", velocity)?;
+    crate::error::ensure_finite("acceleration", acceleration)?;
     let vv: f64 = velocity.iter().map(|x| x * x).sum();
     if vv == 0.0 {
-        return None;
+        return Ok(None);
     }
     let aa: f64 = acceleration.iter().map(|x| x * x).sum();
     let va: f64 = velocity.iter().zip(acceleration).map(|(v, a)| v * a).sum();
-    Some((vv * aa - va * va).max(0.0).sqrt() / (vv * vv.sqrt()))
+    Ok(Some((vv * aa - va * va).max(0.0).sqrt() / (vv * vv.sqrt())))
 }
 
-/// Curvature in three dimensions, the notes' first form: `κ = |q̇ × q̈| / |q̇|³`. `None` where the
-/// velocity vanishes.
+/// Curvature in three dimensions, the notes' first form: `κ = |q̇ × q̈| / |q̇|³` (1 per unit of
+/// q). `None` where the velocity vanishes.
 pub fn curvature_3d(velocity: &[f64; 3], acceleration: &[f64; 3]) -> Option<f64> {
     let v = nalgebra::Vector3::from(*velocity);
     let a = nalgebra::Vector3::from(*acceleration);
@@ -38,8 +41,9 @@ pub fn curvature_3d(velocity: &[f64; 3], acceleration: &[f64; 3]) -> Option<f64>
     (speed > 0.0).then(|| v.cross(&a).norm() / (speed * speed * speed))
 }
 
-/// Arc length of `trajectory` over its duration: `∫₀ᵀ |q̇(t)| dt` by adaptive Simpson quadrature
-/// to [`QUADRATURE_TOLERANCE`] (relative).
+/// Arc length of `trajectory` over its duration: `∫₀ᵀ |q̇(t)| dt` (in the units of its
+/// coordinates: m for a tool path, rad for joints) by adaptive Simpson quadrature to
+/// [`QUADRATURE_TOLERANCE`] (relative).
 pub fn arc_length(trajectory: &dyn Trajectory) -> f64 {
     let mut s = Sample::zeros(trajectory.dim());
     integrate(
@@ -52,14 +56,18 @@ pub fn arc_length(trajectory: &dyn Trajectory) -> f64 {
     )
 }
 
-/// Bending energy `∫₀ᵀ κ(t)² |q̇(t)| dt` (adaptive quadrature; instants at rest contribute
-/// nothing).
+/// Bending energy `∫₀ᵀ κ(t)² |q̇(t)| dt = ∫ κ² ds` along the arc length (1 per unit of the
+/// coordinates; adaptive quadrature; instants at rest contribute nothing).
 pub fn bending_energy(trajectory: &dyn Trajectory) -> f64 {
     let mut s = Sample::zeros(trajectory.dim());
     integrate(
         &mut |t| {
             trajectory.sample_into(t, &mut s);
-            let kappa = curvature(s.velocity.as_slice(), s.acceleration.as_slice()).unwrap_or(0.0);
+            // Equal lengths by construction; a non-finite sample contributes nothing.
+            let kappa = curvature(s.velocity.as_slice(), s.acceleration.as_slice())
+                .ok()
+                .flatten()
+                .unwrap_or(0.0);
             kappa * kappa * s.velocity.norm()
         },
         0.0,
@@ -176,7 +184,8 @@ mod tests {
             assert!((l - 2.0 * std::f64::consts::PI * r).abs() < 1e-9, "L = {l}");
             for t in [0.0, 0.4, 2.0, 5.5] {
                 let s = circle.sample(t);
-                let k = curvature(s.velocity.as_slice(), s.acceleration.as_slice()).unwrap();
+                let k =
+                    curvature(s.velocity.as_slice(), s.acceleration.as_slice()).unwrap().unwrap();
                 assert!((k - 1.0 / r).abs() < 1e-12);
                 let v3 = [s.velocity[0], s.velocity[1], 0.0];
                 let a3 = [s.acceleration[0], s.acceleration[1], 0.0];
@@ -199,7 +208,9 @@ mod tests {
         .unwrap();
         assert!((arc_length(&line) - 5.0).abs() < 1e-9);
         assert_eq!(bending_energy(&line), 0.0);
-        assert_eq!(curvature(&[0.0, 0.0], &[1.0, 0.0]), None);
+        assert_eq!(curvature(&[0.0, 0.0], &[1.0, 0.0]).unwrap(), None);
+        assert!(curvature(&[1.0, 0.0], &[1.0]).is_err());
+        assert!(curvature(&[1.0, f64::NAN], &[1.0, 0.0]).is_err());
         assert_eq!(total_motion_time(&[0.5, 1.25, 2.0]).unwrap(), 3.75);
         assert!(total_motion_time(&[0.5, -1.0]).is_err());
     }

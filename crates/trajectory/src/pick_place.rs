@@ -5,13 +5,14 @@
 //! Each leg is a jerk-limited time-optimal motion between states ([`JerkLimited`]), so the whole
 //! is class C2. The lift-off and set-down legs are straight lines in joint space between states
 //! at rest (phase-synchronised), so the gripper leaves and meets the surfaces along them and
-//! changes speed limits at rest. At the waypoints of the transfer the velocity follows the notes' heuristic —
-//! zero where a joint turns back, else the mean of the neighbouring slopes, the slopes from each
-//! leg's synchronised trapezoid time at full speed — scaled to half the velocity limit; the
-//! acceleration there is zero. A leg that cannot end in its chosen state stops at the waypoint
-//! instead.
+//! changes speed limits at rest. The transfer runs under the full limits: at its waypoints the
+//! velocity follows the notes' heuristic — zero where a joint turns back, else the mean of the
+//! neighbouring slopes, the slopes from each leg's synchronised trapezoid time at full speed —
+//! times a gain (0 to 3, whichever makes the transfer fastest) and clamped to the velocity
+//! limit; the acceleration there is zero. A leg that cannot end in its chosen state stops at the
+//! waypoint instead.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::jerk::{JerkLimited, JerkLimits, State};
 use crate::limits::{PiecewisePolynomial, PolynomialPiece};
 use crate::trajectory::{Continuity, Sample, Trajectory};
@@ -45,21 +46,21 @@ impl PickAndPlace {
     ///
     /// # Errors
     /// Configurations of different lengths or not finite, limits that are not positive, or a
-    /// leg that no jerk-limited motion can make ([`Error::Infeasible`] naming the joint).
+    /// leg that no jerk-limited motion can make ([`Error::Infeasible`](crate::Error::Infeasible)
+    /// naming the joint); the errors name the configuration (`pick`, `via[2]`, …).
     pub fn new(spec: &PickAndPlaceSpec, full: &JerkLimits, approach: &JerkLimits) -> Result<Self> {
         let n = spec.pick.len();
         let mut points = vec![spec.lift_off.clone()];
         points.extend(spec.via.iter().cloned());
         points.push(spec.set_down.clone());
-        for (i, p) in [&spec.pick, &spec.place].into_iter().chain(points.iter()).enumerate() {
-            if p.len() != n {
-                return Err(Error::Dimension {
-                    what: format!("configuration {i}"),
-                    expected: n,
-                    found: p.len(),
-                });
-            }
-            crate::error::ensure_finite(&format!("configuration {i}"), p)?;
+        let mut named =
+            vec![("place".to_owned(), &spec.place), ("lift_off".to_owned(), &spec.lift_off)];
+        named.extend(spec.via.iter().enumerate().map(|(i, v)| (format!("via[{i}]"), v)));
+        named.push(("set_down".to_owned(), &spec.set_down));
+        named.insert(0, ("pick".to_owned(), &spec.pick));
+        for (what, p) in named {
+            crate::error::ensure_len(&what, p, n)?;
+            crate::error::ensure_finite(&what, p)?;
         }
         // Leg times at full speed (synchronised trapezoids), for the slopes of the heuristic.
         let mut times = Vec::new();
@@ -73,13 +74,16 @@ impl PickAndPlace {
             )?;
             times.push(t.duration().max(1e-9));
         }
-        let mut velocities = vec![vec![0.0; n]; points.len()];
-        for i in 1..points.len() - 1 {
-            for k in 0..n {
-                let before = (points[i][k] - points[i - 1][k]) / times[i - 1];
-                let after = (points[i + 1][k] - points[i][k]) / times[i];
-                let v = if before * after <= 0.0 { 0.0 } else { 0.5 * (before + after) };
-                velocities[i][k] = v.clamp(-0.5 * full.velocity[k], 0.5 * full.velocity[k]);
+        // The heuristic's via velocities are mean slopes, below what the legs reach between the
+        // waypoints; scaled up they make the transfer faster until a leg must brake hard or stop
+        // (measured on the example: gain 1 → 1.79 s, 2.5 → 1.53 s, 4 → 2.99 s). So the
+        // transfer is built for a few gains and the fastest kept.
+        let mut transfer: Option<(f64, Vec<JerkLimited>)> = None;
+        for gain in [3.0, 2.5, 2.0, 1.5, 1.0, 0.5, 0.0] {
+            let legs = transfer_legs(&points, &times, full, gain)?;
+            let duration: f64 = legs.iter().map(Trajectory::duration).sum();
+            if transfer.as_ref().is_none_or(|(best, _)| duration < *best) {
+                transfer = Some((duration, legs));
             }
         }
         let mut legs = vec![JerkLimited::rest_to_rest(
@@ -88,28 +92,7 @@ impl PickAndPlace {
             approach,
             Synchronization::Phase,
         )?];
-        for i in 0..points.len() - 1 {
-            let start = State {
-                position: points[i].clone(),
-                velocity: velocities[i].clone(),
-                acceleration: vec![0.0; n],
-            };
-            let target = State {
-                position: points[i + 1].clone(),
-                velocity: velocities[i + 1].clone(),
-                acceleration: vec![0.0; n],
-            };
-            let leg = match JerkLimited::new(&start, &target, full, Synchronization::Time) {
-                Ok(leg) => leg,
-                Err(_) => {
-                    // Stop at the waypoint instead: this leg and the next start from rest.
-                    velocities[i + 1] = vec![0.0; n];
-                    let target = State::at_rest(&points[i + 1]);
-                    JerkLimited::new(&start, &target, full, Synchronization::Time)?
-                }
-            };
-            legs.push(leg);
-        }
+        legs.extend(transfer.map(|(_, legs)| legs).unwrap_or_default());
         legs.push(JerkLimited::rest_to_rest(
             &spec.set_down,
             &spec.place,
@@ -129,13 +112,57 @@ impl PickAndPlace {
         &self.legs
     }
 
-    /// When (s) leg `k` starts.
-    ///
-    /// # Panics
-    /// If `k` is out of range.
-    pub fn start(&self, k: usize) -> f64 {
-        self.starts[k]
+    /// When (s) each leg starts, and the end of the last (len = legs + 1).
+    pub fn starts(&self) -> &[f64] {
+        &self.starts
     }
+}
+
+/// The transfer through `points` (from `lift_off` to `set_down`, at rest at both): jerk-limited
+/// legs with the heuristic's velocity at each via point — zero where a joint turns back, else the
+/// mean of the neighbouring slopes (from the legs' full-speed trapezoid `times`) — times `gain`,
+/// clamped to the velocity limit, and zero acceleration. A leg that cannot end in its chosen
+/// state stops at the waypoint instead.
+fn transfer_legs(
+    points: &[Vec<f64>],
+    times: &[f64],
+    full: &JerkLimits,
+    gain: f64,
+) -> Result<Vec<JerkLimited>> {
+    let n = points[0].len();
+    let mut velocities = vec![vec![0.0; n]; points.len()];
+    for i in 1..points.len() - 1 {
+        for k in 0..n {
+            let before = (points[i][k] - points[i - 1][k]) / times[i - 1];
+            let after = (points[i + 1][k] - points[i][k]) / times[i];
+            let v = if before * after <= 0.0 { 0.0 } else { 0.5 * gain * (before + after) };
+            velocities[i][k] = v.clamp(-full.velocity[k], full.velocity[k]);
+        }
+    }
+    let mut legs = Vec::with_capacity(points.len() - 1);
+    for i in 0..points.len() - 1 {
+        let start = State {
+            position: points[i].clone(),
+            velocity: velocities[i].clone(),
+            acceleration: vec![0.0; n],
+        };
+        let target = State {
+            position: points[i + 1].clone(),
+            velocity: velocities[i + 1].clone(),
+            acceleration: vec![0.0; n],
+        };
+        let leg = match JerkLimited::new(&start, &target, full, Synchronization::Time) {
+            Ok(leg) => leg,
+            Err(_) => {
+                // Stop at the waypoint instead: this leg and the next start from rest.
+                velocities[i + 1] = vec![0.0; n];
+                let target = State::at_rest(&points[i + 1]);
+                JerkLimited::new(&start, &target, full, Synchronization::Time)?
+            }
+        };
+        legs.push(leg);
+    }
+    Ok(legs)
 }
 
 impl Trajectory for PickAndPlace {
@@ -176,6 +203,7 @@ impl PiecewisePolynomial for PickAndPlace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
     use crate::limits::{Limits, first_violation};
 
     #[test]
@@ -193,6 +221,39 @@ mod tests {
             JerkLimits { velocity: vec![0.2; 3], acceleration: vec![0.5; 3], jerk: vec![5.0; 3] };
         let m = PickAndPlace::new(&spec, &full, &approach).unwrap();
         assert_eq!(m.legs().len(), 5);
+        // The transfer at full speed: faster than stopping at every waypoint (gain 0), and no
+        // slower than the plain heuristic (gain 1).
+        let mut points = vec![spec.lift_off.clone()];
+        points.extend(spec.via.iter().cloned());
+        points.push(spec.set_down.clone());
+        let times: Vec<f64> = points
+            .windows(2)
+            .map(|w| {
+                TrapezoidMove::rest_to_rest(
+                    &w[0],
+                    &w[1],
+                    &full.velocity,
+                    &full.acceleration,
+                    Synchronization::Time,
+                )
+                .unwrap()
+                .duration()
+            })
+            .collect();
+        let transfer: f64 = m.legs()[1..4].iter().map(Trajectory::duration).sum();
+        let total = |gain| -> f64 {
+            transfer_legs(&points, &times, &full, gain)
+                .unwrap()
+                .iter()
+                .map(Trajectory::duration)
+                .sum()
+        };
+        assert!(transfer < total(0.0) && transfer <= total(1.0) + 1e-12, "{transfer}");
+        // Bad input names the configuration.
+        let mut bad = spec.clone();
+        bad.via[1] = vec![0.0; 2];
+        let err = PickAndPlace::new(&bad, &full, &approach).unwrap_err();
+        assert!(matches!(&err, Error::Dimension { what, .. } if what == "via[1]"), "{err}");
         let (s, e) = (m.sample(0.0), m.sample(m.duration()));
         for k in 0..3 {
             assert!((s.position[k] - spec.pick[k]).abs() < 1e-12 && s.velocity[k] == 0.0);
@@ -201,7 +262,7 @@ mod tests {
         // The legs meet in position, velocity and acceleration, at the given configurations.
         let points = [&spec.lift_off, &spec.via[0], &spec.via[1], &spec.set_down];
         for (j, p) in points.iter().enumerate() {
-            let t = m.start(j + 1);
+            let t = m.starts()[j + 1];
             let (before, after) = (m.sample(t - 1e-9), m.sample(t));
             for k in 0..3 {
                 assert!((after.position[k] - p[k]).abs() < 1e-8, "join {j}");
@@ -210,7 +271,7 @@ mod tests {
             }
         }
         // Joint 1 keeps rising through the first via point: no stop there.
-        assert!(m.sample(m.start(2)).velocity[0] > 0.1);
+        assert!(m.sample(m.starts()[2]).velocity[0] > 0.1);
         // Lift-off and set-down keep the approach limits, the transfer the full ones.
         let bound = |l: &JerkLimits| Limits {
             velocity: Some(l.velocity.clone()),

@@ -49,6 +49,23 @@ impl Polynomial {
         out
     }
 
+    /// `self(inner(t))`, by Horner's scheme on polynomials.
+    pub fn compose(&self, inner: &Polynomial) -> Polynomial {
+        let mut result = vec![0.0];
+        for &c in self.coefficients.iter().rev() {
+            // result = result · inner + c
+            let mut next = vec![0.0; result.len() + inner.coefficients.len().max(1) - 1];
+            for (i, r) in result.iter().enumerate() {
+                for (j, x) in inner.coefficients.iter().enumerate() {
+                    next[i + j] += r * x;
+                }
+            }
+            next[0] += c;
+            result = next;
+        }
+        Polynomial::new(result)
+    }
+
     /// The derivative polynomial.
     pub fn derivative(&self) -> Polynomial {
         Polynomial {
@@ -245,6 +262,44 @@ impl FormalTime {
     pub fn new(a: &[f64], b: &[f64], duration: f64, blend: Blend) -> Result<Self> {
         check_boundary(&[("A", a), ("B", b)], duration)?;
         Ok(FormalTime { a: a.to_vec(), b: b.to_vec(), duration, blend })
+    }
+}
+
+impl Blend {
+    /// `f(τ)` as a polynomial in τ.
+    fn polynomial(self) -> Polynomial {
+        Polynomial::new(match self {
+            Blend::Cubic => vec![1.0, 0.0, -3.0, 2.0],
+            Blend::Quintic => vec![1.0, 0.0, 0.0, -10.0, 15.0, -6.0],
+        })
+    }
+}
+
+impl crate::limits::PiecewisePolynomial for FormalTime {
+    /// One piece: coordinate k is `A_k f(t/T) + B_k f(1 − t/T)`.
+    fn pieces(&self) -> Vec<crate::limits::PolynomialPiece> {
+        let f = self.blend.polynomial();
+        let (forward, backward) = (
+            f.compose(&Polynomial::new(vec![0.0, 1.0 / self.duration])),
+            f.compose(&Polynomial::new(vec![1.0, -1.0 / self.duration])),
+        );
+        let polynomials = self
+            .a
+            .iter()
+            .zip(&self.b)
+            .map(|(a, b)| {
+                let (p, q) = (forward.coefficients(), backward.coefficients());
+                Polynomial::new(
+                    (0..p.len().max(q.len()))
+                        .map(|i| {
+                            a * p.get(i).copied().unwrap_or(0.0)
+                                + b * q.get(i).copied().unwrap_or(0.0)
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        vec![crate::limits::PolynomialPiece { start: 0.0, end: self.duration, polynomials }]
     }
 }
 

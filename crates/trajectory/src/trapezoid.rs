@@ -59,8 +59,8 @@ impl Trapezoid {
         }
     }
 
-    /// The time-optimal profile from `q0` (velocity `v0`) to `q1` (velocity `v1`) with
-    /// `|v| ≤ v_max`, `|a| ≤ a_max`. From rest to rest it is the notes' trapezoid, of duration
+    /// The time-optimal profile from `q0` (rad or m; velocity `v0`, per s) to `q1` (velocity
+    /// `v1`) with `|v| ≤ v_max` (per s), `|a| ≤ a_max` (per s²). From rest to rest it is the notes' trapezoid, of duration
     /// `D/v_max + v_max/a_max` for a distance `D ≥ v_max²/a_max`, and otherwise the triangle of
     /// duration `2√(D/a_max)`.
     ///

@@ -391,23 +391,6 @@ impl Trajectory for TimeOptimal {
     }
 }
 
-/// `a(b(τ))` for polynomials `a` and `b`.
-fn compose(a: &Polynomial, b: &Polynomial) -> Polynomial {
-    let mut result = vec![0.0];
-    for &c in a.coefficients().iter().rev() {
-        // result = result · b + c
-        let mut next = vec![0.0; result.len() + b.coefficients().len() - 1];
-        for (i, r) in result.iter().enumerate() {
-            for (j, bj) in b.coefficients().iter().enumerate() {
-                next[i + j] += r * bj;
-            }
-        }
-        next[0] += c;
-        result = next;
-    }
-    Polynomial::new(result)
-}
-
 impl PiecewisePolynomial for TimeOptimal {
     /// Per grid interval and joint, `q(s(τ))`: the path's piece composed with `s(τ) = s_i + ṡ_i τ
     /// + u τ²/2` (degree 6 in τ for a cubic path).
@@ -423,7 +406,7 @@ impl PiecewisePolynomial for TimeOptimal {
                 PolynomialPiece {
                     start: self.times[i],
                     end: self.times[i + 1],
-                    polynomials: piece.polynomials.iter().map(|q| compose(q, &s)).collect(),
+                    polynomials: piece.polynomials.iter().map(|q| q.compose(&s)).collect(),
                 }
             })
             .collect()

@@ -117,6 +117,13 @@ fn any_c1_polynomial_path_and_bad_input() {
     let t = TimeOptimal::new(&trapezoid, &vm, &am, 100).unwrap();
     assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
     assert!((t.sample(t.duration()).position[0] - 1.0).abs() < 1e-9);
+    // A cubic B-spline through points (piecewise cubic on its knot spans).
+    let points =
+        vec![vec![0.0, 0.0], vec![0.5, 0.4], vec![1.0, 0.1], vec![1.4, 0.8], vec![2.0, 1.0]];
+    let bspline = crate::BSpline::interpolate(&points, &[0.0, 1.0, 2.0, 3.0, 4.0], 4).unwrap();
+    let t = TimeOptimal::new(&bspline, &vm, &am, 200).unwrap();
+    assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
+    assert!((t.sample(t.duration()).position[1] - 1.0).abs() < 1e-9);
     // A path whose tangent jumps is refused, as are bad limits and grids.
     let line = crate::LinearInterpolation::new(&[0.0, 0.0], &[1.0, 1.0], &[1.0, 1.0], 0.1).unwrap();
     assert!(matches!(TimeOptimal::new(&line, &vm, &am, 10), Err(Error::Sequence { .. })));

@@ -93,6 +93,29 @@ fn every_generator_runs() {
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(text.starts_with("duration "), "{name}: {text}");
+        // The JSON series: from 0 to the duration, one value per sample and joint, exact
+        // maxima that bound the sampled values.
+        let doc = json(&linkwork(&["traj", &path, "--dt", "0.05", "--json"]));
+        let duration = doc["duration"].as_f64().unwrap();
+        let times: Vec<f64> =
+            doc["times"].as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
+        assert!(duration > 0.0 && times[0] == 0.0, "{name}");
+        assert!((times[times.len() - 1] - duration).abs() < 1e-12, "{name}");
+        assert_eq!(doc["maxima_method"], "exact", "{name}");
+        for (series, maxima) in [("velocity", "max_velocity"), ("acceleration", "max_acceleration")]
+        {
+            for (joint, values) in doc[series].as_array().unwrap().iter().enumerate() {
+                let values = values.as_array().unwrap();
+                assert_eq!(values.len(), times.len(), "{name} {series}");
+                let peak = doc[maxima][joint]["value"].as_f64().unwrap();
+                for v in values {
+                    assert!(
+                        v.as_f64().unwrap().abs() <= peak * (1.0 + 1e-9) + 1e-12,
+                        "{name} {series}"
+                    );
+                }
+            }
+        }
     }
 }
 

@@ -14,7 +14,6 @@ Run through `cargo xtask oracle trajectory`; writes crates/trajectory/tests/fixt
 Units SI (rad, s, N·m); `s` is the spline parameter.
 """
 
-import json
 import logging
 import sys
 from pathlib import Path
@@ -24,6 +23,8 @@ import pinocchio as pin
 import toppra as ta
 import toppra.algorithm as algo
 import toppra.constraint as constraint
+
+import fixture
 
 ROOT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[2]
 SEED = 20261216
@@ -139,17 +140,15 @@ def main():
     out = ROOT / "crates/trajectory/tests/fixtures/toppra.json"
     from importlib.metadata import version
 
-    doc = {
-        "generator": "xtask/oracle/topp.py",
-        "reference": f"toppra {version('toppra')} (ParametrizeConstAccel, default seidel solver), "
+    fixture.write(
+        out,
+        "xtask/oracle/topp.py",
+        f"toppra {version('toppra')} (ParametrizeConstAccel, default seidel solver), "
         f"pinocchio {version('pin')}",
-        "seed": SEED,
-        "dofs": DOFS,
-        "cases": cases,
-    }
-    out.write_text(json.dumps(doc, indent=1) + "\n")
-    print(f"wrote {len(cases)} cases to {out}")
-
+        SEED,
+        DOFS,
+        cases,
+    )
 
 if __name__ == "__main__":
     main()

@@ -7,12 +7,13 @@ Run through `cargo xtask oracle trajectory`; writes crates/trajectory/tests/fixt
 Units SI (rad, s).
 """
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
+
+import fixture
 
 ROOT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[2]
 SEED = 20261215
@@ -73,16 +74,14 @@ def main():
     out = ROOT / "crates/trajectory/tests/fixtures/ruckig.json"
     import ruckig
 
-    doc = {
-        "generator": "xtask/oracle/trajectory.py",
-        "reference": f"ruckig {getattr(ruckig, '__version__', '0.19.4')} (Python package)",
-        "seed": SEED,
-        "dofs": DOFS,
-        "cases": cases,
-    }
-    out.write_text(json.dumps(doc, indent=1) + "\n")
-    print(f"wrote {len(cases)} cases to {out}")
-
+    fixture.write(
+        out,
+        "xtask/oracle/trajectory.py",
+        f"ruckig {getattr(ruckig, '__version__', '0.19.4')} (Python package)",
+        SEED,
+        DOFS,
+        cases,
+    )
 
 if __name__ == "__main__":
     main()

@@ -160,24 +160,19 @@ pub(super) fn controllable(stage: StageView<'_>, delta: f64, next: Interval) -> 
         }
         good
     };
-    let hi = if feasible(top) {
-        top
-    } else {
-        match newton(top, false) {
-            Search::Found(x) => x,
-            Search::Empty => return None,
-            Search::Stalled(x) => bisect(best_point(&margin, bottom, x)?, x),
+    // Each end of the interval: the bound itself if admissible, else Newton's root from it.
+    let end = |start: f64, rightwards: bool, stalled: &dyn Fn(f64) -> Option<f64>| {
+        if feasible(start) {
+            return Some(start);
+        }
+        match newton(start, rightwards) {
+            Search::Found(x) => Some(x),
+            Search::Empty => None,
+            Search::Stalled(x) => stalled(x),
         }
     };
-    let lo = if feasible(bottom) {
-        bottom
-    } else {
-        match newton(bottom, true) {
-            Search::Found(x) => x,
-            Search::Empty => return None,
-            Search::Stalled(x) => bisect(hi, x),
-        }
-    };
+    let hi = end(top, false, &|x| Some(bisect(best_point(&margin, bottom, x)?, x)))?;
+    let lo = end(bottom, true, &|x| Some(bisect(hi, x)))?;
     Some(Interval { lo, hi })
 }
 

@@ -1,13 +1,11 @@
 //! The `linkwork` binary as a user runs it: outputs, exit codes and one-line errors.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use std::process::{Command, Output};
+mod common;
+
+use common::linkwork;
 
 use serde_json::Value;
-
-fn linkwork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
-}
 
 fn fixture(name: &str) -> String {
     format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))

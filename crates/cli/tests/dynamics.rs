@@ -2,32 +2,17 @@
 //! library, the caller's joint order, a floating base, and one-line errors for bad states.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use std::process::{Command, Output};
+mod common;
+
+use common::{json, linkwork, temp_file};
 
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 use linkwork::dynamics::{Data, aba, crba, gravity, kinetic_energy, nonlinear_effects, rnea};
 use serde_json::Value;
 
-fn linkwork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
-}
-
 fn floats(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("linkwork-cli-dynamics-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
-}
-
-fn json(out: &Output) -> Value {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]

@@ -2,17 +2,16 @@
 //! the library, the caller's joint order, files with many inputs, and one-line errors.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use std::process::{Command, Output};
+mod common;
+
+use common::linkwork;
+use std::process::Output;
 
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 use linkwork::geometry::nalgebra::Matrix6xX;
 use linkwork::kinematics::{Data, Reference, compute_frame_jacobian, forward_kinematics_frames};
 use serde_json::Value;
-
-fn linkwork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
-}
 
 fn json(out: &Output) -> Value {
     assert!(!out.stdout.is_empty(), "no output; stderr: {}", String::from_utf8_lossy(&out.stderr));

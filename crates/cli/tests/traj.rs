@@ -2,27 +2,11 @@
 //! the library, the SVG file, and one-line errors for bad specs.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use std::process::{Command, Output};
+mod common;
+
+use common::{json, linkwork, temp_file};
 
 use linkwork::trajectory::{Synchronization, Trajectory, TrapezoidMove};
-use serde_json::Value;
-
-fn linkwork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
-}
-
-fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("linkwork-cli-traj-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
-}
-
-fn json(out: &Output) -> Value {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 #[test]
 fn trapezoid_json_is_the_library_motion_and_the_svg_is_written() {

@@ -131,7 +131,7 @@ impl CartesianViaPath {
                     1.0
                 };
                 if let Some(e) = max_deviation {
-                    let d = deviation(&plan, k);
+                    let d = passing_distance(&plan.linear, &plan.blends, k);
                     if d > e {
                         wanted = wanted.min((e / d).sqrt());
                     }
@@ -190,7 +190,7 @@ impl CartesianViaPath {
                 if k == 0 || k + 1 == self.poses.len() {
                     0.0
                 } else {
-                    (self.linear[k] - self.linear[k - 1]).norm() * self.blends[k] / 8.0
+                    passing_distance(&self.linear, &self.blends, k)
                 }
             })
             .collect()
@@ -265,9 +265,10 @@ fn plan(
     Plan { linear, angular, durations, blends }
 }
 
-/// How far the blend at interior via `k` passes from it (m).
-fn deviation(plan: &Plan, k: usize) -> f64 {
-    (plan.linear[k] - plan.linear[k - 1]).norm() * plan.blends[k] / 8.0
+/// How far (m) the blend at interior via `k` passes from it, at its middle: `|v_b − v_a| t_b / 8`
+/// for the segment velocities `linear` and the blend durations `blends`.
+fn passing_distance(linear: &[Vector3<f64>], blends: &[f64], k: usize) -> f64 {
+    (linear[k] - linear[k - 1]).norm() * blends[k] / 8.0
 }
 
 #[cfg(test)]

@@ -17,12 +17,12 @@ pub(super) struct Row {
     pub(super) gamma: f64,
 }
 
-/// The path's pieces with their first two derivatives.
+/// The path's pieces with their first derivatives.
 pub(super) struct Geometry<'p> {
     pieces: &'p [PolynomialPiece],
     breaks: &'p [f64],
-    /// Per piece and joint, `q′` and `q″`.
-    derivatives: Vec<Vec<(Polynomial, Polynomial)>>,
+    /// Per piece and joint, `q′` (the rows shift it and derive `q″` from the shifted one).
+    derivatives: Vec<Vec<Polynomial>>,
 }
 
 /// Scratch for the torque coefficients at one node: `q`, `q′`, `q″`, zeros, and `g(q)`,
@@ -47,16 +47,7 @@ impl<'p> Geometry<'p> {
     pub(super) fn new(pieces: &'p [PolynomialPiece], breaks: &'p [f64]) -> Self {
         let derivatives = pieces
             .iter()
-            .map(|p| {
-                p.polynomials
-                    .iter()
-                    .map(|q| {
-                        let d1 = q.derivative();
-                        let d2 = d1.derivative();
-                        (d1, d2)
-                    })
-                    .collect()
-            })
+            .map(|p| p.polynomials.iter().map(Polynomial::derivative).collect())
             .collect();
         Geometry { pieces, breaks, derivatives }
     }
@@ -81,7 +72,7 @@ impl<'p> Geometry<'p> {
         let local = s0 - self.pieces[piece].start;
         let delta = s1 - s0;
         let Scratch { d1, b, a, c, d, bernstein } = scratch;
-        for (j, (q1, _)) in self.derivatives[piece].iter().enumerate() {
+        for (j, q1) in self.derivatives[piece].iter().enumerate() {
             // In σ = s − s0: q̈ = A(σ) u + B(σ) x_i, q̇² = C(σ) x_i + D(σ) u with
             // A = q′ + 2σ q″, B = q″, C = q′², D = 2σ q′².
             taylor_shift(q1.coefficients(), local, d1);

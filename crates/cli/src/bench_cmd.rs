@@ -277,14 +277,14 @@ fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
             black_box(dy::crba(&model, &mut data, q));
         }),
     );
+    let mut singular = false;
     push(
         "aba",
         time_per_call(|| {
             let [q, v, _, tau] = next();
-            black_box(dy::aba(&model, &mut data, q, v, tau));
+            singular |= black_box(dy::aba(&model, &mut data, q, v, tau)).is_err();
         }),
     );
-    let mut singular = false;
     push(
         "minv",
         time_per_call(|| {

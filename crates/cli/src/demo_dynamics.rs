@@ -36,7 +36,7 @@ pub(crate) fn torques(out: &mut dyn Write) -> Result<()> {
         let g = gravity(&model, &mut data, &q).clone();
         let coriolis = nonlinear_effects(&model, &mut data, &q, &v) - &g;
         worst_sum = worst_sum.max((&tau - (&inertial + &coriolis + &g)).abs().max());
-        let back = aba(&model, &mut data, &q, &v, tau.as_slice());
+        let back = aba(&model, &mut data, &q, &v, tau.as_slice())?;
         worst_back = worst_back.max((back - DVector::from_column_slice(&a)).abs().max());
         let three = |x: &DVector<f64>| format!("[{:>7.3}, {:>7.3}, {:>7.3}]", x[0], x[1], x[2]);
         writeln!(

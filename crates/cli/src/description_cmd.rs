@@ -7,8 +7,36 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use linkwork::description::dh::DhTable;
 use linkwork::description::urdf::{self, Loaded, UrdfOptions};
-use linkwork::description::{JointKind, Model, Problem, RootJoint, robots};
+use linkwork::description::{JointKind, Model, Problem, RootJoint, Warning, WarningKind, robots};
 use serde::Serialize;
+
+/// How a robot file is read: strictness and where meshes are searched.
+#[derive(Args, Debug, Default)]
+pub(crate) struct ReadArgs {
+    /// Warnings are errors: refuse a file with any warning, naming its line and element.
+    #[arg(long)]
+    strict: bool,
+    /// A directory searched for `package://PKG/...` meshes: DIR/PKG/... or, when DIR is named
+    /// PKG, DIR/... (repeatable; ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched too, then
+    /// the URDF's directory and its ancestors).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_paths: Vec<PathBuf>,
+}
+
+impl ReadArgs {
+    /// The URDF options for `root`: these roots first, then the ROS environment's.
+    fn options(&self, root: RootJoint) -> UrdfOptions {
+        let mut package_roots = self.package_paths.clone();
+        let split = |var: &str| {
+            std::env::var_os(var)
+                .map(|v| std::env::split_paths(&v).collect::<Vec<_>>())
+                .unwrap_or_default()
+        };
+        package_roots.extend(split("ROS_PACKAGE_PATH"));
+        package_roots.extend(split("AMENT_PREFIX_PATH").into_iter().map(|p| p.join("share")));
+        UrdfOptions { root, package_roots, strict: self.strict }
+    }
+}
 
 #[derive(Args, Debug)]
 pub(crate) struct InfoArgs {
@@ -24,17 +52,22 @@ pub(crate) struct InfoArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    read: ReadArgs,
 }
 
 #[derive(Subcommand, Debug)]
 pub(crate) enum UrdfCommand {
-    /// Validate a URDF file and report every problem and warning (exit code 1 if any problem).
+    /// Validate a URDF file and report every problem and warning (exit code 1 if any problem;
+    /// with --strict, if any warning).
     Check {
         /// The URDF file.
         file: PathBuf,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        read: ReadArgs,
     },
     /// Write the URDF of a DH table (JSON, see docs/cli.md).
     FromDh {
@@ -46,20 +79,89 @@ pub(crate) enum UrdfCommand {
     },
 }
 
-/// Loads a robot given as a file or a built-in name.
+/// Loads a robot given as a file or a built-in name, with the default options.
 pub(crate) fn load_robot(spec: &str, root: RootJoint) -> Result<Loaded> {
-    let options = UrdfOptions { root, ..UrdfOptions::default() };
+    Ok(load_robot_with(spec, &ReadArgs::default().options(root))?.0)
+}
+
+/// Loads a robot given as a file or a built-in name, and the name its messages use.
+fn load_robot_with(spec: &str, options: &UrdfOptions) -> Result<(Loaded, String)> {
     let path = Path::new(spec);
     if spec.ends_with(".json") {
         let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {spec}"))?;
         let table = DhTable::from_json(&text, spec)?;
-        let model = Model::new(table.to_description(), root)?;
-        return Ok(Loaded { model, warnings: Vec::new() });
+        let loaded = Model::with_warnings(table.to_description(), options.root)?;
+        let loaded = if options.strict { loaded.deny_warnings(spec)? } else { loaded };
+        return Ok((loaded, spec.to_owned()));
     }
     if path.is_file() || spec.contains('/') || spec.ends_with(".urdf") || spec.ends_with(".xacro") {
-        return Ok(urdf::read_urdf_file(path, &options)?);
+        return Ok((urdf::read_urdf_file(path, options)?, spec.to_owned()));
     }
-    Ok(robots::load(spec, &options)?)
+    Ok((robots::load(spec, options)?, format!("robots/{spec}.urdf")))
+}
+
+/// `FILE:LINE: ELEMENT: MESSAGE` (or `FILE: …` without a line).
+fn located(file: &str, line: Option<usize>, element: &str, message: &str) -> String {
+    match line {
+        Some(line) => format!("{file}:{line}: {element}: {message}"),
+        None => format!("{file}: {element}: {message}"),
+    }
+}
+
+/// One line per warning: where, what, and why it matters.
+fn warning_line(file: &str, w: &Warning) -> String {
+    let what = format!("{} — {}", w.message, w.consequence());
+    located(file, w.line, &w.element, &what)
+}
+
+/// Writes `warnings` one per line after `prefix`; with `per_kind`, at most that many of each
+/// kind, then one line counting the rest.
+fn write_warnings(
+    out: &mut dyn Write,
+    prefix: &str,
+    file: &str,
+    warnings: &[Warning],
+    per_kind: Option<usize>,
+) -> Result<()> {
+    let mut shown: std::collections::BTreeMap<WarningKind, usize> = Default::default();
+    for w in warnings {
+        let n = shown.entry(w.kind).or_default();
+        *n += 1;
+        if per_kind.is_none_or(|k| *n <= k) {
+            writeln!(out, "{prefix}warning: {}", warning_line(file, w))?;
+        }
+    }
+    if let Some(k) = per_kind {
+        for (kind, n) in shown.into_iter().filter(|(_, n)| *n > k) {
+            writeln!(
+                out,
+                "{prefix}warning: {file}: {} more `{kind}` warnings (`linkwork urdf check {file}` lists them all)",
+                n - k
+            )?;
+        }
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct WarningOut<'a> {
+    kind: &'static str,
+    element: &'a str,
+    line: Option<usize>,
+    message: &'a str,
+    consequence: &'static str,
+}
+
+fn warnings_out(list: &[Warning]) -> Vec<WarningOut<'_>> {
+    list.iter()
+        .map(|w| WarningOut {
+            kind: w.kind.name(),
+            element: &w.element,
+            line: w.line,
+            message: &w.message,
+            consequence: w.consequence(),
+        })
+        .collect()
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -104,7 +206,7 @@ struct FrameInfo {
 }
 
 #[derive(Serialize)]
-struct Info {
+struct Info<'a> {
     name: String,
     nq: usize,
     nv: usize,
@@ -113,6 +215,7 @@ struct Info {
     links: Vec<LinkInfo>,
     frames: Vec<FrameInfo>,
     total_mass: f64,
+    warnings: Vec<WarningOut<'a>>,
 }
 
 fn axis_of(kind: &JointKind) -> Option<[f64; 3]> {
@@ -127,7 +230,7 @@ fn axis_of(kind: &JointKind) -> Option<[f64; 3]> {
     }
 }
 
-fn info_of(model: &Model) -> Info {
+fn info_of<'a>(model: &Model, warnings: &'a [Warning]) -> Info<'a> {
     let d = model.description();
     let joints = model.joints()[1..]
         .iter()
@@ -184,6 +287,7 @@ fn info_of(model: &Model) -> Info {
         links,
         frames,
         total_mass: model.total_mass(),
+        warnings: warnings_out(warnings),
     }
 }
 
@@ -249,10 +353,11 @@ pub(crate) fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
         bail!("give a robot (a URDF file, a DH table or a built-in name)")
     };
     let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
-    let loaded = load_robot(spec, root)?;
+    let (loaded, source) = load_robot_with(spec, &args.read.options(root))?;
     let model = &loaded.model;
     if args.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&info_of(model))?)?;
+        let info = info_of(model, &loaded.warnings);
+        writeln!(out, "{}", serde_json::to_string_pretty(&info)?)?;
         return Ok(());
     }
     let base = if args.floating { "free-flyer root" } else { "fixed base" };
@@ -268,11 +373,11 @@ pub(crate) fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     write_tree(out, model)?;
     let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
     writeln!(out, "frames ({}): {}", names.len(), names.join(", "))?;
-    for w in &loaded.warnings {
-        writeln!(out, "warning: {w}")?;
-    }
-    Ok(())
+    write_warnings(out, "", &source, &loaded.warnings, Some(INFO_WARNINGS_PER_KIND))
 }
+
+/// `linkwork info` prints this many warnings of each kind (`urdf check` prints all).
+const INFO_WARNINGS_PER_KIND: usize = 3;
 
 #[derive(Serialize)]
 struct ProblemOut<'a> {
@@ -290,26 +395,27 @@ fn problems_out(list: &[Problem]) -> Vec<ProblemOut<'_>> {
 /// `urdf check`: the report on `out`; `Ok(false)` when the file has problems.
 pub(crate) fn urdf(command: &UrdfCommand, out: &mut dyn Write) -> Result<bool> {
     match command {
-        UrdfCommand::Check { file, json } => {
-            let report = urdf::check_urdf_file(file, &UrdfOptions::default())?;
+        UrdfCommand::Check { file, json, read } => {
+            let report = urdf::check_urdf_file(file, &read.options(RootJoint::Fixed))?;
             let name = file.display().to_string();
             if *json {
                 #[derive(Serialize)]
                 struct Out<'a> {
                     file: &'a str,
                     valid: bool,
+                    strict: bool,
                     problems: Vec<ProblemOut<'a>>,
-                    warnings: Vec<ProblemOut<'a>>,
+                    warnings: Vec<WarningOut<'a>>,
                 }
                 let o = Out {
                     file: &name,
                     valid: report.problems.is_empty(),
+                    strict: read.strict,
                     problems: problems_out(&report.problems),
-                    warnings: problems_out(&report.warnings),
+                    warnings: warnings_out(&report.warnings),
                 };
                 writeln!(out, "{}", serde_json::to_string_pretty(&o)?)?;
-            } else if report.problems.is_empty() {
-                let model = urdf::read_urdf_file(file, &UrdfOptions::default())?.model;
+            } else if let Some(model) = &report.model {
                 writeln!(
                     out,
                     "{name}: valid ({} links, {} joints, nq = {}, nv = {}, {} warning(s))",
@@ -319,14 +425,13 @@ pub(crate) fn urdf(command: &UrdfCommand, out: &mut dyn Write) -> Result<bool> {
                     model.nv(),
                     report.warnings.len()
                 )?;
-                for w in &report.warnings {
-                    writeln!(out, "  warning: {w}")?;
-                }
+                write_warnings(out, "  ", &name, &report.warnings, None)?;
             } else {
                 writeln!(out, "{name}: {} problem(s)", report.problems.len())?;
                 for p in &report.problems {
-                    writeln!(out, "  {p}")?;
+                    writeln!(out, "  {}", located(&name, p.line, &p.element, &p.message))?;
                 }
+                write_warnings(out, "  ", &name, &report.warnings, None)?;
             }
             Ok(report.problems.is_empty())
         }

@@ -161,10 +161,16 @@ fn one_case(
     let a = order.v(model, &case.a, &what("a"))?;
     let tau_in = case.tau.as_ref().map(|t| order.v(model, t, &what("tau"))).transpose()?;
     let tau = order.out(rnea(model, data, &q, &v, &a).as_slice());
-    let ddq = tau_in.map(|t| order.out(aba(model, data, &q, &v, &t).as_slice()));
-    if ddq.as_ref().is_some_and(|d| d.iter().any(|x| !x.is_finite())) {
-        bail!("{}: the mass matrix is singular (a joint moves no inertia)", what("tau"));
-    }
+    let ddq = match tau_in {
+        Some(t) => Some(
+            order.out(
+                aba(model, data, &q, &v, &t)
+                    .map_err(|e| anyhow::anyhow!("{}: forward dynamics failed: {e}", what("tau")))?
+                    .as_slice(),
+            ),
+        ),
+        None => None,
+    };
     let m = crba(model, data, &q);
     let mass_matrix =
         order.v_index.iter().map(|&r| order.v_index.iter().map(|&c| m[(r, c)]).collect()).collect();

@@ -41,7 +41,10 @@ fn dynamics_json_is_the_library_result_in_the_callers_order() {
         got.iter().zip(want).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
     };
     assert!(close(&floats(&r["tau"]), &rev(rnea(&model, &mut data, &q, &v, &a).as_slice())));
-    assert!(close(&floats(&r["ddq"]), &rev(aba(&model, &mut data, &q, &v, &tau).as_slice())));
+    assert!(close(
+        &floats(&r["ddq"]),
+        &rev(aba(&model, &mut data, &q, &v, &tau).unwrap().as_slice())
+    ));
     assert!(close(&floats(&r["g"]), &rev(gravity(&model, &mut data, &q).as_slice())));
     assert!(close(
         &floats(&r["nle"]),

@@ -6,8 +6,10 @@ use std::collections::BTreeMap;
 use linkwork_geometry::{Inertia, Pose, Unit, Vector3};
 
 use crate::description::{JointType, RobotDescription};
+use crate::error::{Warning, WarningKind};
 use crate::joint::{JointAxis, JointKind, planar_basis};
 use crate::model::{Frame, FrameKind, JointModel, MimicJoint, Model, RootJoint};
+use crate::validate::{At, Locate};
 
 /// Standard gravity, m/s².
 pub(crate) const STANDARD_GRAVITY: f64 = 9.81;
@@ -201,7 +203,11 @@ pub(crate) fn compile(description: RobotDescription, root: RootJoint) -> Model {
     for j in &b.joints {
         let urdf = j.urdf_joint.map(|u| &d.joints[u]);
         let limit = urdf.and_then(|u| u.limit);
-        let (lo, hi) = limit.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+        // `lower > upper` means "no limit" in Bullet's files (a warning of validation).
+        let (lo, hi) = match limit {
+            Some(l) if l.lower <= l.upper => (l.lower, l.upper),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        };
         let (rq, rv) = (j.idx_q..j.idx_q + j.nq(), j.idx_v..j.idx_v + j.nv());
         j.kind.q_bounds(lo, hi, &mut lower[rq.clone()], &mut upper[rq]);
         if let (Some(l), 1) = (limit, j.nv()) {
@@ -209,9 +215,10 @@ pub(crate) fn compile(description: RobotDescription, root: RootJoint) -> Model {
             effort_limit[j.idx_v] = l.effort;
         }
         if let Some(dy) = urdf.and_then(|u| u.dynamics) {
+            // Negative values are a warning of validation; the model takes zero.
             for k in rv {
-                damping[k] = dy.damping;
-                friction[k] = dy.friction;
+                damping[k] = dy.damping.max(0.0);
+                friction[k] = dy.friction.max(0.0);
             }
         }
     }
@@ -259,4 +266,91 @@ pub(crate) fn compile(description: RobotDescription, root: RootJoint) -> Model {
         link_frames,
         description,
     }
+}
+
+/// Relative size below which the inertia a joint moves counts as none: a fraction of the largest
+/// one in the model.
+const NO_INERTIA: f64 = 1e-12;
+
+/// The inertia each joint's degrees of freedom move, at the neutral configuration: the diagonal
+/// of the mass matrix there, per joint (kg or kg·m²). A free flyer gives its mass and the
+/// smallest principal moment of the whole robot about its centre of mass.
+fn moved_inertia(model: &Model) -> Vec<Vec<f64>> {
+    let joints = &model.joints;
+    let mut composite: Vec<Inertia> = joints.iter().map(|j| j.inertia).collect();
+    for i in (1..joints.len()).rev() {
+        let moved = joints[i].placement.act_inertia(&composite[i]);
+        let p = joints[i].parent;
+        composite[p] = composite[p] + moved;
+    }
+    joints
+        .iter()
+        .zip(&composite)
+        .map(|(j, c)| {
+            let about_axis = |a: &Vector3<f64>| a.dot(&(c.inertia_origin() * a));
+            match &j.kind {
+                JointKind::Universe => Vec::new(),
+                JointKind::Revolute(a) | JointKind::Continuous(a) => {
+                    vec![about_axis(&a.unit().into_inner())]
+                }
+                JointKind::Prismatic(_) => vec![c.mass()],
+                JointKind::Planar { basis } => {
+                    vec![c.mass(), c.mass(), about_axis(&(basis.matrix() * Vector3::z()))]
+                }
+                JointKind::FreeFlyer => {
+                    let smallest = c
+                        .inertia_com()
+                        .symmetric_eigenvalues()
+                        .iter()
+                        .fold(f64::INFINITY, |m, &x| m.min(x));
+                    vec![c.mass(), smallest]
+                }
+            }
+        })
+        .collect()
+}
+
+/// Warnings about what the compiled tree means for dynamics: joints that move no mass or
+/// inertia along their motion (a massless leaf link on a moving joint), which make the mass
+/// matrix singular. A robot with no inertia at all (a kinematic-only description) gets one
+/// warning instead of one per joint.
+pub(crate) fn inertia_warnings(model: &Model, at: &dyn Locate) -> Vec<Warning> {
+    if model.nv == 0 {
+        return Vec::new();
+    }
+    let moved = moved_inertia(model);
+    let largest = moved.iter().flatten().fold(0.0_f64, |m, &x| m.max(x));
+    if largest <= 0.0 {
+        let element = format!("robot \"{}\"", model.name());
+        let message = "has no mass or inertia anywhere it moves: it is a kinematic-only \
+                       description, without dynamics"
+            .to_owned();
+        return vec![Warning::new(WarningKind::NoInertia, element, at.robot_line(), message)];
+    }
+    let d = &model.description;
+    let mut warnings = Vec::new();
+    for (j, m) in model.joints.iter().zip(&moved) {
+        let Some((k, &least)) = m.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)) else {
+            continue;
+        };
+        if least > NO_INERTIA * largest {
+            continue;
+        }
+        let place = match j.urdf_joint {
+            Some(u) => At::joint(u, &d.joints[u].name).locate(at),
+            None => (format!("joint \"{}\"", j.name), at.robot_line()),
+        };
+        let diagonal = format!("M[{0}][{0}] = {least:e} at the neutral configuration", j.idx_v + k);
+        let message = match j.kind {
+            JointKind::FreeFlyer => {
+                format!("moves a robot with no mass or no rotational inertia ({diagonal})")
+            }
+            _ => format!(
+                "moves link \"{}\", which with everything attached to it has no mass or inertia along the joint's motion ({diagonal})",
+                d.links[j.link].name
+            ),
+        };
+        warnings.push(Warning::new(WarningKind::NoInertia, place.0, place.1, message));
+    }
+    warnings
 }

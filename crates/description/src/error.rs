@@ -35,9 +35,186 @@ impl fmt::Display for Problem {
     }
 }
 
-/// Something suspicious that does not stop the model from working, e.g. a mesh file that is not
-/// found (kinematics and dynamics do not need it).
-pub type Warning = Problem;
+/// What a [`Warning`] is about. Each kind says, through [`WarningKind::consequence`], what it
+/// means for the model and what the reader did about it; [`WarningKind::name`] is a stable
+/// snake_case name (JSON output, filters).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// Principal moments that break the triangle inequality `I₁ + I₂ ≥ I₃`: no rigid body has
+    /// them. Kept as written.
+    TriangleInequality,
+    /// A rotational inertia with a negative eigenvalue. Kept as written.
+    IndefiniteInertia,
+    /// A moving joint whose subtree has no mass or inertia along its motion (a massless leaf
+    /// link): the mass matrix is singular.
+    NoInertia,
+    /// A mesh file that the resolver did not find.
+    MeshNotFound,
+    /// `lower > upper` in a `<limit>`: loaded as unlimited, the convention of Bullet's files.
+    ReversedLimits,
+    /// A `<material>` without a name (or with an empty one).
+    UnnamedMaterial,
+    /// A second top-level `<material>` with a name already defined: the first is used.
+    DuplicateMaterial,
+    /// A `<texture>` without a file name: ignored.
+    TextureWithoutFile,
+    /// A `<color>` whose `rgba` is malformed or outside `[0, 1]`: ignored.
+    InvalidColor,
+    /// A `<visual>` or `<collision>` whose geometry cannot be used (no or empty `<geometry>`, an
+    /// unknown shape, a missing, malformed, zero or negative size, a malformed or zero mesh
+    /// scale): the element is dropped.
+    GeometryDropped,
+    /// An element repeated where one is allowed (two `<origin>`, two `<axis>`, …): the first is
+    /// used, as urdfdom does.
+    RepeatedElement,
+    /// A `<mimic>` on or of a joint that does not move (fixed, floating, planar): ignored.
+    MimicIgnored,
+    /// A negative `<dynamics damping>` or `friction`: taken as zero in the model.
+    NegativeJointDynamics,
+    /// A `<robot>` without a name.
+    UnnamedRobot,
+}
+
+impl WarningKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [WarningKind; 14] = [
+        WarningKind::TriangleInequality,
+        WarningKind::IndefiniteInertia,
+        WarningKind::NoInertia,
+        WarningKind::MeshNotFound,
+        WarningKind::ReversedLimits,
+        WarningKind::UnnamedMaterial,
+        WarningKind::DuplicateMaterial,
+        WarningKind::TextureWithoutFile,
+        WarningKind::InvalidColor,
+        WarningKind::GeometryDropped,
+        WarningKind::RepeatedElement,
+        WarningKind::MimicIgnored,
+        WarningKind::NegativeJointDynamics,
+        WarningKind::UnnamedRobot,
+    ];
+
+    /// The stable snake_case name, e.g. `"triangle_inequality"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            WarningKind::TriangleInequality => "triangle_inequality",
+            WarningKind::IndefiniteInertia => "indefinite_inertia",
+            WarningKind::NoInertia => "no_inertia",
+            WarningKind::MeshNotFound => "mesh_not_found",
+            WarningKind::ReversedLimits => "reversed_limits",
+            WarningKind::UnnamedMaterial => "unnamed_material",
+            WarningKind::DuplicateMaterial => "duplicate_material",
+            WarningKind::TextureWithoutFile => "texture_without_file",
+            WarningKind::InvalidColor => "invalid_color",
+            WarningKind::GeometryDropped => "geometry_dropped",
+            WarningKind::RepeatedElement => "repeated_element",
+            WarningKind::MimicIgnored => "mimic_ignored",
+            WarningKind::NegativeJointDynamics => "negative_joint_dynamics",
+            WarningKind::UnnamedRobot => "unnamed_robot",
+        }
+    }
+
+    /// Why it matters and what the reader did, e.g. "the mass matrix may not be positive
+    /// definite; the inertia is used as written, as Pinocchio does".
+    pub fn consequence(&self) -> &'static str {
+        match self {
+            WarningKind::TriangleInequality => {
+                "no rigid body has these moments; they are used as written, as Pinocchio does"
+            }
+            WarningKind::IndefiniteInertia => {
+                "the mass matrix may not be positive definite; the inertia is used as written, as \
+                 Pinocchio does, and forward dynamics report `Singular` where it fails"
+            }
+            WarningKind::NoInertia => {
+                "the mass matrix is singular: forward dynamics and M⁻¹ fail with a `Singular` error"
+            }
+            WarningKind::MeshNotFound => {
+                "kinematics and dynamics do not need it; collision checking and drawing lack the shape"
+            }
+            WarningKind::ReversedLimits => {
+                "the joint is loaded without position limits, the meaning Bullet's files give it"
+            }
+            WarningKind::UnnamedMaterial => {
+                "a material needs a name to be shared; this one applies where it is written only"
+            }
+            WarningKind::DuplicateMaterial => "the first definition is used, the others ignored",
+            WarningKind::TextureWithoutFile => "the texture is ignored (it only affects drawing)",
+            WarningKind::InvalidColor => "the colour is ignored (it only affects drawing)",
+            WarningKind::GeometryDropped => {
+                "the shape is dropped: kinematics and dynamics do not need it, collision checking \
+                 and drawing lack it"
+            }
+            WarningKind::RepeatedElement => {
+                "the first is used, as urdfdom does; the others are ignored"
+            }
+            WarningKind::MimicIgnored => "the <mimic> is ignored, as Pinocchio ignores it",
+            WarningKind::NegativeJointDynamics => {
+                "the model uses zero instead: a negative value would feed energy into the joint"
+            }
+            WarningKind::UnnamedRobot => "the model's name is empty",
+        }
+    }
+}
+
+impl fmt::Display for WarningKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Something dubious that does not stop the model from working: what it is (its
+/// [`kind`](Warning::kind)), where (element and, for files, line) and what was found. The model
+/// is built as the kind's [consequence](WarningKind::consequence) says; in strict mode
+/// ([`UrdfOptions::strict`](crate::urdf::UrdfOptions::strict)) every warning is an error.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Warning {
+    /// What kind of warning.
+    pub kind: WarningKind,
+    /// The element, e.g. `link "antenna" <inertial>`.
+    pub element: String,
+    /// 1-based line in the file, when the description came from a file.
+    pub line: Option<usize>,
+    /// What was found, e.g. `principal moments 0.001, 0.001, 0.01 kg·m² violate the triangle
+    /// inequality (0.001 + 0.001 < 0.01)`.
+    pub message: String,
+}
+
+impl Warning {
+    pub(crate) fn new(
+        kind: WarningKind,
+        element: impl Into<String>,
+        line: Option<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        Warning { kind, element: element.into(), line, message: message.into() }
+    }
+
+    /// Why it matters and what the reader did ([`WarningKind::consequence`]).
+    pub fn consequence(&self) -> &'static str {
+        self.kind.consequence()
+    }
+
+    /// The warning as the problem strict mode reports: same element, line and message, marked
+    /// as a warning.
+    pub fn to_problem(&self) -> Problem {
+        Problem::new(
+            self.element.clone(),
+            self.line,
+            format!("{} (warning {}: an error in strict mode)", self.message, self.kind),
+        )
+    }
+}
+
+impl fmt::Display for Warning {
+    /// `line 7: link "a" <inertial>: what was found — why it matters`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
+        }
+        write!(f, "{}: {} — {}", self.element, self.message, self.consequence())
+    }
+}
 
 /// Everything that can go wrong when reading, building or querying a robot description.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -18,6 +18,8 @@ pub use description::{
     Calibration, Collision, Geometry, Inertial, Joint, JointDynamics, JointLimit, JointType, Link,
     Material, Mesh, Mimic, Origin, RobotDescription, SafetyController, Visual,
 };
-pub use error::{Error, Problem, Result, Warning};
+pub use error::{Error, Problem, Result, Warning, WarningKind};
 pub use joint::{JointAxis, JointKind};
-pub use model::{Frame, FrameKind, JointModel, LimitViolation, MimicJoint, Model, RootJoint};
+pub use model::{
+    Frame, FrameKind, JointModel, LimitViolation, Loaded, MimicJoint, Model, RootJoint,
+};

@@ -7,8 +7,35 @@ use linkwork_geometry::random::Rng;
 use linkwork_geometry::{Inertia, Pose, Vector3};
 
 use crate::description::RobotDescription;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Warning};
 use crate::joint::JointKind;
+
+/// A model with the warnings found while building it (e.g. meshes that are not there, an
+/// inertia that no rigid body has); see [`WarningKind`](crate::WarningKind) for what each kind means.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    /// The model.
+    pub model: Model,
+    /// Warnings, each naming its element (and line, for files), in document order.
+    pub warnings: Vec<Warning>,
+}
+
+impl Loaded {
+    /// The loaded model if there are no warnings; otherwise [`Error::Invalid`] for `source` with
+    /// every warning as a problem — strict mode, for those who want their files clean.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] when there is any warning.
+    pub fn deny_warnings(self, source: &str) -> Result<Loaded> {
+        if self.warnings.is_empty() {
+            return Ok(self);
+        }
+        Err(Error::Invalid {
+            file: source.to_owned(),
+            problems: self.warnings.iter().map(Warning::to_problem).collect(),
+        })
+    }
+}
 
 /// How the root link is attached to the world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -128,19 +155,36 @@ pub struct Model {
 }
 
 impl Model {
-    /// Validates `description` and compiles it, with the root attached as `root` says.
+    /// Validates `description` and compiles it, with the root attached as `root` says. Warnings
+    /// (see [`WarningKind`](crate::WarningKind)) do not stop it and are not returned: use
+    /// [`Model::with_warnings`] to see them or to refuse them.
     ///
     /// # Errors
     /// [`Error::Invalid`] listing every problem of the description.
     pub fn new(description: RobotDescription, root: RootJoint) -> Result<Model> {
-        let problems = crate::validate::check(&description, &crate::validate::Nowhere);
-        if !problems.is_empty() {
+        Model::with_warnings(description, root).map(|loaded| loaded.model)
+    }
+
+    /// [`Model::new`], with the warnings: what is dubious but loadable (a non-physical inertia, a
+    /// joint that moves no mass, reversed limits, an unusable shape, an ignored mimic), each
+    /// naming its element. What a warning drops (a shape, a colour, a `<mimic>`) is not in the
+    /// model's description.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] listing every problem of the description.
+    pub fn with_warnings(mut description: RobotDescription, root: RootJoint) -> Result<Loaded> {
+        let at = crate::validate::Nowhere;
+        let found = crate::validate::review(&mut description, &at);
+        if !found.problems.is_empty() {
             return Err(Error::Invalid {
                 file: format!("robot \"{}\"", description.name),
-                problems,
+                problems: found.problems,
             });
         }
-        Ok(crate::compile::compile(description, root))
+        let mut warnings = found.warnings;
+        let model = crate::compile::compile(description, root);
+        warnings.extend(crate::compile::inertia_warnings(&model, &at));
+        Ok(Loaded { model, warnings })
     }
 
     /// The robot's name.

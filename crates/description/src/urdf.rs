@@ -14,8 +14,9 @@ mod schema;
 mod write;
 mod xml;
 
+pub use crate::model::Loaded;
 pub use read::{
-    Loaded, Report, UrdfOptions, check_urdf_file, check_urdf_str, read_urdf_file, read_urdf_str,
+    Report, UrdfOptions, check_urdf_file, check_urdf_str, read_urdf_file, read_urdf_str,
     read_urdf_str_at,
 };
 pub use write::{write_urdf, write_urdf_description};

@@ -9,7 +9,7 @@ use linkwork_description::urdf::{
 use linkwork_description::{
     Calibration, Collision, FrameKind, Geometry, Inertial, Joint, JointDynamics, JointKind,
     JointLimit, JointType, Link, Material, Mesh, Mimic, Model, ModelBuilder, Origin, RandomModel,
-    RobotDescription, RootJoint, SafetyController, Visual, robots,
+    RobotDescription, RootJoint, SafetyController, Visual, WarningKind, robots,
 };
 use linkwork_geometry::{Pose, Vector3};
 
@@ -125,15 +125,21 @@ fn a_mimic_on_a_fixed_joint_is_a_warning_when_read() {
           <mimic joint="j" multiplier="2"/></joint>
         </robot>"#;
     let loaded = read_urdf_str(urdf, "m.urdf", &UrdfOptions::default()).unwrap();
-    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
-    let w = loaded.warnings[0].to_string();
+    let kinds: Vec<WarningKind> = loaded.warnings.iter().map(|w| w.kind).collect();
+    // The robot has no inertia at all: a kinematic-only description, said once.
+    assert_eq!(kinds, [WarningKind::NoInertia, WarningKind::MimicIgnored], "{:?}", loaded.warnings);
+    let w = loaded.warnings[1].to_string();
     assert!(w.contains("joint \"f\" <mimic>") && w.contains("the <mimic> is ignored"), "{w}");
-    assert_eq!(loaded.warnings[0].line, Some(5));
+    assert_eq!(loaded.warnings[1].line, Some(5));
     assert!(loaded.model.mimics().is_empty());
-    // Built in code, the same description is still invalid.
+    // Built in code, the same description gets the same warning (one rule for both), without a
+    // line, and the mimic is dropped from the model's description.
     let mut d = loaded.model.description().clone();
     d.joints[1].mimic = Some(Mimic { joint: "j".into(), multiplier: 2.0, offset: 0.0 });
-    assert!(Model::new(d, RootJoint::Fixed).is_err());
+    let built = Model::with_warnings(d, RootJoint::Fixed).unwrap();
+    let w = built.warnings.iter().find(|w| w.kind == WarningKind::MimicIgnored).unwrap();
+    assert_eq!((&w.element, w.line), (&loaded.warnings[1].element, None));
+    assert_eq!(built.model, loaded.model);
 }
 
 #[test]
@@ -258,8 +264,15 @@ fn the_builder_and_random_models_are_valid() {
         .build(RootJoint::Fixed)
         .unwrap_err();
     let text = err.to_string();
-    assert!(
-        text.contains("axis is zero") && text.contains("lower limit 1 is above upper limit -1"),
-        "{text}"
-    );
+    assert!(text.contains("joint \"j\" <axis>: axis is zero"), "{text}");
+    // Reversed limits are a warning: the joint is unlimited.
+    let d = ModelBuilder::new("reversed")
+        .revolute("j", "a", "b", Pose::identity(), Vector3::z(), 1.0, -1.0)
+        .description()
+        .clone();
+    let loaded = Model::with_warnings(d, RootJoint::Fixed).unwrap();
+    assert!(loaded.warnings.iter().any(|w| w.kind == WarningKind::ReversedLimits
+        && w.to_string().contains("lower limit 1 is above upper limit -1")));
+    assert_eq!(loaded.model.lower_limits(), [f64::NEG_INFINITY]);
+    assert_eq!(loaded.model.upper_limits(), [f64::INFINITY]);
 }

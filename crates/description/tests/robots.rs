@@ -7,15 +7,25 @@ mod common;
 use common::*;
 use linkwork_description::robots::{self, ROBOTS};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file, read_urdf_str, write_urdf};
-use linkwork_description::{RandomModel, RootJoint};
+use linkwork_description::{RandomModel, RootJoint, WarningKind};
 use linkwork_geometry::random::Rng;
+
+/// The built-in robots without inertial parameters (robots/README.md: "kinematics only").
+const KINEMATIC_ONLY: [&str; 6] = ["stanford", "scara", "pa10_6c", "pa10_7c", "lwr4", "panda"];
 
 #[test]
 fn every_built_in_robot_loads_without_warnings_and_matches_its_file() {
     assert!(ROBOTS.len() >= 12);
     for r in ROBOTS {
         let loaded = robots::load(r.name, &UrdfOptions::default()).unwrap();
-        assert!(loaded.warnings.is_empty(), "{}: {:?}", r.name, loaded.warnings);
+        // The robots robots/README.md calls "kinematics only" say so, once; the others are clean.
+        if KINEMATIC_ONLY.contains(&r.name) {
+            assert_eq!(loaded.warnings.len(), 1, "{}: {:?}", r.name, loaded.warnings);
+            assert_eq!(loaded.warnings[0].kind, WarningKind::NoInertia);
+            assert!(loaded.warnings[0].message.contains("kinematic-only"), "{}", r.name);
+        } else {
+            assert!(loaded.warnings.is_empty(), "{}: {:?}", r.name, loaded.warnings);
+        }
         assert_eq!(loaded.model.name(), r.name);
         // The embedded text is the file in robots/.
         let from_file =

@@ -124,7 +124,7 @@ fn dynamics(c: &mut Criterion) {
         g.bench_function(format!("aba/{name}"), |b| {
             b.iter(|| {
                 let (q, v, _, tau) = s.next();
-                black_box(aba(&model, &mut data, q, v, tau));
+                black_box(aba(&model, &mut data, q, v, tau).unwrap());
             })
         });
         g.bench_function(format!("minv/{name}"), |b| {
@@ -161,7 +161,7 @@ fn dynamics(c: &mut Criterion) {
         g.bench_function(format!("chain/aba/{n}"), |b| {
             b.iter(|| {
                 let (q, v, _, tau) = s.next();
-                black_box(aba(&model, &mut data, q, v, tau));
+                black_box(aba(&model, &mut data, q, v, tau).unwrap());
             })
         });
     }

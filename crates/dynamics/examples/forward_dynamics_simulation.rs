@@ -22,7 +22,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let e0 = energy(&mut data, &q, &v);
     // The derivative of (q, v): (v, ABA(q, v, 0)).
     let deriv = |data: &mut Data, q: &[f64], v: &[f64]| -> (Vec<f64>, Vec<f64>) {
-        (v.to_vec(), aba(&model, data, q, v, &tau).as_slice().to_vec())
+        let ddq = aba(&model, data, q, v, &tau).expect("the pendulum's mass matrix is invertible");
+        (v.to_vec(), ddq.as_slice().to_vec())
     };
     let axpy = |x: &[f64], a: f64, y: &[f64]| -> Vec<f64> {
         x.iter().zip(y).map(|(xi, yi)| xi + a * yi).collect()
@@ -56,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     // The same accelerations through CRBA and the sparse factorisation.
-    let by_aba = aba(&model, &mut data, &q, &v, &tau).clone();
+    let by_aba = aba(&model, &mut data, &q, &v, &tau)?.clone();
     let by_crba = forward_dynamics(&model, &mut data, &q, &v, &tau)?.clone();
     let diff = (by_aba - by_crba).abs().max();
     println!("largest energy drift over {} s: {worst:.2e} J (of {e0:.3} J)", steps as f64 * dt);

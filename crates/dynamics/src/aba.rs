@@ -15,15 +15,19 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::{DVector, Matrix6, Vector6};
 
 use crate::data::Data;
+use crate::error::{Error, Result};
 use crate::inertia::add_articulated_to_parent;
 use crate::rnea::check_len;
 
 /// The joint accelerations `q̈ = M⁻¹ (τ − C q̇ − g)` (len nv) into `data.ddq`, for `q` (len nq),
 /// `v` and `tau` (len nv, N·m or N). The model's [armature](Model::armature) is included.
 ///
-/// A joint whose subtree has no inertia for its motion (a massless leaf) makes `M` singular;
-/// its acceleration then comes out infinite or NaN. [`forward_dynamics`](crate::forward_dynamics)
-/// reports that case as an error instead.
+/// # Errors
+/// [`Error::Singular`] naming the joint where the articulated inertia along a joint's motion is
+/// not positive definite: a joint whose subtree has no inertia for its motion (a massless leaf
+/// link), or body inertias that are not physical (the description's warnings name both); and
+/// [`Error::NotFinite`] if an acceleration overflows. No NaN or infinity is returned as a
+/// result.
 ///
 /// # Panics
 /// If a vector has the wrong length (a caller bug).
@@ -33,12 +37,15 @@ pub fn aba<'a>(
     q: &[f64],
     v: &[f64],
     tau: &[f64],
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     aba_impl(model, data, q, v, tau, None)
 }
 
 /// [`aba`] with external forces `f_ext` (len njoints, entry 0 unused): the wrench on each body in
 /// its joint frame (N, N·m; linear first).
+///
+/// # Errors
+/// As [`aba`].
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -49,9 +56,21 @@ pub fn aba_with_external_forces<'a>(
     v: &[f64],
     tau: &[f64],
     f_ext: &[Force],
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     check_len("f_ext", f_ext.len(), model.njoints());
     aba_impl(model, data, q, v, tau, Some(f_ext))
+}
+
+/// The error of a joint whose articulated inertia `d` (along its motion) is not positive.
+#[cold]
+fn not_positive(model: &Model, joint: usize, d: f64) -> Error {
+    Error::Singular {
+        what: format!(
+            "the articulated inertia along joint \"{}\" (D = {d:e}; no inertia moves with the \
+             joint, or a body inertia is not physical)",
+            model.joint(joint).name
+        ),
+    }
 }
 
 fn aba_impl<'a>(
@@ -61,7 +80,7 @@ fn aba_impl<'a>(
     v: &[f64],
     tau: &[f64],
     f_ext: Option<&[Force]>,
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     check_len("q", q.len(), model.nq());
     check_len("v", v.len(), model.nv());
     check_len("tau", tau.len(), model.nv());
@@ -100,7 +119,11 @@ fn aba_impl<'a>(
             // S = e_k: U is column k of I^A, D its k-th entry, u one component of p^A.
             let ia = &data.articulated[i];
             let u = ia.column(k).into_owned();
-            let d_inv = 1.0 / (u[k] + armature[iv]);
+            let d = u[k] + armature[iv];
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(not_positive(model, i, d));
+            }
+            let d_inv = 1.0 / d;
             let pa = data.bias[i].to_vector6();
             let ui = tau[iv] - pa[k];
             data.aba_u[iv] = Force::from_vector6(&u);
@@ -133,8 +156,11 @@ fn aba_impl<'a>(
             }
             d[(k, k)] += armature[iv + k];
         }
-        // A singular D (no inertia moves with the joint) gives NaN accelerations, documented.
-        let d_inv = d.try_inverse().unwrap_or_else(|| Matrix6::from_element(f64::NAN));
+        // D must be positive definite (the identity pads the unused rows and columns).
+        let Some(d_inv) = d.cholesky().map(|c| c.inverse()) else {
+            let least = (0..nvi).map(|k| d[(k, k)]).fold(f64::INFINITY, f64::min);
+            return Err(not_positive(model, i, least));
+        };
         data.aba_d_inv[i] = d_inv;
         if j.parent == 0 {
             continue;
@@ -192,5 +218,8 @@ fn aba_impl<'a>(
         s.add_motion(&mut acc, &data.ddq.as_slice()[iv..iv + nvi]);
         data.acceleration[i] = acc;
     }
-    &data.ddq
+    if let Some(k) = data.ddq.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NotFinite { what: format!("q̈[{k}]"), value: data.ddq[k] });
+    }
+    Ok(&data.ddq)
 }

@@ -25,7 +25,7 @@ fn rnea_rejects_a_short_q() {
 fn aba_rejects_a_long_tau() {
     let model = puma();
     let mut data = Data::new(&model);
-    aba(&model, &mut data, &[0.0; 6], &[0.0; 6], &[0.0; 7]);
+    let _ = aba(&model, &mut data, &[0.0; 6], &[0.0; 6], &[0.0; 7]);
 }
 
 #[test]
@@ -68,7 +68,54 @@ fn a_joint_that_moves_no_inertia_is_a_typed_error() {
     assert!(matches!(err, Error::Singular { .. }));
     assert!(err.to_string().contains("joint \"j2\""), "{err}");
     assert!(inverse_mass_matrix(&model, &mut data, &[0.1, 0.2]).is_err());
-    // ABA has no error path: its result is documented as not finite.
-    let ddq = aba(&model, &mut data, &[0.1, 0.2], &[0.0; 2], &[0.0, 1.0]);
-    assert!(!ddq[1].is_finite());
+    // ABA reports the same joint instead of returning a NaN.
+    let err = aba(&model, &mut data, &[0.1, 0.2], &[0.0; 2], &[0.0, 1.0]).unwrap_err();
+    assert!(matches!(err, Error::Singular { .. }), "{err}");
+    assert!(err.to_string().contains("joint \"j2\""), "{err}");
+}
+
+/// A URDF whose leaf body inertia is indefinite (the description warns and keeps it, as
+/// Pinocchio does): RNEA and CRBA give finite numbers, and forward dynamics either works or
+/// names the joint — never NaN. Here the body's inertia about the joint axis is negative, so
+/// both forward-dynamics paths refuse; about another axis it is positive, and both work and
+/// agree.
+#[test]
+fn an_indefinite_body_inertia_never_gives_nan() {
+    let urdf = |axis: &str| {
+        format!(
+            r#"<robot name="r"><link name="base"/>
+              <link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+              <link name="antenna"><inertial><mass value="0.01"/><inertia ixx="-3.5e-4" ixy="0" ixz="0" iyy="3.5e-4" iyz="0" izz="9e-4"/></inertial></link>
+              <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+              <joint name="j2" type="revolute"><parent link="arm"/><child link="antenna"/><axis xyz="{axis}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+            </robot>"#
+        )
+    };
+    let read = |axis: &str| {
+        linkwork_description::urdf::read_urdf_str(&urdf(axis), "r.urdf", &UrdfOptions::default())
+            .unwrap()
+    };
+    let (q, v, tau) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
+    let bad = read("1 0 0");
+    assert!(
+        bad.warnings.iter().any(|w| w.kind == linkwork_description::WarningKind::IndefiniteInertia)
+    );
+    let mut data = Data::new(&bad.model);
+    assert!(rnea(&bad.model, &mut data, &q, &v, &[0.0; 2]).iter().all(|x| x.is_finite()));
+    assert!(crba(&bad.model, &mut data, &q).iter().all(|x| x.is_finite()));
+    for err in [
+        aba(&bad.model, &mut data, &q, &v, &tau).unwrap_err(),
+        forward_dynamics(&bad.model, &mut data, &q, &v, &tau).unwrap_err(),
+    ] {
+        assert!(
+            matches!(err, Error::Singular { .. }) && err.to_string().contains("joint \"j2\""),
+            "{err}"
+        );
+    }
+    let fine = read("0 0 1");
+    let mut data = Data::new(&fine.model);
+    let by_aba = aba(&fine.model, &mut data, &q, &v, &tau).unwrap().clone();
+    let by_crba = forward_dynamics(&fine.model, &mut data, &q, &v, &tau).unwrap().clone();
+    assert!(by_aba.iter().all(|x| x.is_finite()));
+    assert!((by_aba - by_crba).abs().max() < 1e-9);
 }

@@ -32,8 +32,8 @@ fn dynamics_algorithms_allocate_nothing() {
                 nonlinear_effects(model, &mut data, &q, &v);
                 gravity(model, &mut data, &q);
                 crba(model, &mut data, &q);
-                aba(model, &mut data, &q, &v, &a);
-                aba_with_external_forces(model, &mut data, &q, &v, &a, &f_ext);
+                aba(model, &mut data, &q, &v, &a).unwrap();
+                aba_with_external_forces(model, &mut data, &q, &v, &a, &f_ext).unwrap();
                 forward_dynamics(model, &mut data, &q, &v, &a).unwrap();
                 inverse_mass_matrix(model, &mut data, &q).unwrap();
                 solve_mass_matrix(model, &data, &mut b);

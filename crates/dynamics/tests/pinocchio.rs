@@ -46,7 +46,10 @@ fn ur5_agrees_with_pinocchio() {
         let tau_in = floats(&s["tau_in"]);
         let d = [
             max_diff(rnea(&model, &mut data, &q, &v, &a).as_slice(), &floats(&s["tau_rnea"])),
-            max_diff(aba(&model, &mut data, &q, &v, &tau_in).as_slice(), &floats(&s["ddq_aba"])),
+            max_diff(
+                aba(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
+                &floats(&s["ddq_aba"]),
+            ),
             max_diff(
                 forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
                 &floats(&s["ddq_aba"]),
@@ -110,7 +113,10 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             );
             record(
                 "ddq aba",
-                max_diff(aba(&model, &mut data, &q, &v, &tau_in).as_slice(), &floats(&s["ddq"])),
+                max_diff(
+                    aba(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
+                    &floats(&s["ddq"]),
+                ),
             );
             let fd = forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap();
             record("ddq crba", max_diff(fd.as_slice(), &floats(&s["ddq"])));

@@ -112,7 +112,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
         for _ in 0..5 {
             let (q, v, a) = random_state(&model, &mut rng);
             let tau = rnea(&model, &mut data, &q, &v, &a).clone();
-            let ddq = aba(&model, &mut data, &q, &v, tau.as_slice()).clone();
+            let ddq = aba(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
             assert!(close(&ddq, &dvec(&a), 1e-9), "{}: aba {ddq} vs {a:?}", model.name());
             let ddq2 = forward_dynamics(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
             assert!(close(&ddq2, &dvec(&a), 1e-9), "{}: crba + LTDL", model.name());
@@ -151,7 +151,8 @@ fn external_forces_enter_through_the_body_jacobians() {
             want -= jac.transpose() * f_ext[i].to_vector6();
         }
         assert!(close(&with, &want, 1e-10), "{}", model.name());
-        let ddq = aba_with_external_forces(&model, &mut data, &q, &v, with.as_slice(), &f_ext);
+        let ddq =
+            aba_with_external_forces(&model, &mut data, &q, &v, with.as_slice(), &f_ext).unwrap();
         assert!(close(ddq, &dvec(&a), 1e-9), "{}", model.name());
     }
 }
@@ -203,7 +204,7 @@ fn power_balance_along_a_motion() {
         let mut data = Data::new(&model);
         let (q, v, _) = random_state(&model, &mut rng);
         let tau: Vec<f64> = (0..model.nv()).map(|_| rng.uniform_range(-3.0, 3.0)).collect();
-        let a = aba(&model, &mut data, &q, &v, &tau).clone();
+        let a = aba(&model, &mut data, &q, &v, &tau).unwrap().clone();
         let energy = |data: &mut Data, s: f64| {
             let qs: Vec<f64> = (0..q.len()).map(|k| q[k] + s * v[k] + 0.5 * s * s * a[k]).collect();
             let vs: Vec<f64> = (0..v.len()).map(|k| v[k] + s * a[k]).collect();
@@ -265,7 +266,7 @@ fn armature_adds_reflected_rotor_inertia() {
     let m0 = crba(&base, &mut d0, &q).clone();
     let m1 = crba(&model, &mut d1, &q).clone();
     assert!(max_abs(&(m1 - m0 - DMatrix::from_diagonal(&dvec(&armature)))) < 1e-12);
-    let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice());
+    let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice()).unwrap();
     assert!(close(ddq, &dvec(&a), 1e-9));
 }
 
@@ -331,7 +332,7 @@ fn energy_balance_along_a_short_integration() {
         let (mut q, mut v, mut work) = (q0.clone(), v0.clone(), 0.0);
         let dt = 1e-3;
         let f = |data: &mut Data, q: &[f64], v: &[f64]| {
-            let a = aba(&model, data, q, v, &tau).as_slice().to_vec();
+            let a = aba(&model, data, q, v, &tau).unwrap().as_slice().to_vec();
             let power: f64 = v.iter().zip(&tau).map(|(x, t)| x * t).sum();
             (a, power)
         };

@@ -112,5 +112,5 @@ mod inertia;
 mod motion;
 
 pub use force::Force;
-pub use inertia::{INERTIA_TOLERANCE, Inertia, parallel_axis};
+pub use inertia::{INERTIA_TOLERANCE, Inertia, InertiaDefect, inertia_defect, parallel_axis};
 pub use motion::Motion;

@@ -1,6 +1,6 @@
 //! Reading URDF: well-formedness and element checks with locations (our element tree), values
-//! through urdf-rs, then the semantic validation of [`validate`](crate::validate) and mesh
-//! resolution.
+//! through urdf-rs, then the semantic review of [`validate`](crate::validate), mesh resolution,
+//! compilation and the dynamics warnings.
 
 use std::path::{Path, PathBuf};
 
@@ -11,9 +11,9 @@ use crate::description::{
     Calibration, Collision, Geometry, Inertial, Joint, JointDynamics, JointLimit, JointType, Link,
     Material, Mesh, Mimic, Origin, RobotDescription, SafetyController, Visual,
 };
-use crate::error::{Error, Problem, Result, Warning};
-use crate::model::{Model, RootJoint};
-use crate::validate::{self, Kind, Locate};
+use crate::error::{Error, Problem, Result, Warning, WarningKind};
+use crate::model::{Loaded, Model, RootJoint};
+use crate::validate::{self, Findings, Kind, Locate};
 
 /// How to read a URDF.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -21,8 +21,14 @@ pub struct UrdfOptions {
     /// How the root link is attached (fixed base or free flyer).
     pub root: RootJoint,
     /// Directories searched for `package://PKG/…` meshes: `ROOT/PKG/…`, or `ROOT/…` when the
-    /// directory itself is named `PKG`. Relative mesh paths are taken from the URDF's directory.
+    /// directory itself is named `PKG`. The URDF's own directory and its ancestors are searched
+    /// too (a package's `urdf/` and `meshes/` side by side); relative mesh paths are taken from
+    /// the URDF's directory.
     pub package_roots: Vec<PathBuf>,
+    /// Warnings are errors: a file with any warning is refused with [`Error::Invalid`] listing
+    /// them, each with its line and element. For those who want their own files clean; off by
+    /// default, so that what the ecosystem's loaders accept loads.
+    pub strict: bool,
 }
 
 impl UrdfOptions {
@@ -32,28 +38,23 @@ impl UrdfOptions {
     }
 }
 
-/// A model read from URDF, with the warnings found on the way (e.g. meshes that are not there).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Loaded {
-    /// The model.
-    pub model: Model,
-    /// Warnings, each naming its element and line.
-    pub warnings: Vec<Warning>,
-}
-
 /// The outcome of checking a URDF without stopping at the first kind of problem.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Report {
-    /// Errors: the file cannot be used while any remain.
+    /// Errors: the file cannot be used while any remain (in strict mode, the warnings too).
     pub problems: Vec<Problem>,
-    /// Warnings: the file works, but something looks wrong.
+    /// Warnings: the file works, but something looks wrong (empty in strict mode, where they are
+    /// problems).
     pub warnings: Vec<Warning>,
+    /// The model, when there are no problems.
+    pub model: Option<Model>,
 }
 
 /// Reads and validates a URDF file.
 ///
 /// # Errors
-/// [`Error::Io`], [`Error::Xacro`], [`Error::Xml`] or [`Error::Invalid`] with every problem.
+/// [`Error::Io`], [`Error::Xacro`], [`Error::Xml`] or [`Error::Invalid`] with every problem (in
+/// strict mode, with every warning as well).
 pub fn read_urdf_file(path: &Path, options: &UrdfOptions) -> Result<Loaded> {
     let text = read_text(path)?;
     read_urdf_str_at(&text, &path.display().to_string(), path.parent(), options)
@@ -78,8 +79,14 @@ pub fn read_urdf_str_at(
     base_dir: Option<&Path>,
     options: &UrdfOptions,
 ) -> Result<Loaded> {
-    let (description, warnings) = read_description(text, source, base_dir, options)?;
-    Ok(Loaded { model: crate::compile::compile(description, options.root), warnings })
+    let read = read_all(text, source, base_dir, options)?;
+    let loaded = match read.model {
+        Some(model) if read.found.problems.is_empty() => {
+            Loaded { model, warnings: read.found.warnings }
+        }
+        _ => return Err(invalid(source, read.found.problems)),
+    };
+    if options.strict { loaded.deny_warnings(source) } else { Ok(loaded) }
 }
 
 /// Checks a URDF file and reports every problem and warning (for `linkwork urdf check`).
@@ -98,9 +105,16 @@ pub fn check_urdf_str(
     base_dir: Option<&Path>,
     options: &UrdfOptions,
 ) -> Report {
-    match read_description(text, source, base_dir, options) {
-        Ok((_, warnings)) => Report { problems: Vec::new(), warnings },
-        Err(e) => Report { problems: e.problems(), warnings: Vec::new() },
+    match read_all(text, source, base_dir, options) {
+        Err(e) => Report { problems: e.problems(), ..Report::default() },
+        Ok(Read { model, mut found }) => {
+            if options.strict && !found.warnings.is_empty() {
+                found.problems.extend(found.warnings.drain(..).map(|w| w.to_problem()));
+                found.sort();
+            }
+            let model = if found.problems.is_empty() { model } else { None };
+            Report { problems: found.problems, warnings: found.warnings, model }
+        }
     }
 }
 
@@ -121,22 +135,24 @@ struct Located<'a> {
     joints: Vec<&'a Element>,
 }
 
+impl Located<'_> {
+    fn element(&self, kind: Kind, i: usize) -> Option<&Element> {
+        match kind {
+            Kind::Link => self.links.get(i).copied(),
+            Kind::Joint => self.joints.get(i).copied(),
+        }
+    }
+}
+
 impl Locate for Located<'_> {
     fn robot_line(&self) -> Option<usize> {
         Some(self.robot)
     }
-    fn link_line(&self, i: usize) -> Option<usize> {
-        self.links.get(i).map(|e| e.line)
+    fn line(&self, kind: Kind, i: usize) -> Option<usize> {
+        self.element(kind, i).map(|e| e.line)
     }
-    fn joint_line(&self, i: usize) -> Option<usize> {
-        self.joints.get(i).map(|e| e.line)
-    }
-    fn part_line(&self, kind: Kind, i: usize, part: &str) -> Option<usize> {
-        let e = match kind {
-            Kind::Link => self.links.get(i),
-            Kind::Joint => self.joints.get(i),
-        }?;
-        e.child(part).map(|c| c.line)
+    fn part_line(&self, kind: Kind, i: usize, part: &str, n: usize) -> Option<usize> {
+        self.element(kind, i)?.children_named(part).nth(n).map(|c| c.line)
     }
 }
 
@@ -144,17 +160,25 @@ fn invalid(source: &str, problems: Vec<Problem>) -> Error {
     Error::Invalid { file: source.to_owned(), problems }
 }
 
-/// The description in `text`, validated, with its warnings.
-pub(crate) fn read_description(
+/// What reading found: the model, when the file has no problems, and every problem and warning.
+struct Read {
+    model: Option<Model>,
+    found: Findings,
+}
+
+/// Reads `text` as far as it goes: the element pass, urdf-rs on the cleaned elements, the
+/// semantic review, mesh resolution, compilation and the dynamics warnings. What stops
+/// everything (not XML, xacro) is `Err`; the rest is in the findings.
+fn read_all(
     text: &str,
     source: &str,
     base_dir: Option<&Path>,
     options: &UrdfOptions,
-) -> Result<(RobotDescription, Vec<Warning>)> {
+) -> Result<Read> {
     if source.ends_with(".xacro") {
         return Err(Error::Xacro { file: source.to_owned() });
     }
-    let root = xml::parse(text).map_err(|e| Error::Xml {
+    let mut root = xml::parse(text).map_err(|e| Error::Xml {
         file: source.to_owned(),
         line: e.line,
         column: e.column,
@@ -163,56 +187,46 @@ pub(crate) fn read_description(
     if root.uses_xacro() {
         return Err(Error::Xacro { file: source.to_owned() });
     }
-    let problems = schema::check(&root);
-    if !problems.is_empty() {
-        return Err(invalid(source, problems));
+    let mut found = schema::check(&mut root);
+    if !found.problems.is_empty() {
+        found.sort();
+        return Ok(Read { model: None, found });
     }
-    let robot = urdf_rs::read_from_string(text).map_err(|e| {
-        invalid(
-            source,
-            vec![Problem::new("robot", Some(root.line), format!("urdf-rs could not read it: {e}"))],
-        )
-    })?;
+    // urdf-rs reads the cleaned elements, so that it sees exactly what the element pass
+    // accepted (and none of the <gazebo> or <transmission> blocks it does not use).
+    let mut cleaned = String::with_capacity(text.len());
+    root.write_xml_of(&mut cleaned, &["link", "joint", "material"]);
+    let robot = match urdf_rs::read_from_string(&cleaned) {
+        Ok(robot) => robot,
+        Err(e) => {
+            let message = format!("urdf-rs could not read it: {e}");
+            found.problems.push(Problem::new("robot", Some(root.line), message));
+            return Ok(Read { model: None, found });
+        }
+    };
     let located = Located {
         robot: root.line,
         links: root.children_named("link").collect(),
         joints: root.children_named("joint").collect(),
     };
-    let mut description = convert(&robot, &root, &located, source)?;
-    let mut warnings = drop_ignored_mimics(&mut description, &located);
-    let problems = validate::check(&description, &located);
-    if !problems.is_empty() {
-        return Err(invalid(source, problems));
-    }
-    warnings.extend(resolve_meshes(&mut description, &located, base_dir, &options.package_roots));
-    Ok((description, warnings))
-}
-
-/// A `<mimic>` on a joint that does not move (fixed, or floating/planar, which URDF mimic does
-/// not cover) has nothing to follow: urdfdom keeps it and Pinocchio ignores it, and real robot
-/// files have them (PAL's Talos grippers). The reader drops it with a warning; a description
-/// built in code with one is still rejected by validation.
-fn drop_ignored_mimics(d: &mut RobotDescription, at: &Located<'_>) -> Vec<Warning> {
-    let mut warnings = Vec::new();
-    for (i, j) in d.joints.iter_mut().enumerate() {
-        let moving = matches!(
-            j.joint_type,
-            JointType::Revolute | JointType::Continuous | JointType::Prismatic
-        );
-        if moving || j.mimic.is_none() {
-            continue;
+    let mut description = match convert(&robot, &root, &located) {
+        Ok(d) => d,
+        Err(problem) => {
+            found.problems.push(problem);
+            return Ok(Read { model: None, found });
         }
-        let followed = j.mimic.take().map(|m| m.joint).unwrap_or_default();
-        warnings.push(Problem::new(
-            format!("joint \"{}\" <mimic>", j.name),
-            at.part_line(Kind::Joint, i, "mimic"),
-            format!(
-                "a {} joint cannot follow \"{followed}\"; the <mimic> is ignored",
-                j.joint_type.as_str()
-            ),
-        ));
+    };
+    found.extend(validate::review(&mut description, &located));
+    if found.problems.is_empty() {
+        let roots = &options.package_roots;
+        found.warnings.extend(resolve_meshes(&mut description, &located, base_dir, roots));
+        let model = crate::compile::compile(description, options.root);
+        found.warnings.extend(crate::compile::inertia_warnings(&model, &located));
+        found.sort();
+        return Ok(Read { model: Some(model), found });
     }
-    warnings
+    found.sort();
+    Ok(Read { model: None, found })
 }
 
 fn origin(p: &urdf_rs::Pose) -> Origin {
@@ -251,17 +265,13 @@ fn convert(
     robot: &urdf_rs::Robot,
     root: &Element,
     at: &Located<'_>,
-    source: &str,
-) -> Result<RobotDescription> {
+) -> Result<RobotDescription, Problem> {
     if robot.links.len() != at.links.len() || robot.joints.len() != at.joints.len() {
-        return Err(Error::Invalid {
-            file: source.to_owned(),
-            problems: vec![Problem::new(
-                "robot",
-                Some(root.line),
-                "urdf-rs read a different number of links or joints than the file has",
-            )],
-        });
+        return Err(Problem::new(
+            "robot",
+            Some(root.line),
+            "urdf-rs read a different number of links or joints than the file has",
+        ));
     }
     let links = robot
         .links
@@ -360,22 +370,22 @@ fn resolve_meshes(
 ) -> Vec<Warning> {
     let mut warnings = Vec::new();
     for (i, link) in d.links.iter_mut().enumerate() {
-        let geometries = link
-            .visuals
-            .iter_mut()
-            .map(|v| ("visual", &mut v.geometry))
-            .chain(link.collisions.iter_mut().map(|c| ("collision", &mut c.geometry)));
-        for (tag, g) in geometries {
+        let geometries =
+            link.visuals.iter_mut().enumerate().map(|(n, v)| ("visual", n, &mut v.geometry)).chain(
+                link.collisions
+                    .iter_mut()
+                    .enumerate()
+                    .map(|(n, c)| ("collision", n, &mut c.geometry)),
+            );
+        for (tag, n, g) in geometries {
             let Geometry::Mesh(mesh) = g else { continue };
             mesh.resolved = resolve_mesh(&mesh.filename, base_dir, roots);
             if mesh.resolved.is_none() {
-                warnings.push(Problem::new(
+                warnings.push(Warning::new(
+                    WarningKind::MeshNotFound,
                     format!("link \"{}\" <{tag}>", link.name),
-                    at.part_line(Kind::Link, i, tag),
-                    format!(
-                        "mesh \"{}\" not found (kinematics and dynamics do not need it)",
-                        mesh.filename
-                    ),
+                    at.part_line(Kind::Link, i, tag, n),
+                    format!("mesh \"{}\" not found", mesh.filename),
                 ));
             }
         }

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 /// The existing file `filename` refers to, if any.
 ///
 /// - `package://PKG/REST`: `ROOT/PKG/REST` for each search root, or `ROOT/REST` when the root
-///   directory itself is named `PKG`;
+///   directory itself is named `PKG`; then the same for the URDF's directory and each of its
+///   ancestors (so a package's `urdf/` finds its `meshes/`, and a workspace its packages);
 /// - `file://PATH` and absolute paths: the path itself;
 /// - relative paths: from `base_dir` (the URDF's directory), then from each root.
 pub(crate) fn resolve_mesh(
@@ -17,7 +18,8 @@ pub(crate) fn resolve_mesh(
     let existing = |p: PathBuf| p.is_file().then_some(p);
     if let Some(rest) = filename.strip_prefix("package://") {
         let (package, inner) = rest.split_once('/')?;
-        return roots.iter().find_map(|root| {
+        let ancestors = base_dir.into_iter().flat_map(Path::ancestors);
+        return roots.iter().map(PathBuf::as_path).chain(ancestors).find_map(|root| {
             let named = root.file_name().is_some_and(|n| n == package);
             existing(root.join(package).join(inner))
                 .or_else(|| if named { existing(root.join(inner)) } else { None })
@@ -57,6 +59,12 @@ mod tests {
         assert_eq!(resolve_mesh(&abs, None, &[]), want);
         assert_eq!(resolve_mesh(&format!("file://{abs}"), None, &[]), want);
         assert_eq!(resolve_mesh("meshes/missing.stl", Some(&pkg), &roots), None);
+        // Without roots, from the URDF's directory up: the package itself, or its parent.
+        let urdf_dir = pkg.join("urdf");
+        std::fs::create_dir_all(&urdf_dir).unwrap();
+        assert_eq!(resolve_mesh("package://my_robot/meshes/arm.stl", Some(&urdf_dir), &[]), want);
+        assert_eq!(resolve_mesh("package://my_robot/meshes/arm.stl", Some(&dir), &[]), want);
+        assert_eq!(resolve_mesh("package://my_robot/meshes/gone.stl", Some(&urdf_dir), &[]), None);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

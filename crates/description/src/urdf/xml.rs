@@ -30,6 +30,72 @@ impl Element {
         self.children.iter().find(|c| c.name == name)
     }
 
+    /// Sets attribute `name` to `value` (added at the end when absent).
+    pub(crate) fn set_attr(&mut self, name: &str, value: &str) {
+        match self.attrs.iter_mut().find(|(k, _)| k == name) {
+            Some((_, v)) => value.clone_into(v),
+            None => self.attrs.push((name.to_owned(), value.to_owned())),
+        }
+    }
+
+    /// Appends this element as XML to `out`: attributes escaped, children nested, no text
+    /// content (URDF has none that matters). Recursion is bounded by the reader's nesting limit.
+    pub(crate) fn write_xml(&self, out: &mut String) {
+        out.push('<');
+        out.push_str(&self.name);
+        for (k, v) in &self.attrs {
+            out.push(' ');
+            out.push_str(k);
+            out.push_str("=\"");
+            for c in v.chars() {
+                match c {
+                    '&' => out.push_str("&amp;"),
+                    '<' => out.push_str("&lt;"),
+                    '>' => out.push_str("&gt;"),
+                    '"' => out.push_str("&quot;"),
+                    '\n' => out.push_str("&#10;"),
+                    '\t' => out.push_str("&#9;"),
+                    '\r' => out.push_str("&#13;"),
+                    c => out.push(c),
+                }
+            }
+            out.push('"');
+        }
+        if self.children.is_empty() {
+            out.push_str("/>");
+            return;
+        }
+        out.push('>');
+        for c in &self.children {
+            c.write_xml(out);
+        }
+        out.push_str("</");
+        out.push_str(&self.name);
+        out.push('>');
+    }
+
+    /// Appends this element as XML to `out` with only its children named in `names` (and all of
+    /// theirs).
+    pub(crate) fn write_xml_of(&self, out: &mut String, names: &[&str]) {
+        let shallow = Element {
+            name: self.name.clone(),
+            attrs: self.attrs.clone(),
+            children: Vec::new(),
+            line: self.line,
+        };
+        let mut open = String::new();
+        shallow.write_xml(&mut open);
+        // `<robot …/>` → `<robot …>`, then the children and the closing tag.
+        out.push_str(open.trim_end_matches("/>"));
+        out.push('>');
+        for c in self.children.iter().filter(|c| names.contains(&c.name.as_str())) {
+            c.write_xml(out);
+        }
+        out.push_str("</");
+        out.push_str(&self.name);
+        out.push('>');
+    }
+
     /// `true` if this element or a descendant still needs xacro: an `xacro:` element or a
     /// `${…}` / `$(…)` substitution. (A bare `xmlns:xacro` declaration is left behind in files
     /// xacro has already expanded, and is fine.)
@@ -161,6 +227,24 @@ mod tests {
         assert_eq!(root.children[0].line, 2);
         assert_eq!(root.children[1].line, 3);
         assert_eq!(root.children[1].child("parent").map(|p| p.line), Some(4));
+    }
+
+    #[test]
+    fn written_elements_read_back_the_same() {
+        let text = "<robot name=\"a&amp;b\">\n  <link name='x\"y'><visual><geometry><box size=\"1 2 3\"/></geometry></visual></link>\n</robot>";
+        let root = parse(text).unwrap();
+        let mut out = String::new();
+        root.write_xml(&mut out);
+        assert_eq!(
+            out,
+            "<robot name=\"a&amp;b\"><link name=\"x&quot;y\"><visual><geometry><box size=\"1 2 3\"/></geometry></visual></link></robot>"
+        );
+        let again = parse(&out).unwrap();
+        assert_eq!(again.attr("name"), Some("a&b"));
+        assert_eq!(again.children[0].attr("name"), Some("x\"y"));
+        let mut twice = String::new();
+        again.write_xml(&mut twice);
+        assert_eq!(twice, out);
     }
 
     #[test]

@@ -242,8 +242,56 @@ fn positive(what: &str, value: f64) -> Result<f64> {
     }
 }
 
-/// Checks a rotational inertia about the centre of mass and returns it symmetrised.
-fn check_rotational_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>> {
+/// What is physically wrong with a rotational inertia about the centre of mass (see
+/// [`inertia_defect`]). Both are found in real robot files — a point mass written as
+/// `0, 0, 3e-6`, a thin mount with moments `0.001, 0.001, 0.01` — and neither makes the dynamics
+/// algorithms fail by itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InertiaDefect {
+    /// A negative eigenvalue beyond the tolerance: the eigenvalues, ascending, kg·m².
+    Indefinite([f64; 3]),
+    /// Principal moments (ascending, kg·m²) with `I₁ + I₂ < I₃` beyond the tolerance: no mass
+    /// distribution has them.
+    TriangleInequality([f64; 3]),
+}
+
+impl core::fmt::Display for InertiaDefect {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            InertiaDefect::Indefinite(e) => write!(
+                f,
+                "rotational inertia is not positive semi-definite (eigenvalues {}, {}, {} kg·m²)",
+                Num(e[0]),
+                Num(e[1]),
+                Num(e[2])
+            ),
+            InertiaDefect::TriangleInequality(e) => write!(
+                f,
+                "principal moments {}, {}, {} kg·m² violate the triangle inequality ({} + {} < {})",
+                Num(e[0]),
+                Num(e[1]),
+                Num(e[2]),
+                Num(e[0]),
+                Num(e[1]),
+                Num(e[2])
+            ),
+        }
+    }
+}
+
+/// The physical defect of the rotational inertia `i` (kg·m², about the centre of mass), if any:
+/// `Ok(None)` when it is symmetric, positive semi-definite and its principal moments obey the
+/// triangle inequality, each within [`INERTIA_TOLERANCE`] of its largest entry.
+///
+/// # Errors
+/// [`Error::NotFinite`] for a NaN or infinite entry, [`Error::InvalidInertia`] for a matrix that
+/// is not symmetric or too large to analyse.
+pub fn inertia_defect(i: &Matrix3<f64>) -> Result<Option<InertiaDefect>> {
+    symmetric_defect(i).map(|(_, defect)| defect)
+}
+
+/// The symmetrised matrix and its defect.
+fn symmetric_defect(i: &Matrix3<f64>) -> Result<(Matrix3<f64>, Option<InertiaDefect>)> {
     for r in 0..3 {
         for c in 0..3 {
             if !i[(r, c)].is_finite() {
@@ -275,30 +323,22 @@ fn check_rotational_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>> {
             ),
         });
     }
-    if e[0] < -tol {
-        return Err(Error::InvalidInertia {
-            reason: format!(
-                "rotational inertia is not positive semi-definite (eigenvalues {}, {}, {} kg·m²)",
-                Num(e[0]),
-                Num(e[1]),
-                Num(e[2])
-            ),
-        });
+    let defect = if e[0] < -tol {
+        Some(InertiaDefect::Indefinite(e))
+    } else if e[0] + e[1] < e[2] - tol {
+        Some(InertiaDefect::TriangleInequality(e))
+    } else {
+        None
+    };
+    Ok((sym, defect))
+}
+
+/// Checks a rotational inertia about the centre of mass and returns it symmetrised.
+fn check_rotational_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>> {
+    match symmetric_defect(i)? {
+        (sym, None) => Ok(sym),
+        (_, Some(defect)) => Err(Error::InvalidInertia { reason: defect.to_string() }),
     }
-    if e[0] + e[1] < e[2] - tol {
-        return Err(Error::InvalidInertia {
-            reason: format!(
-                "principal moments {}, {}, {} kg·m² violate the triangle inequality ({} + {} < {})",
-                Num(e[0]),
-                Num(e[1]),
-                Num(e[2]),
-                Num(e[0]),
-                Num(e[1]),
-                Num(e[2])
-            ),
-        });
-    }
-    Ok(sym)
 }
 
 #[cfg(test)]

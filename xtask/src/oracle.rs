@@ -14,7 +14,9 @@ pub(crate) const ORACLE_REQUIREMENTS: &str = "xtask/oracle/requirements.txt";
 /// The fixture generators: name and scripts under `xtask/oracle/`.
 const ORACLES: &[(&str, &[&str])] = &[
     ("geometry", &["geometry.py"]),
-    ("description", &["description.py"]),
+    // Pinocchio's models of the robots/ files; the example-robot-data sweep (every URDF of the
+    // wheel, copied into the fixtures); Pinocchio's verdict on each case of the URDF catalogue.
+    ("description", &["description.py", "erd_sweep.py", "urdf_catalogue.py"]),
     ("dynamics", &["dynamics.py"]),
     // Ruckig's jerk-limited durations, then TOPP-RA's time-optimal ones.
     ("trajectory", &["trajectory.py", "topp.py"]),

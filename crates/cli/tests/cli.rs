@@ -389,3 +389,106 @@ fn urdf_check_reports_every_problem_and_never_panics() {
     assert_eq!(missing.status.code(), Some(1));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A URDF with one warning (a mount whose moments break the triangle inequality, line 3) and,
+/// when `meshes` > 0, that many visuals with a mesh of package `mypkg`.
+fn warned_urdf(meshes: usize) -> String {
+    let visuals: String = (0..meshes)
+        .map(|k| format!("<visual><geometry><mesh filename=\"package://mypkg/meshes/m{k}.stl\"/></geometry></visual>"))
+        .collect();
+    format!(
+        "<robot name=\"w\">\n  <link name=\"base\">{visuals}</link>\n  <link name=\"mount\"><inertial><mass value=\"0.2\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\n  <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"mount\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n"
+    )
+}
+
+#[test]
+fn warnings_are_printed_with_file_line_element_and_why_and_strict_refuses_them() {
+    let path = common::temp_file("warned.urdf", &warned_urdf(0));
+    let located = format!(
+        "{path}:3: link \"mount\" <inertial>: principal moments 0.001, 0.001, 0.01 kg·m² violate the triangle inequality"
+    );
+    let why = "no rigid body has these moments; they are used as written, as Pinocchio does";
+
+    // urdf check: valid, with the warning on one line.
+    let out = linkwork(&["urdf", "check", &path]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(stdout.contains("valid (2 links, 1 joints, nq = 1, nv = 1, 1 warning(s))"), "{stdout}");
+    let line = stdout.lines().find(|l| l.contains("warning:")).unwrap();
+    assert!(
+        line.trim_start().starts_with(&format!("warning: {located}")) && line.ends_with(why),
+        "{line}"
+    );
+    // --strict: the warning is the error, with file, line and element.
+    let out = linkwork(&["urdf", "check", &path, "--strict"]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains(&located)
+            && stdout.contains("(warning triangle_inequality: an error in strict mode)"),
+        "{stdout}"
+    );
+    let v: Value =
+        serde_json::from_slice(&linkwork(&["urdf", "check", &path, "--strict", "--json"]).stdout)
+            .unwrap();
+    assert_eq!((v["valid"].as_bool(), v["strict"].as_bool()), (Some(false), Some(true)));
+    assert_eq!(v["problems"][0]["line"], 3);
+    assert!(v["warnings"].as_array().unwrap().is_empty());
+
+    // info: the same line after the tree; --json lists it; --strict refuses in one line.
+    let out = linkwork(&["info", &path]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success());
+    assert!(stdout.lines().last().unwrap().starts_with(&format!("warning: {located}")), "{stdout}");
+    let v = common::json(&linkwork(&["info", &path, "--json"]));
+    let w = &v["warnings"][0];
+    assert_eq!((w["kind"].as_str(), w["line"].as_u64()), (Some("triangle_inequality"), Some(3)));
+    assert_eq!(
+        (w["element"].as_str(), w["consequence"].as_str()),
+        (Some("link \"mount\" <inertial>"), Some(why))
+    );
+    let out = linkwork(&["info", &path, "--strict"]);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains(&path) && stderr.contains("line 3: link \"mount\" <inertial>"),
+        "{stderr}"
+    );
+    // A built-in robot without inertias says so once; it is refused in strict mode.
+    let out = linkwork(&["info", "panda"]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("warning: robots/panda.urdf:2: robot \"panda\": has no mass or inertia anywhere it moves"), "{stdout}");
+    assert_eq!(linkwork(&["info", "panda", "--strict"]).status.code(), Some(1));
+    assert!(linkwork(&["info", "puma560", "--strict"]).status.success());
+}
+
+#[test]
+fn meshes_are_found_through_package_paths_and_info_shortens_long_lists() {
+    let path = common::temp_file("meshes.urdf", &warned_urdf(5));
+    // `info` prints three of the five missing meshes and counts the rest; `urdf check` all five.
+    let stdout = String::from_utf8(linkwork(&["info", &path]).stdout).unwrap();
+    let missing = stdout.lines().filter(|l| l.contains("mesh \"package://mypkg/")).count();
+    assert_eq!(missing, 3, "{stdout}");
+    assert!(
+        stdout.contains(&format!("warning: {path}: 2 more `mesh_not_found` warnings")),
+        "{stdout}"
+    );
+    let stdout = String::from_utf8(linkwork(&["urdf", "check", &path]).stdout).unwrap();
+    assert_eq!(stdout.lines().filter(|l| l.contains("not found")).count(), 5, "{stdout}");
+    // With the package's parent directory as a search root, all five are found.
+    let root = std::path::Path::new(&path).parent().unwrap().join("packages");
+    std::fs::create_dir_all(root.join("mypkg/meshes")).unwrap();
+    for k in 0..5 {
+        std::fs::write(root.join(format!("mypkg/meshes/m{k}.stl")), "solid m").unwrap();
+    }
+    let root = root.to_str().unwrap();
+    let stdout =
+        String::from_utf8(linkwork(&["urdf", "check", &path, "--package-path", root]).stdout)
+            .unwrap();
+    assert!(stdout.contains("1 warning(s)") && !stdout.contains("not found"), "{stdout}");
+    // And so does strict mode then refuse only the inertia.
+    let out = linkwork(&["urdf", "check", &path, "--package-path", root, "--strict", "--json"]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["problems"].as_array().unwrap().len(), 1, "{v}");
+}

@@ -1,6 +1,6 @@
-//! Benchmarks of reading and building models: URDF text → validated Model for the PUMA 560 and
-//! a 30-joint random tree, a DH table → Model, and writing URDF. Run with
-//! `cargo xtask bench description`.
+//! Benchmarks of reading and building models: URDF text → validated Model for the PUMA 560, a
+//! 30-joint random tree and PAL's Talos (example-robot-data's `talos_full_v2.urdf`, 110 kB, 44
+//! moving joints), a DH table → Model, and writing URDF. Run with `cargo xtask bench description`.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -20,6 +20,14 @@ fn read(c: &mut Criterion) {
     });
     g.bench_function("read_validate_build/tree30", |b| {
         b.iter(|| read_urdf_str(black_box(&tree), "tree30.urdf", &options).unwrap())
+    });
+    let talos = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/erd/talos_data/robots/talos_full_v2.urdf"
+    ))
+    .unwrap();
+    g.bench_function("read_validate_build/talos_full_v2", |b| {
+        b.iter(|| read_urdf_str(black_box(&talos), "talos_full_v2.urdf", &options).unwrap())
     });
     let puma_model = read_urdf_str(puma, "puma560.urdf", &options).unwrap().model;
     g.bench_function("write/puma560", |b| b.iter(|| write_urdf(black_box(&puma_model))));

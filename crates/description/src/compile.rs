@@ -340,14 +340,15 @@ pub(crate) fn inertia_warnings(model: &Model, at: &dyn Locate) -> Vec<Warning> {
             Some(u) => At::joint(u, &d.joints[u].name).locate(at),
             None => (format!("joint \"{}\"", j.name), at.robot_line()),
         };
-        let diagonal = format!("M[{0}][{0}] = {least:e} at the neutral configuration", j.idx_v + k);
         let message = match j.kind {
-            JointKind::FreeFlyer => {
-                format!("moves a robot with no mass or no rotational inertia ({diagonal})")
-            }
+            JointKind::FreeFlyer => format!(
+                "moves a robot with no mass or no rotational inertia (mass {:e} kg, smallest principal moment {:e} kg·m²)",
+                m[0], m[1]
+            ),
             _ => format!(
-                "moves link \"{}\", which with everything attached to it has no mass or inertia along the joint's motion ({diagonal})",
-                d.links[j.link].name
+                "moves link \"{}\", which with everything attached to it has no mass or inertia along the joint's motion (M[{1}][{1}] = {least:e} at the neutral configuration)",
+                d.links[j.link].name,
+                j.idx_v + k
             ),
         };
         warnings.push(Warning::new(WarningKind::NoInertia, place.0, place.1, message));

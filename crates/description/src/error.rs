@@ -142,8 +142,8 @@ impl WarningKind {
             WarningKind::TextureWithoutFile => "the texture is ignored (it only affects drawing)",
             WarningKind::InvalidColor => "the colour is ignored (it only affects drawing)",
             WarningKind::GeometryDropped => {
-                "the shape is dropped: kinematics and dynamics do not need it, collision checking \
-                 and drawing lack it"
+                "the element is dropped: kinematics and dynamics do not need its shape, collision \
+                 checking and drawing lack it"
             }
             WarningKind::RepeatedElement => {
                 "the first is used, as urdfdom does; the others are ignored"

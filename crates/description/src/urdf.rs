@@ -1,12 +1,17 @@
 //! URDF in and out.
 //!
-//! Reading goes in three passes, so that every problem is reported with its place: the text is
-//! read into a located element tree (well-formed XML, line numbers, xacro detection), the
-//! elements are checked (required elements and attributes, numbers that parse and are finite,
-//! known joint types), then urdf-rs reads the values and [`Model`](crate::Model)'s validation
-//! checks their meaning (one root, no cycles, existing links, limits, axes, inertias, mimics).
-//! Mesh paths are resolved with our own search roots ([`UrdfOptions::package_roots`]); a missing
-//! mesh is a warning, not an error.
+//! Reading goes in passes, so that every finding is reported with its place: the text is read
+//! into a located element tree (well-formed XML, line numbers, xacro detection); the elements are
+//! checked (required elements and attributes, numbers that parse and are finite, known joint
+//! types) and the tree is cleaned of what warnings drop (a repeated element after the first, a
+//! shape that cannot be used); urdf-rs reads the cleaned tree; the description's meaning is
+//! reviewed (one root, no cycles, existing links, limits, axes, masses and inertias, mimics); the
+//! compiled model is checked for joints that move no inertia. Every finding is an error (the
+//! file cannot describe a robot: [`Error::Invalid`](crate::Error::Invalid) lists them all) or a
+//! [`Warning`](crate::Warning) returned with the model ([`Loaded::warnings`]); with
+//! [`UrdfOptions::strict`] warnings are errors. Mesh paths are resolved with our own search roots
+//! ([`UrdfOptions::package_roots`]); a missing mesh is a warning. The decisions, measured against
+//! Pinocchio, are the table in the crate documentation.
 
 mod read;
 mod resolve;

@@ -258,17 +258,7 @@ fn check_links(d: &mut RobotDescription, c: &mut Checker<'_>) {
         l.visuals.retain_mut(|v| {
             let place = At::link(i, name).nth("visual", n);
             n += 1;
-            if let Some(m) = origin_problem(&v.origin) {
-                c.problem(place, m);
-            }
-            if let Some(x) = geometry_non_finite(&v.geometry) {
-                c.problem(place, format!("a size of the geometry is not finite ({x})"));
-            } else if let Some(why) = geometry_problem(&v.geometry) {
-                c.warn(
-                    WarningKind::GeometryDropped,
-                    place,
-                    format!("{why}; the <visual> is dropped"),
-                );
+            if !keep_shape(c, place, &v.origin, &v.geometry) {
                 return false;
             }
             if let Some(m) = &mut v.material
@@ -285,21 +275,25 @@ fn check_links(d: &mut RobotDescription, c: &mut Checker<'_>) {
         });
         let mut n = 0;
         l.collisions.retain(|col| {
-            let place = At::link(i, name).nth("collision", n);
             n += 1;
-            if let Some(m) = origin_problem(&col.origin) {
-                c.problem(place, m);
-            }
-            if let Some(x) = geometry_non_finite(&col.geometry) {
-                c.problem(place, format!("a size of the geometry is not finite ({x})"));
-            } else if let Some(why) = geometry_problem(&col.geometry) {
-                let message = format!("{why}; the <collision> is dropped");
-                c.warn(WarningKind::GeometryDropped, place, message);
-                return false;
-            }
-            true
+            keep_shape(c, At::link(i, name).nth("collision", n - 1), &col.origin, &col.geometry)
         });
     }
+}
+
+/// Checks the origin and shape of a `<visual>` or `<collision>` at `place`: `false` when the
+/// shape cannot be used and the element is dropped (a warning); non-finite numbers are errors.
+fn keep_shape(c: &mut Checker<'_>, place: At<'_>, origin: &Origin, geometry: &Geometry) -> bool {
+    if let Some(m) = origin_problem(origin) {
+        c.problem(place, m);
+    }
+    if let Some(x) = geometry_non_finite(geometry) {
+        c.problem(place, format!("a size of the geometry is not finite ({x})"));
+    } else if let Some(why) = geometry_problem(geometry) {
+        c.warn(WarningKind::GeometryDropped, place, why);
+        return false;
+    }
+    true
 }
 
 fn check_joints(d: &RobotDescription, c: &mut Checker<'_>) {

@@ -13,7 +13,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{f, fixture};
-use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
+use linkwork_description::urdf::{UrdfOptions, read_urdf_file, read_urdf_str, write_urdf};
 use linkwork_description::{Error, RootJoint, WarningKind};
 use serde_json::Value;
 
@@ -62,6 +62,10 @@ fn every_file_pinocchio_loads_loads_with_its_joint_order_nv_and_merged_inertias(
             let loaded = result.unwrap_or_else(|e| panic!("{file} ({key}): {e}"));
             let model = loaded.model;
             let what = format!("{file} ({key})");
+            // What linkwork writes of a vendor's robot reads back to the same model.
+            let written = write_urdf(&model);
+            let again = read_urdf_str(&written, "written.urdf", &options(root)).unwrap();
+            assert!(again.model == model, "{what}: the written URDF reads to another model");
             assert_eq!(model.nq(), pin["nq"].as_u64().unwrap() as usize, "{what}: nq");
             assert_eq!(model.nv(), pin["nv"].as_u64().unwrap() as usize, "{what}: nv");
             let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();

@@ -276,3 +276,44 @@ fn the_builder_and_random_models_are_valid() {
     assert_eq!(loaded.model.lower_limits(), [f64::NEG_INFINITY]);
     assert_eq!(loaded.model.upper_limits(), [f64::INFINITY]);
 }
+
+#[test]
+fn a_description_built_in_code_gets_the_same_errors_and_warnings_as_a_file() {
+    let base = |geometry: Geometry| {
+        let mut d = ModelBuilder::new("coded")
+            .revolute("j", "a", "b", Pose::identity(), Vector3::z(), -1.0, 1.0)
+            .description()
+            .clone();
+        let inertial =
+            Inertial { mass: 1.0, inertia: [0.1, 0.0, 0.0, 0.1, 0.0, 0.1], ..Inertial::default() };
+        d.links[1].inertial = Some(inertial);
+        d.links[1].collisions.push(Collision { name: None, origin: Origin::IDENTITY, geometry });
+        d
+    };
+    // An unusable shape is dropped with a warning …
+    let loaded =
+        Model::with_warnings(base(Geometry::Box { size: [1.0, -1.0, 1.0] }), RootJoint::Fixed)
+            .unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert_eq!(loaded.warnings[0].kind, WarningKind::GeometryDropped);
+    assert_eq!(loaded.warnings[0].element, "link \"b\" <collision>");
+    assert!(loaded.model.description().links[1].collisions.is_empty());
+    // … a NaN in it is an error, and a valid one stays.
+    let err =
+        Model::new(base(Geometry::Sphere { radius: f64::NAN }), RootJoint::Fixed).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("link \"b\" <collision>: a size of the geometry is not finite (NaN)"),
+        "{err}"
+    );
+    let fine =
+        Model::with_warnings(base(Geometry::Sphere { radius: 0.1 }), RootJoint::Fixed).unwrap();
+    assert!(fine.warnings.is_empty(), "{:?}", fine.warnings);
+    assert_eq!(fine.model.description().links[1].collisions.len(), 1);
+    // Strict: the warning becomes the error.
+    let loaded =
+        Model::with_warnings(base(Geometry::Box { size: [1.0, -1.0, 1.0] }), RootJoint::Fixed)
+            .unwrap();
+    let err = loaded.deny_warnings("coded").unwrap_err().to_string();
+    assert!(err.starts_with("coded: link \"b\" <collision>: box size must be positive"), "{err}");
+}

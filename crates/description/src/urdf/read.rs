@@ -79,14 +79,11 @@ pub fn read_urdf_str_at(
     base_dir: Option<&Path>,
     options: &UrdfOptions,
 ) -> Result<Loaded> {
-    let read = read_all(text, source, base_dir, options)?;
-    let loaded = match read.model {
-        Some(model) if read.found.problems.is_empty() => {
-            Loaded { model, warnings: read.found.warnings }
-        }
-        _ => return Err(invalid(source, read.found.problems)),
-    };
-    if options.strict { loaded.deny_warnings(source) } else { Ok(loaded) }
+    let Read { model, found } = read_all(text, source, base_dir, options)?;
+    match model {
+        Some(model) if found.problems.is_empty() => Ok(Loaded { model, warnings: found.warnings }),
+        _ => Err(invalid(source, found.problems)),
+    }
 }
 
 /// Checks a URDF file and reports every problem and warning (for `linkwork urdf check`).
@@ -107,11 +104,7 @@ pub fn check_urdf_str(
 ) -> Report {
     match read_all(text, source, base_dir, options) {
         Err(e) => Report { problems: e.problems(), ..Report::default() },
-        Ok(Read { model, mut found }) => {
-            if options.strict && !found.warnings.is_empty() {
-                found.problems.extend(found.warnings.drain(..).map(|w| w.to_problem()));
-                found.sort();
-            }
+        Ok(Read { model, found }) => {
             let model = if found.problems.is_empty() { model } else { None };
             Report { problems: found.problems, warnings: found.warnings, model }
         }
@@ -166,10 +159,27 @@ struct Read {
     found: Findings,
 }
 
+/// Reads `text` as far as it goes (see [`read_found`]); in strict mode the warnings are moved
+/// among the problems.
+fn read_all(
+    text: &str,
+    source: &str,
+    base_dir: Option<&Path>,
+    options: &UrdfOptions,
+) -> Result<Read> {
+    let mut read = read_found(text, source, base_dir, options)?;
+    if options.strict && !read.found.warnings.is_empty() {
+        let warnings = std::mem::take(&mut read.found.warnings);
+        read.found.problems.extend(warnings.iter().map(Warning::to_problem));
+        read.found.sort();
+    }
+    Ok(read)
+}
+
 /// Reads `text` as far as it goes: the element pass, urdf-rs on the cleaned elements, the
 /// semantic review, mesh resolution, compilation and the dynamics warnings. What stops
 /// everything (not XML, xacro) is `Err`; the rest is in the findings.
-fn read_all(
+fn read_found(
     text: &str,
     source: &str,
     base_dir: Option<&Path>,

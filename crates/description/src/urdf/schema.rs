@@ -70,8 +70,10 @@ struct Schema {
 /// The name of `e` for messages: the owner itself (`joint "elbow"`) or a sub-element of it
 /// (`joint "elbow" <limit>`).
 fn element_name(owner: &str, e: &Element) -> String {
-    let is_owner = !owner.contains('<') && owner.split(' ').next() == Some(e.name.as_str());
-    if is_owner { owner.to_owned() } else { format!("{owner} <{}>", e.name) }
+    let tag = format!("<{}>", e.name);
+    let is_owner = owner.ends_with(&tag)
+        || (!owner.contains('<') && owner.split(' ').next() == Some(e.name.as_str()));
+    if is_owner { owner.to_owned() } else { format!("{owner} {tag}") }
 }
 
 impl Schema {
@@ -131,9 +133,9 @@ impl Schema {
             return;
         }
         let message = format!(
-            "has {} <{name}> elements where one is allowed; the first (line {}) is used",
+            "has {} <{name}> elements where one is allowed (lines {})",
             lines.len(),
-            lines[0]
+            lines.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
         );
         self.warn(WarningKind::RepeatedElement, owner, parent, message);
         let mut seen = false;
@@ -197,15 +199,12 @@ impl Schema {
         let Some(g) = v.children.iter_mut().find(|c| c.name == "geometry") else {
             return Err("has no <geometry>".to_owned());
         };
-        let Some(first) = g.children.first() else {
+        if g.children.is_empty() {
             return Err("its <geometry> is empty".to_owned());
-        };
+        }
         if g.children.len() > 1 {
-            let message = format!(
-                "holds {} shapes where one is allowed; the first (<{}>) is used",
-                g.children.len(),
-                first.name
-            );
+            let names: Vec<String> = g.children.iter().map(|c| format!("<{}>", c.name)).collect();
+            let message = format!("holds the shapes {} where one is allowed", names.join(", "));
             let (owner, line) = (format!("{owner} <geometry>"), g.line);
             self.found.warnings.push(Warning::new(
                 WarningKind::RepeatedElement,
@@ -351,8 +350,7 @@ impl Schema {
                 match self.shape(&o, v) {
                     Ok(_) => true,
                     Err(why) => {
-                        let message = format!("{why}; the <{tag}> is dropped");
-                        self.warn(WarningKind::GeometryDropped, &o, v, message);
+                        self.warn(WarningKind::GeometryDropped, &o, v, why);
                         false
                     }
                 }

@@ -319,8 +319,10 @@ pub(crate) fn inertia_warnings(model: &Model, at: &dyn Locate) -> Vec<Warning> {
         return Vec::new();
     }
     let moved = moved_inertia(model);
-    let largest = moved.iter().flatten().fold(0.0_f64, |m, &x| m.max(x));
-    if largest <= 0.0 {
+    // Values that overflow (inertias near f64::MAX carried far) cannot be judged; they are left
+    // out, here and below.
+    let largest = moved.iter().flatten().filter(|x| x.is_finite()).fold(0.0_f64, |m, &x| m.max(x));
+    if largest <= 0.0 && moved.iter().flatten().all(|x| x.is_finite()) {
         let element = format!("robot \"{}\"", model.name());
         let message = "has no mass or inertia anywhere it moves: it is a kinematic-only \
                        description, without dynamics"
@@ -333,7 +335,7 @@ pub(crate) fn inertia_warnings(model: &Model, at: &dyn Locate) -> Vec<Warning> {
         let Some((k, &least)) = m.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)) else {
             continue;
         };
-        if least > NO_INERTIA * largest {
+        if least > NO_INERTIA * largest || !m.iter().all(|x| x.is_finite()) {
             continue;
         }
         let place = match j.urdf_joint {

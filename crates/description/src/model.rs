@@ -429,7 +429,12 @@ impl Model {
 
     /// Total mass, kg (the fixed root's own mass included).
     pub fn total_mass(&self) -> f64 {
-        self.description.links.iter().filter_map(|l| l.inertial.as_ref()).map(|i| i.mass).sum()
+        // A fold from +0 (an empty `sum` of floats is −0).
+        self.description
+            .links
+            .iter()
+            .filter_map(|l| l.inertial.as_ref())
+            .fold(0.0, |total, i| total + i.mass)
     }
 
     /// The neutral configuration (len [`nq`](Self::nq)): zero angles and displacements, unit

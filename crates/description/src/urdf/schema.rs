@@ -193,8 +193,9 @@ impl Schema {
         }
     }
 
-    /// The shape of `<visual>` / `<collision>` element `v`, or why it cannot be used.
-    fn shape(&mut self, owner: &str, v: &mut Element) -> Result<Option<Geometry>, String> {
+    /// Checks the shape of `<visual>` / `<collision>` element `v`: `Err` says why it cannot be
+    /// used (the element is dropped).
+    fn shape(&mut self, owner: &str, v: &mut Element) -> Result<(), String> {
         self.single(owner, v, "geometry");
         let Some(g) = v.children.iter_mut().find(|c| c.name == "geometry") else {
             return Err("has no <geometry>".to_owned());
@@ -237,7 +238,7 @@ impl Schema {
                 let scale = if shape.attr("scale").is_some() {
                     match self.shape_numbers::<3>(owner, shape, "scale")? {
                         Some(s) => Some(s),
-                        None => return Ok(None),
+                        None => return Ok(()),
                     }
                 } else {
                     None
@@ -251,9 +252,9 @@ impl Schema {
                 ));
             }
         };
-        match &geometry {
-            Some(g) => validate::geometry_problem(g).map_or(Ok(geometry), Err),
-            None => Ok(None),
+        match geometry.as_ref().and_then(validate::geometry_problem) {
+            Some(why) => Err(why),
+            None => Ok(()),
         }
     }
 

@@ -21,7 +21,7 @@ rng = np.random.default_rng(SEED)
 
 FIXTURES = ROOT / "crates/description/tests/fixtures"
 FILES = [
-    ("ur5_robot", FIXTURES / "ur5_robot.urdf", False),
+    ("ur5_robot", FIXTURES / "erd/ur_description/urdf/ur5_robot.urdf", False),
     ("branch_order", FIXTURES / "branch_order.urdf", False),
     ("branch_order_floating", FIXTURES / "branch_order.urdf", True),
 ]

@@ -3,15 +3,15 @@ RNEA, ABA, CRBA, M⁻¹, generalised gravity, nonlinear effects, the Coriolis ma
 (position, velocity, acceleration, Jacobian), energies and the centroidal momentum (matrix).
 
 Run through `cargo xtask oracle dynamics`; writes crates/dynamics/tests/fixtures/pinocchio_dynamics.json
-and copies the example-robot-data 6.0.0 URDFs it uses (Apache-2.0) into crates/dynamics/tests/fixtures/erd/.
+from the example-robot-data 6.0.0 URDFs that `erd_sweep.py` keeps in
+crates/description/tests/fixtures/erd/ (the one copy), plus crates/dynamics/tests/fixtures/panda_arm.urdf,
+derived from the Panda's (Apache-2.0, its licence beside the original).
 Units SI; matrices row-major; spatial vectors linear first.
 """
 
 import json
 import re
-import shutil
 import sys
-import sysconfig
 from pathlib import Path
 
 import numpy as np
@@ -21,25 +21,23 @@ ROOT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().pare
 SEED = 20261218
 rng = np.random.default_rng(SEED)
 FIXTURES = ROOT / "crates/dynamics/tests/fixtures"
-ERD = FIXTURES / "erd"
+# The example-robot-data files, kept once by the description crate's fixtures (erd_sweep.py).
+ERD = "crates/description/tests/fixtures/erd"
+UR5 = f"{ERD}/ur_description/urdf/ur5_robot.urdf"
+PANDA = f"{ERD}/panda_description/urdf/panda.urdf"
+TALOS = f"{ERD}/talos_data/robots/talos_reduced.urdf"
+PANDA_ARM = "crates/dynamics/tests/fixtures/panda_arm.urdf"
 
 
 def erd_robots():
-    """The example-robot-data URDFs used here, copied next to the fixtures (the wheel ships data
-    only: the files live under cmeel.prefix/share/example-robot-data/robots)."""
-    share = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix/share/example-robot-data/robots"
-    ERD.mkdir(parents=True, exist_ok=True)
-    panda = (share / "panda_description/urdf/panda.urdf").read_text()
-    (ERD / "panda.urdf").write_text(panda)
+    """The example-robot-data URDFs used here, and the Panda arm derived from the Panda."""
+    panda = (ROOT / PANDA).read_text()
     # The 7-DoF arm: the two finger joints made fixed at zero opening, which is what Pinocchio's
     # buildReducedModel gives when the fingers are locked at q = 0.
     arm = re.sub(r'(<joint name="panda_finger_joint[12]" type=")prismatic(")', r"\1fixed\2", panda)
     arm = re.sub(r"\s*<mimic joint=\"panda_finger_joint1\"/>", "", arm)
-    (ERD / "panda_arm.urdf").write_text(arm)
-    shutil.copyfile(share / "talos_data/robots/talos_reduced.urdf", ERD / "talos_reduced.urdf")
-    shutil.copyfile(share / "ur_description/urdf/ur5_robot.urdf", ERD / "ur5_robot.urdf")
-    shutil.copyfile(share / "panda_description/LICENSE", ERD / "LICENSE-panda")
-    return ERD / "panda_arm.urdf", ERD / "panda.urdf", ERD / "talos_reduced.urdf", ERD / "ur5_robot.urdf"
+    (ROOT / PANDA_ARM).write_text(arm)
+    return ROOT / PANDA_ARM, ROOT / PANDA, ROOT / TALOS, ROOT / UR5
 
 
 def loaders():
@@ -147,11 +145,11 @@ def write_bench_inputs():
     the same file): 16 states each, q within the limits, v ~ U[-2, 2], a ~ U[-5, 5],
     tau ~ U[-10, 10]."""
     robots = [
-        ("ur5", "crates/dynamics/tests/fixtures/erd/ur5_robot.urdf", False),
-        ("panda7", "crates/dynamics/tests/fixtures/erd/panda_arm.urdf", False),
-        ("panda9", "crates/dynamics/tests/fixtures/erd/panda.urdf", False),
-        ("talos", "crates/dynamics/tests/fixtures/erd/talos_reduced.urdf", False),
-        ("talos_ff", "crates/dynamics/tests/fixtures/erd/talos_reduced.urdf", True),
+        ("ur5", UR5, False),
+        ("panda7", PANDA_ARM, False),
+        ("panda9", PANDA, False),
+        ("talos", TALOS, False),
+        ("talos_ff", TALOS, True),
     ]
     out = {}
     for name, file, floating in robots:

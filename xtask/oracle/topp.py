@@ -31,7 +31,7 @@ SEED = 20261216
 rng = np.random.default_rng(SEED)
 DOFS = 7
 WAYPOINTS = 8
-PANDA = ROOT / "crates/dynamics/tests/fixtures/erd/panda_arm.urdf"
+PANDA = ROOT / "crates/dynamics/tests/fixtures/panda_arm.urdf"
 logging.disable(logging.CRITICAL)
 
 
@@ -123,7 +123,7 @@ def case(kind):
         },
     }
     if torque is not None:
-        out["robot"] = "crates/dynamics/tests/fixtures/erd/panda_arm.urdf"
+        out["robot"] = "crates/dynamics/tests/fixtures/panda_arm.urdf"
         out["max_torque"] = as_list(torque[1])
     return out
 

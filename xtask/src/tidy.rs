@@ -26,6 +26,10 @@ pub(crate) const LAYERS: &[&str] = &[
 /// Tooling outside the layering: may depend on any workspace crate, needs no README.
 const TOOLS: &[&str] = &["xtask"];
 
+/// Test support outside the layering: any crate may use it as a dev-dependency (only), and it
+/// depends on no workspace crate.
+const DEV_SUPPORT: &[&str] = &["linkwork-testkit"];
+
 /// External crates that only some workspace crates may use (any dependency kind), and why.
 const EXTERNAL: &[(&str, &[&str], &str)] = &[
     ("rapier3d-f64", &["linkwork-sim"], "only sim touches rapier"),
@@ -49,7 +53,7 @@ const EXTERNAL_NORMAL: &[(&str, &[&str], &str)] = &[
 ];
 
 /// Crates whose library code may read or write files.
-const FILE_ACCESS: &[&str] = &["linkwork-description", "linkwork-cli", "xtask"];
+const FILE_ACCESS: &[&str] = &["linkwork-description", "linkwork-cli", "linkwork-testkit", "xtask"];
 
 /// Longest source file, in lines.
 const MAX_LINES: usize = 800;
@@ -163,6 +167,17 @@ pub(crate) fn check_edges(packages: &[Package]) -> Vec<String> {
         if TOOLS.contains(&p.name.as_str()) {
             continue;
         }
+        if DEV_SUPPORT.contains(&p.name.as_str()) {
+            for (d, kind) in &p.deps {
+                if workspace.contains(&d.as_str()) {
+                    problems.push(format!(
+                        "forbidden {kind} dependency `{}` → `{d}`: test support depends on no workspace crate",
+                        p.name
+                    ));
+                }
+            }
+            continue;
+        }
         let Some(lp) = layer(&p.name) else {
             problems.push(format!(
                 "workspace crate `{}` is not in the crate graph: add it to LAYERS (xtask/src/tidy.rs) and ARCHITECTURE.md",
@@ -172,6 +187,15 @@ pub(crate) fn check_edges(packages: &[Package]) -> Vec<String> {
         };
         for (d, kind) in &p.deps {
             if !workspace.contains(&d.as_str()) || d == &p.name {
+                continue;
+            }
+            if DEV_SUPPORT.contains(&d.as_str()) {
+                if kind != "dev" {
+                    problems.push(format!(
+                        "forbidden {kind} dependency `{}` → `{d}`: test support is a dev-dependency only",
+                        p.name
+                    ));
+                }
                 continue;
             }
             match layer(d) {
@@ -401,6 +425,25 @@ mod tests {
             "{problems:?}"
         );
         assert!(problems[0].contains("bottom of the crate graph"), "{problems:?}");
+
+        let support = [
+            package("linkwork-testkit", &[("nalgebra", "normal")]),
+            package("linkwork-dynamics", &[("linkwork-testkit", "dev")]),
+            package("linkwork-kinematics", &[("linkwork-testkit", "normal")]),
+        ];
+        let problems = check_edges(&support);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(
+            problems[0].contains(
+                "`linkwork-kinematics` → `linkwork-testkit`: test support is a dev-dependency only"
+            ),
+            "{problems:?}"
+        );
+        let problems = check_edges(&[
+            package("linkwork-testkit", &[("linkwork-geometry", "normal")]),
+            package("linkwork-geometry", &[]),
+        ]);
+        assert!(problems[0].contains("test support depends on no workspace crate"), "{problems:?}");
 
         let sideways = [
             package("linkwork-kinematics", &[("linkwork-dynamics", "dev")]),

@@ -5,19 +5,11 @@ mod common;
 
 use common::linkwork;
 
+use linkwork_testkit::{floats, max_diff};
 use serde_json::Value;
 
 fn fixture(name: &str) -> String {
-    format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    linkwork_testkit::fixture_path("cli", name).display().to_string()
 }
 
 /// The acceptance check: `convert --rpy 0.1 0.2 0.3 --json` against scipy's
@@ -31,7 +23,7 @@ fn convert_rpy_agrees_with_scipy_to_1e_12() {
         serde_json::from_str(&std::fs::read_to_string(fixture("scipy_convert_rpy.json")).unwrap())
             .unwrap();
 
-    let rows = |v: &Value| -> Vec<f64> { v.as_array().unwrap().iter().flat_map(floats).collect() };
+    let rows = |v: &Value| -> Vec<f64> { linkwork_testkit::rows(v).concat() };
     assert!(max_diff(&rows(&got["matrix"]), &rows(&want["matrix"])) < 1e-12);
     assert!(max_diff(&floats(&got["quaternion_xyzw"]), &floats(&want["quaternion_xyzw"])) < 1e-12);
     assert!(
@@ -196,7 +188,7 @@ fn solve_files_in_both_forms() {
     let equation: Value = serde_json::from_slice(&equation.stdout).unwrap();
     assert_eq!(equation["name"], "T6");
     // Both forms describe the same grasp and give the same T6.
-    let rows = |v: &Value| -> Vec<f64> { v.as_array().unwrap().iter().flat_map(floats).collect() };
+    let rows = |v: &Value| -> Vec<f64> { linkwork_testkit::rows(v).concat() };
     assert!(max_diff(&rows(&frames["matrix"]), &rows(&equation["matrix"])) < 1e-12);
     assert!(max_diff(&floats(&frames["xyz"]), &[0.5, 0.3, 0.12]) < 1e-12);
     assert!(frames["residual"]["translation"].as_f64().unwrap() < 1e-12);
@@ -289,7 +281,7 @@ fn the_demo_runs_on_built_in_defaults() {
 }
 
 fn robots_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots")
+    linkwork_testkit::robot_path("")
 }
 
 #[test]

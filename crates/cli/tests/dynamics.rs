@@ -9,11 +9,7 @@ use common::{json, linkwork, temp_file};
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 use linkwork::dynamics::{Data, aba, crba, gravity, kinetic_energy, nonlinear_effects, rnea};
-use serde_json::Value;
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
+use linkwork_testkit::floats;
 
 #[test]
 fn dynamics_json_is_the_library_result_in_the_callers_order() {
@@ -38,7 +34,8 @@ fn dynamics_json_is_the_library_result_in_the_callers_order() {
     let r = &doc["results"][0];
     let mut data = Data::new(&model);
     let close = |got: &[f64], want: &[f64]| {
-        got.iter().zip(want).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
+        got.len() == want.len()
+            && got.iter().zip(want).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
     };
     assert!(close(&floats(&r["tau"]), &rev(rnea(&model, &mut data, &q, &v, &a).as_slice())));
     assert!(close(

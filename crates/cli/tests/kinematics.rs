@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::linkwork;
+use common::{linkwork, temp_file};
+use linkwork_testkit::{floats, max_diff, rows};
 use std::process::Output;
 
 use linkwork::description::robots;
@@ -20,22 +21,6 @@ fn json(out: &Output) -> Value {
 
 fn stderr(out: &Output) -> String {
     String::from_utf8(out.stderr.clone()).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn rows(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(floats).collect()
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("linkwork-cli-kinematics-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
 }
 
 /// `fk puma560` of the tool frame at q = [0.1, -0.5, 0.3, 0.7, -0.2, 0.4] with its Jacobian in
@@ -101,7 +86,7 @@ fn joint_names_set_the_order_of_inputs_and_outputs() {
         "fk",
         "puma560",
         "--input",
-        file.to_str().unwrap(),
+        &file,
         "--frame",
         "tool",
         "--jacobian",
@@ -161,8 +146,7 @@ fn ik_closed_form_gives_the_eight_puma_solutions() {
         fk_args.extend(q.iter().map(String::as_str));
         let again = json(&linkwork(&fk_args));
         let (a, b) = (rows(&again["frames"][0]["matrix"]), rows(&fk["frames"][0]["matrix"]));
-        let diff =
-            a.concat().iter().zip(b.concat()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let diff = max_diff(&a.concat(), &b.concat());
         assert!(diff < 1e-9, "{diff}");
     }
     // Without --all: one solution, the nearest to the seed.
@@ -179,7 +163,8 @@ fn ik_closed_form_gives_the_eight_puma_solutions() {
 fn ik_closed_form_from_a_plain_urdf_without_dh_table() {
     // The Stanford arm's URDF given as a file: no DH table comes with it, the closed form is
     // derived from the joint axes (ClosedForm::from_model).
-    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/stanford.urdf");
+    let urdf = linkwork_testkit::robot_path("stanford.urdf");
+    let urdf = urdf.to_str().unwrap();
     let q = ["0.4", "-0.7", "0.6", "0.5", "0.9", "-1.2"];
     let mut fk_args = vec!["fk", urdf, "--frame", "tool", "--json", "--q"];
     fk_args.extend(q);
@@ -201,7 +186,7 @@ fn ik_closed_form_from_a_plain_urdf_without_dh_table() {
     for s in solutions {
         assert!(s["position_error"].as_f64().unwrap() < 1e-9, "{s}");
         assert!(s["orientation_error"].as_f64().unwrap() < 1e-9, "{s}");
-        let d = floats(&s["q"]).iter().zip(&wanted).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let d = max_diff(&floats(&s["q"]), &wanted);
         nearest = nearest.min(d);
     }
     assert!(nearest < 1e-9, "the generating configuration is among the solutions: {nearest}");
@@ -218,8 +203,7 @@ fn ik_numeric_solves_many_targets_from_a_file() {
               {"xyz_rpy": [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
             ]}"#,
     );
-    let out =
-        linkwork(&["ik", "panda", "--frame", "tool", "--input", file.to_str().unwrap(), "--json"]);
+    let out = linkwork(&["ik", "panda", "--frame", "tool", "--input", &file, "--json"]);
     assert_eq!(out.status.code(), Some(1), "the unreachable target fails the run");
     assert_eq!(stderr(&out).lines().count(), 1);
     let v = json(&out);
@@ -245,7 +229,7 @@ fn kinematics_input_errors_are_one_line() {
         "bad_names.json",
         r#"{"joint_names": ["joint1", "elbow"], "configurations": [[0, 0]]}"#,
     );
-    let bad_names = format!("--input={}", file.display());
+    let bad_names = format!("--input={}", file);
     let cases: &[(&str, i32, &str)] = &[
         ("fk puma560 --q 0 0 0", 1, "--q has 3 values, puma560 has 6 joints"),
         ("fk puma560 --q 0 0 0 0 0 NaN", 1, "--q[5] = NaN is not finite"),

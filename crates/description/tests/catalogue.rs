@@ -6,13 +6,11 @@
 //! models agree; and the decision table of the README lists every case with both verdicts.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-mod common;
-
 use std::collections::BTreeMap;
 
-use common::{f, fixture};
 use linkwork_description::urdf::{UrdfOptions, check_urdf_str, read_urdf_str};
 use linkwork_description::{Error, Loaded, WarningKind};
+use linkwork_testkit::{fixture, num};
 use serde::Deserialize;
 use serde_json::Value;
 
@@ -158,7 +156,7 @@ fn every_case_is_an_error_a_warning_or_clean_as_the_catalogue_says() {
 
 /// Pinocchio's verdict per case.
 fn pinocchio() -> BTreeMap<String, Value> {
-    let data = fixture("urdf_catalogue_pinocchio.json");
+    let data = fixture("description", "urdf_catalogue_pinocchio.json");
     data["cases"].as_object().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect()
 }
 
@@ -194,8 +192,8 @@ fn where_pinocchio_and_linkwork_both_load_a_case_they_build_the_same_model() {
             .iter()
             .zip(p["masses"].as_array().unwrap().iter().zip(p["translations"].as_array().unwrap()))
         {
-            assert_eq!(j.inertia.mass(), f(m), "{}: joint {} mass", case.name, j.name);
-            let t: Vec<f64> = t.as_array().unwrap().iter().map(f).collect();
+            assert_eq!(j.inertia.mass(), num(m), "{}: joint {} mass", case.name, j.name);
+            let t: Vec<f64> = t.as_array().unwrap().iter().map(num).collect();
             assert_eq!(
                 j.placement.translation.as_slice(),
                 t.as_slice(),
@@ -205,8 +203,8 @@ fn where_pinocchio_and_linkwork_both_load_a_case_they_build_the_same_model() {
             );
         }
         let (lower, upper): (Vec<f64>, Vec<f64>) = (
-            p["lower"].as_array().unwrap().iter().map(f).collect(),
-            p["upper"].as_array().unwrap().iter().map(f).collect(),
+            p["lower"].as_array().unwrap().iter().map(num).collect(),
+            p["upper"].as_array().unwrap().iter().map(num).collect(),
         );
         if case.kind.as_deref() == Some("reversed_limits") {
             // The one difference by decision: Pinocchio keeps lower > upper, linkwork unlimits.

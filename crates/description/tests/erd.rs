@@ -8,13 +8,11 @@
 //! file, line and element.
 #![allow(missing_docs, clippy::unwrap_used)]
 
-mod common;
+use std::path::PathBuf;
 
-use std::path::{Path, PathBuf};
-
-use common::{f, fixture};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file, read_urdf_str, write_urdf};
 use linkwork_description::{Error, RootJoint, WarningKind};
+use linkwork_testkit::{fixture, fixture_path, num};
 use serde_json::Value;
 
 /// The files of the wheel committed here (example-robot-data 6.0.0: 71 files, of which the three
@@ -24,7 +22,7 @@ const FILES: usize = 68;
 const PINOCCHIO_LOADS: usize = 65;
 
 fn path_of(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/erd").join(file)
+    fixture_path("description", &format!("erd/{file}"))
 }
 
 fn options(root: RootJoint) -> UrdfOptions {
@@ -36,7 +34,7 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 fn entries() -> Vec<Value> {
-    let data = fixture("erd_pinocchio.json");
+    let data = fixture("description", "erd_pinocchio.json");
     let files = data["files"].as_array().unwrap().clone();
     assert_eq!(files.len(), FILES, "files in the fixture");
     files
@@ -76,7 +74,7 @@ fn every_file_pinocchio_loads_loads_with_its_joint_order_nv_and_merged_inertias(
             assert_eq!(inertias.len(), model.njoints(), "{what}");
             for (k, (j, y)) in model.joints().iter().zip(inertias).enumerate() {
                 // Joint 0 of a free-flyer model is the empty universe in both.
-                let y: Vec<f64> = y.as_array().unwrap().iter().map(f).collect();
+                let y: Vec<f64> = y.as_array().unwrap().iter().map(num).collect();
                 let i = &j.inertia;
                 assert!(
                     close(i.mass(), y[0]),

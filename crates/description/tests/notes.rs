@@ -9,6 +9,7 @@ use linkwork_description::robots;
 use linkwork_description::urdf::UrdfOptions;
 use linkwork_geometry::Matrix4;
 use linkwork_geometry::random::Rng;
+use linkwork_testkit::MaxAbs;
 use std::f64::consts::FRAC_PI_2;
 
 fn notes_matrix(rows: [[f64; 4]; 3]) -> Matrix4<f64> {
@@ -47,13 +48,13 @@ fn quickshot_t6_is_a1_a2_a3_a4_with_the_notes_numbers() {
         let q: [f64; 4] = core::array::from_fn(|_| rng.uniform_range(-3.0, 3.0));
         let a = quickshot_a(q);
         for (i, ai) in a.iter().enumerate() {
-            assert!((table.a_matrix(i, q[i]).to_matrix4() - ai).abs().max() < 1e-15, "A{}", i + 1);
+            assert!((table.a_matrix(i, q[i]).to_matrix4() - ai).max_abs() < 1e-15, "A{}", i + 1);
         }
         let t6 = a[0] * a[1] * a[2] * a[3];
         let mut full = model.neutral();
         full[..4].copy_from_slice(&q);
         let got = frame_poses(&model, &full)[tool].to_matrix4();
-        assert!((got - t6).abs().max() < 1e-15);
+        assert!((got - t6).max_abs() < 1e-15);
         // The first column as the notes expand it. (The notes' n_y reads S1·C4·(S2C3 + C2S3); the
         // product of their matrices gives C23 = C2C3 − S2S3 there, which is what is checked.)
         let (s, c) = (q.map(f64::sin), q.map(f64::cos));
@@ -142,6 +143,6 @@ fn planar_3dof_table_of_the_notes() {
             [t123.sin(), t123.cos(), 0.0, l1 * t1.sin() + l2 * t12.sin()],
             [0.0, 0.0, 1.0, 0.0],
         ]);
-        assert!((frame_poses(&model, &q)[frame3].to_matrix4() - want).abs().max() < 1e-15);
+        assert!((frame_poses(&model, &q)[frame3].to_matrix4() - want).max_abs() < 1e-15);
     }
 }

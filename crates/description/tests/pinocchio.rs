@@ -6,14 +6,17 @@
 
 mod common;
 
-use common::*;
+use common::frame_poses;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 use linkwork_description::{FrameKind, RootJoint};
+use linkwork_testkit::{
+    MaxAbs, array, fixture, fixture_path, floats, matrix3, matrix4, num, vector3,
+};
 use std::path::Path;
 
 #[test]
 fn models_match_pinocchio() {
-    let data = fixture("pinocchio_models.json");
+    let data = fixture("description", "pinocchio_models.json");
     let models = data["models"].as_array().unwrap();
     assert!(models.len() >= 8);
     for m in models {
@@ -46,21 +49,24 @@ fn models_match_pinocchio() {
             }
             let p = &pj["placement"];
             assert!(
-                (j.placement.rotation.matrix() - m3(&p["rotation"])).abs().max() < 1e-12,
+                (j.placement.rotation.matrix() - matrix3(&p["rotation"])).max_abs() < 1e-12,
                 "{what}"
             );
             assert!(
-                (j.placement.translation - v3(&p["translation"])).abs().max() < 1e-12,
+                (j.placement.translation - vector3(&p["translation"])).max_abs() < 1e-12,
                 "{what}"
             );
             if j.nq() > 0 || !m["floating"].as_bool().unwrap() {
                 let i = &pj["inertia"];
-                assert!((j.inertia.mass() - f(&i["mass"])).abs() < 1e-12, "{what}: mass");
-                if f(&i["mass"]) > 0.0 {
-                    assert!((j.inertia.com() - v3(&i["lever"])).abs().max() < 1e-12, "{what}: com");
+                assert!((j.inertia.mass() - num(&i["mass"])).abs() < 1e-12, "{what}: mass");
+                if num(&i["mass"]) > 0.0 {
+                    assert!(
+                        (j.inertia.com() - vector3(&i["lever"])).max_abs() < 1e-12,
+                        "{what}: com"
+                    );
                 }
                 assert!(
-                    (j.inertia.inertia_com() - m3(&i["inertia"])).abs().max() < 1e-12,
+                    (j.inertia.inertia_com() - matrix3(&i["inertia"])).max_abs() < 1e-12,
                     "{what}: inertia"
                 );
             }
@@ -86,12 +92,12 @@ fn models_match_pinocchio() {
             );
             let p = &pf["placement"];
             assert!(
-                (fr.placement.rotation.matrix() - m3(&p["rotation"])).abs().max() < 1e-12,
+                (fr.placement.rotation.matrix() - matrix3(&p["rotation"])).max_abs() < 1e-12,
                 "{name} frame {}",
                 fr.name
             );
             assert!(
-                (fr.placement.translation - v3(&p["translation"])).abs().max() < 1e-12,
+                (fr.placement.translation - vector3(&p["translation"])).max_abs() < 1e-12,
                 "{name} frame {}",
                 fr.name
             );
@@ -120,11 +126,11 @@ fn models_match_pinocchio() {
                 );
             }
         }
-        for s in m["samples"].as_array().unwrap() {
+        for s in array(&m["samples"], 5) {
             let q = floats(&s["q"]);
             let poses = frame_poses(&model, &q);
-            for (k, (x, want)) in poses.iter().zip(s["frames"].as_array().unwrap()).enumerate() {
-                let d = (x.to_matrix4() - m4(want)).abs().max();
+            for (k, (x, want)) in poses.iter().zip(array(&s["frames"], 1)).enumerate() {
+                let d = (x.to_matrix4() - matrix4(want)).max_abs();
                 assert!(d < 1e-12, "{name}: frame {} ({k}) differs by {d:e}", model.frame(k).name);
             }
         }
@@ -133,9 +139,9 @@ fn models_match_pinocchio() {
 
 #[test]
 fn ur5_joint_order_equals_the_reference_data() {
-    let reference = fixture("ur5_ref.json");
+    let reference = fixture("description", "ur5_ref.json");
     let model = read_urdf_file(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ur5_robot.urdf"),
+        &fixture_path("description", "erd/ur_description/urdf/ur5_robot.urdf"),
         &UrdfOptions::default(),
     )
     .unwrap()
@@ -149,10 +155,10 @@ fn ur5_joint_order_equals_the_reference_data() {
         .collect();
     assert_eq!(names, want);
     // The reference's world pose of tool0 follows from our frames too.
-    for s in reference["samples"].as_array().unwrap() {
+    for s in array(&reference["samples"], 20) {
         let q = floats(&s["q"]);
         let poses = frame_poses(&model, &q);
         let tool0 = model.frame_index("tool0").unwrap();
-        assert!((poses[tool0].to_matrix4() - m4(&s["oMf_ee"])).abs().max() < 1e-12);
+        assert!((poses[tool0].to_matrix4() - matrix4(&s["oMf_ee"])).max_abs() < 1e-12);
     }
 }

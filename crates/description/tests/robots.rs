@@ -4,11 +4,12 @@
 
 mod common;
 
-use common::*;
+use common::frame_poses;
 use linkwork_description::robots::{self, ROBOTS};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file, read_urdf_str, write_urdf};
 use linkwork_description::{RandomModel, RootJoint, WarningKind};
 use linkwork_geometry::random::Rng;
+use linkwork_testkit::{MaxAbs, array, fixture, floats, matrix4, num, robot_path};
 
 /// The built-in robots without inertial parameters (robots/README.md: "kinematics only").
 const KINEMATIC_ONLY: [&str; 6] = ["stanford", "scara", "pa10_6c", "pa10_7c", "lwr4", "panda"];
@@ -86,7 +87,7 @@ fn dh_robots_agree_with_their_tables() {
             }
             let got = frame_poses(&model, &q)[tool];
             let want = table.forward(&dh_q);
-            let d = (got.to_matrix4() - want.to_matrix4()).abs().max();
+            let d = (got.to_matrix4() - want.to_matrix4()).max_abs();
             assert!(d < 1e-12, "{}: {d:e}", r.name);
             // Every DH frame is a frame of the model.
             for i in 0..=table.links.len() {
@@ -111,22 +112,22 @@ fn puma560_and_planar3r_agree_with_the_robotics_toolbox() {
     for (robot, fixture_name) in
         [("puma560", "rtb_puma560_dh.json"), ("planar3r", "rtb_planar3_dh.json")]
     {
-        let reference = fixture(fixture_name);
+        let reference = fixture("description", fixture_name);
         let model = robots::load(robot, &UrdfOptions::default()).unwrap().model;
         let tool = model.frame_index("tool").unwrap();
         let samples = reference["samples"].as_array().unwrap();
         assert!(samples.len() >= 20);
         for s in samples {
             let q = floats(&s["q"]);
-            let d = (frame_poses(&model, &q)[tool].to_matrix4() - m4(&s["T"])).abs().max();
+            let d = (frame_poses(&model, &q)[tool].to_matrix4() - matrix4(&s["T"])).max_abs();
             assert!(d < 1e-12, "{robot}: T differs by {d:e}");
         }
         // The RTB table itself matches our DH table row by row.
         let table = robots::dh_table(robot).unwrap().unwrap();
-        for (row, l) in table.links.iter().zip(reference["links"].as_array().unwrap()) {
+        for (row, l) in table.links.iter().zip(array(&reference["links"], 1)) {
             assert_eq!(
                 [row.a, row.alpha, row.d, row.offset],
-                [f(&l["a"]), f(&l["alpha"]), f(&l["d"]), f(&l["offset"])]
+                [num(&l["a"]), num(&l["alpha"]), num(&l["d"]), num(&l["offset"])]
             );
         }
     }

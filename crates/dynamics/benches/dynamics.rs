@@ -17,6 +17,7 @@
 //! | `chain/<call>/N` | rnea, crba, aba on a random chain of N joints | — |
 #![allow(missing_docs, clippy::unwrap_used)]
 
+use linkwork_testkit::floats;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -27,10 +28,6 @@ use linkwork_geometry::random::Rng;
 
 /// One state: q, v, a, tau.
 type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
-
-fn floats(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
 
 /// The robots of `inputs.json`: (name, model, states).
 fn robots() -> Vec<(String, Model, Vec<State>)> {

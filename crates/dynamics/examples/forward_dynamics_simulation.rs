@@ -5,8 +5,10 @@
 //! `cargo run -p linkwork-dynamics --example forward_dynamics_simulation`
 #![allow(clippy::print_stdout)]
 
+// The NaN-aware largest |x| of the workspace's test support (a NaN must fail the check).
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_dynamics::{Data, aba, forward_dynamics, kinetic_energy, potential_energy};
+use linkwork_testkit::MaxAbs;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
@@ -33,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut worst = 0.0f64;
     for step in 0..=steps {
         let e = energy(&mut data, &q, &v);
-        worst = worst.max((e - e0).abs());
+        worst = worst.max([e - e0].max_abs());
         if step % 1000 == 0 {
             println!(
                 "  {:>5.2}   [{:>7.4}, {:>7.4}, {:>7.4}]    {e:>11.6}    {:>9.2e}",
@@ -59,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The same accelerations through CRBA and the sparse factorisation.
     let by_aba = aba(&model, &mut data, &q, &v, &tau)?.clone();
     let by_crba = forward_dynamics(&model, &mut data, &q, &v, &tau)?.clone();
-    let diff = (by_aba - by_crba).abs().max();
+    let diff = (by_aba - by_crba).max_abs();
     println!("largest energy drift over {} s: {worst:.2e} J (of {e0:.3} J)", steps as f64 * dt);
     println!("ABA and CRBA + LᵀDL agree on the final accelerations to {diff:.1e} rad/s²");
     if worst > 1e-6 * e0.abs().max(1.0) || diff > 1e-8 {

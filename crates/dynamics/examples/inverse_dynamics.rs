@@ -4,8 +4,10 @@
 //! `cargo run -p linkwork-dynamics --example inverse_dynamics`
 #![allow(clippy::print_stdout)]
 
+// The NaN-aware largest |x| of the workspace's test support (a NaN must fail the check).
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_dynamics::{Data, crba, gravity, nonlinear_effects, rnea};
+use linkwork_testkit::MaxAbs;
 use nalgebra::DVector;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -32,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let inertial = crba(&model, &mut data, &q) * DVector::from_column_slice(&a);
         let g = gravity(&model, &mut data, &q).clone();
         let coriolis = nonlinear_effects(&model, &mut data, &q, &v) - &g;
-        worst = worst.max((&tau - (&inertial + &coriolis + &g)).abs().max());
+        worst = worst.max((&tau - (&inertial + &coriolis + &g)).max_abs());
         let three = |x: &DVector<f64>| format!("[{:>7.3}, {:>7.3}, {:>7.3}]", x[0], x[1], x[2]);
         println!(
             "  {t:>5.2}   {}  {}  {}  {}",

@@ -4,9 +4,11 @@
 //! `cargo run -p linkwork-dynamics --example lagrange_two_link`
 #![allow(clippy::print_stdout)]
 
+// The NaN-aware largest |x| of the workspace's test support (a NaN must fail the check).
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_dynamics::lagrange::TwoLinkArm;
 use linkwork_dynamics::{Data, crba, gravity, nonlinear_effects, rnea};
+use linkwork_testkit::MaxAbs;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::load("two_link", &UrdfOptions::default())?.model;
@@ -47,15 +49,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (m[(0, 0)] - c.d11).abs(),
         (m[(0, 1)] - c.d12).abs(),
         (m[(1, 1)] - c.d22).abs(),
-        (g[0] - c.d1).abs(),
-        (g[1] - c.d2).abs(),
-        (nle[0] - g[0] - v[0]).abs(),
-        (nle[1] - g[1] - v[1]).abs(),
-        (tau[0] - closed[0]).abs(),
-        (tau[1] - closed[1]).abs(),
+        g[0] - c.d1,
+        g[1] - c.d2,
+        nle[0] - g[0] - v[0],
+        nle[1] - g[1] - v[1],
+        tau[0] - closed[0],
+        tau[1] - closed[1],
     ]
-    .into_iter()
-    .fold(0.0, f64::max);
+    .max_abs();
     println!("  largest difference between the closed form and the recursions: {diff:.1e}");
     if diff > 1e-12 {
         return Err("the Lagrange closed form and the recursions disagree".into());

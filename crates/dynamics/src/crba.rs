@@ -515,9 +515,10 @@ mod tests {
     use super::*;
     use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 
-    fn plane_joints(file: &str, options: &UrdfOptions) -> (usize, usize) {
-        let path = format!("{}/tests/fixtures/erd/{file}", env!("CARGO_MANIFEST_DIR"));
-        let model = read_urdf_file(path.as_ref(), options).unwrap().model;
+    /// `(owner, file)`: a fixture of crate directory `owner`.
+    fn plane_joints((owner, file): (&str, &str), options: &UrdfOptions) -> (usize, usize) {
+        let path = linkwork_testkit::fixture_path(owner, file);
+        let model = read_urdf_file(&path, options).unwrap().model;
         let data = Data::new(&model);
         let joints = &data.crba.joints[1..];
         (joints.iter().filter(|j| j.axis != GENERAL).count(), joints.len())
@@ -529,10 +530,15 @@ mod tests {
         // the joint axis; Talos's are identities except at the right gripper (a half turn about z,
         // from two rounded quarter turns, before an x axis; the left one's turns cancel) and the
         // free flyer.
-        assert_eq!(plane_joints("panda_arm.urdf", &UrdfOptions::default()), (7, 7));
+        let erd = |file| ("description", file);
+        let arm = ("dynamics", "panda_arm.urdf");
+        assert_eq!(plane_joints(arm, &UrdfOptions::default()), (7, 7));
         // The fingers slide along y under the hand's −45° turn about z.
-        assert_eq!(plane_joints("panda.urdf", &UrdfOptions::default()), (7, 9));
-        assert_eq!(plane_joints("ur5_robot.urdf", &UrdfOptions::default()), (6, 6));
-        assert_eq!(plane_joints("talos_reduced.urdf", &UrdfOptions::floating()), (31, 33));
+        let panda = erd("erd/panda_description/urdf/panda.urdf");
+        assert_eq!(plane_joints(panda, &UrdfOptions::default()), (7, 9));
+        let ur5 = erd("erd/ur_description/urdf/ur5_robot.urdf");
+        assert_eq!(plane_joints(ur5, &UrdfOptions::default()), (6, 6));
+        let talos = erd("erd/talos_data/robots/talos_reduced.urdf");
+        assert_eq!(plane_joints(talos, &UrdfOptions::floating()), (31, 33));
     }
 }

@@ -7,6 +7,7 @@ use linkwork_description::urdf::UrdfOptions;
 use linkwork_description::{ModelBuilder, RootJoint, robots};
 use linkwork_dynamics::{Data, Error, aba, crba, forward_dynamics, inverse_mass_matrix, rnea};
 use linkwork_geometry::{Inertia, Pose, Vector3};
+use linkwork_testkit::MaxAbs;
 
 fn puma() -> linkwork_description::Model {
     robots::load("puma560", &UrdfOptions::default()).unwrap().model
@@ -51,7 +52,7 @@ fn a_non_unit_base_quaternion_is_normalised() {
     let a = vec![-0.3; model.nv()];
     let scaled = rnea(&model, &mut data, &q, &v, &a).clone();
     let want = rnea(&model, &mut data, &unit, &v, &a).clone();
-    assert!((scaled - want).abs().max() < 1e-12);
+    assert!((scaled - want).max_abs() < 1e-12);
 }
 
 #[test]
@@ -117,5 +118,5 @@ fn an_indefinite_body_inertia_never_gives_nan() {
     let by_aba = aba(&fine.model, &mut data, &q, &v, &tau).unwrap().clone();
     let by_crba = forward_dynamics(&fine.model, &mut data, &q, &v, &tau).unwrap().clone();
     assert!(by_aba.iter().all(|x| x.is_finite()));
-    assert!((by_aba - by_crba).abs().max() < 1e-9);
+    assert!((by_aba - by_crba).max_abs() < 1e-9);
 }

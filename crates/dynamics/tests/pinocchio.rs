@@ -12,36 +12,17 @@ use linkwork_dynamics::{
     centroidal_momentum_matrix, coriolis_matrix, crba, forward_dynamics, gravity,
     inverse_mass_matrix, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
-use nalgebra::DMatrix;
+use linkwork_testkit::{MaxAbs, array, fixture, fixture_path, floats, matrix, max_diff};
 use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(floats).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |r, c| rows[r][c])
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
-}
 
 #[test]
 fn ur5_agrees_with_pinocchio() {
-    let reference = fixture("ur5_ref.json");
-    let path = format!("{}/tests/fixtures/erd/ur5_robot.urdf", env!("CARGO_MANIFEST_DIR"));
-    let model = read_urdf_file(path.as_ref(), &UrdfOptions::default()).unwrap().model;
+    let reference = fixture("description", "ur5_ref.json");
+    let path = fixture_path("description", "erd/ur_description/urdf/ur5_robot.urdf");
+    let model = read_urdf_file(&path, &UrdfOptions::default()).unwrap().model;
     let mut data = Data::new(&model);
     let mut worst = [0.0f64; 6];
-    for s in reference["samples"].as_array().unwrap() {
+    for s in array(&reference["samples"], 20) {
         let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
         let tau_in = floats(&s["tau_in"]);
         let d = [
@@ -54,7 +35,7 @@ fn ur5_agrees_with_pinocchio() {
                 forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
                 &floats(&s["ddq_aba"]),
             ),
-            (crba(&model, &mut data, &q) - matrix(&s["M"])).abs().max(),
+            (crba(&model, &mut data, &q) - matrix(&s["M"])).max_abs(),
             max_diff(gravity(&model, &mut data, &q).as_slice(), &floats(&s["g"])),
             max_diff(nonlinear_effects(&model, &mut data, &q, &v).as_slice(), &floats(&s["nle"])),
         ];
@@ -80,8 +61,8 @@ fn load(entry: &Value) -> Model {
 
 #[test]
 fn every_fixture_robot_agrees_with_pinocchio() {
-    let reference = fixture("pinocchio_dynamics.json");
-    for entry in reference["models"].as_array().unwrap() {
+    let reference = fixture("dynamics", "pinocchio_dynamics.json");
+    for entry in array(&reference["models"], 10) {
         let name = entry["name"].as_str().unwrap();
         let model = load(entry);
         assert_eq!(model.nv(), entry["nv"].as_u64().unwrap() as usize, "{name}");
@@ -100,11 +81,15 @@ fn every_fixture_robot_agrees_with_pinocchio() {
         assert_eq!(names, want, "{name}: joint order");
         let mut data = Data::new(&model);
         let mut worst: Vec<(&str, f64)> = Vec::new();
-        let mut record = |what: &'static str, d: f64| match worst.iter_mut().find(|w| w.0 == what) {
-            Some(w) => w.1 = w.1.max(d),
-            None => worst.push((what, d)),
+        // A NaN difference counts as infinite (f64::max would drop it).
+        let mut record = |what: &'static str, d: f64| {
+            let d = if d.is_nan() { f64::INFINITY } else { d };
+            match worst.iter_mut().find(|w| w.0 == what) {
+                Some(w) => w.1 = w.1.max(d),
+                None => worst.push((what, d)),
+            }
         };
-        for s in entry["samples"].as_array().unwrap() {
+        for s in array(&entry["samples"], 3) {
             let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
             let tau_in = floats(&s["tau_in"]);
             record(
@@ -120,15 +105,12 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             );
             let fd = forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap();
             record("ddq crba", max_diff(fd.as_slice(), &floats(&s["ddq"])));
-            record("M", (crba(&model, &mut data, &q) - matrix(&s["M"])).abs().max());
+            record("M", (crba(&model, &mut data, &q) - matrix(&s["M"])).max_abs());
             let minv = inverse_mass_matrix(&model, &mut data, &q).unwrap();
             // M⁻¹ of an ill-conditioned M (the PUMA's wrist: κ ≈ 1e5 and more) is compared relative to
             // its size; its products with torques (ddq above) are held to 1e-9 absolute.
             let minv_ref = matrix(&s["Minv"]);
-            record(
-                "Minv (relative)",
-                (minv - &minv_ref).abs().max() / minv_ref.abs().max().max(1.0),
-            );
+            record("Minv (relative)", (minv - &minv_ref).max_abs() / minv_ref.max_abs().max(1.0));
             record("g", max_diff(gravity(&model, &mut data, &q).as_slice(), &floats(&s["g"])));
             record(
                 "nle",
@@ -143,12 +125,12 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             record("acom", max_diff(data.com_acceleration.as_slice(), &floats(&s["acom"])));
             let jcom = center_of_mass_jacobian(&model, &mut data, &q);
             let jcom = nalgebra::DMatrix::from_fn(3, model.nv(), |r, c| jcom[(r, c)]);
-            record("Jcom", (jcom - matrix(&s["Jcom"])).abs().max());
+            record("Jcom", (jcom - matrix(&s["Jcom"])).max_abs());
             let c = coriolis_matrix(&model, &mut data, &q, &v);
-            record("C", (c - matrix(&s["C"])).abs().max());
+            record("C", (c - matrix(&s["C"])).max_abs());
             let ag = centroidal_momentum_matrix(&model, &mut data, &q);
             let ag = nalgebra::DMatrix::from_fn(6, model.nv(), |r, c| ag[(r, c)]);
-            record("Ag", (ag - matrix(&s["Ag"])).abs().max());
+            record("Ag", (ag - matrix(&s["Ag"])).max_abs());
             let hg = centroidal_momentum(&model, &mut data, &q, &v).to_vector6();
             record("hg", max_diff(hg.as_slice(), &floats(&s["hg"])));
             let t = kinetic_energy(&model, &mut data, &q, &v);

@@ -5,8 +5,7 @@
 mod common;
 
 use common::{
-    body_jacobians, dvec, mass_matrix_oracle, max_abs, random_models, random_state,
-    structured_models,
+    body_jacobians, dvec, mass_matrix_oracle, random_models, random_state, structured_models,
 };
 use linkwork_description::{Model, RandomModel};
 use linkwork_dynamics::{
@@ -18,11 +17,13 @@ use linkwork_dynamics::{
 };
 use linkwork_geometry::random::Rng;
 use linkwork_geometry::{Force, Vector3};
+use linkwork_testkit::MaxAbs;
 use nalgebra::{DMatrix, DVector};
 
-/// Relative closeness: |a − b| ≤ tol · (1 + |b|).
+/// Relative closeness: |a − b| < tol · (1 + |b|) (strict, so that a NaN — an infinite
+/// difference against an infinite scale — never passes).
 fn close(a: &DVector<f64>, b: &DVector<f64>, tol: f64) -> bool {
-    (a - b).abs().max() <= tol * (1.0 + b.abs().max())
+    (a - b).max_abs() < tol * (1.0 + b.max_abs())
 }
 
 #[test]
@@ -54,7 +55,7 @@ fn mass_matrix_is_the_kinetic_energy_form_and_positive_definite() {
             let m = crba(&model, &mut data, &q).clone();
             let oracle = mass_matrix_oracle(&model, &q);
             assert!(
-                max_abs(&(&m - &oracle)) < 1e-10 * (1.0 + max_abs(&oracle)),
+                (&m - &oracle).max_abs() < 1e-10 * (1.0 + oracle.max_abs()),
                 "{}",
                 model.name()
             );
@@ -78,7 +79,7 @@ fn mass_matrix_of_quarter_turn_and_same_axis_placements() {
             let m = crba(&model, &mut data, &q).clone();
             let oracle = mass_matrix_oracle(&model, &q);
             assert!(
-                max_abs(&(&m - &oracle)) < 1e-10 * (1.0 + max_abs(&oracle)),
+                (&m - &oracle).max_abs() < 1e-10 * (1.0 + oracle.max_abs()),
                 "{}: crba vs oracle",
                 model.name()
             );
@@ -98,7 +99,7 @@ fn mass_matrix_of_quarter_turn_and_same_axis_placements() {
                         .matrix()
                 });
                 let got = &composites[i - 1];
-                assert!((got - want).abs().max() < 1e-10, "{}: composite {i}", model.name());
+                assert!((got - want).max_abs() < 1e-10, "{}: composite {i}", model.name());
             }
         }
     }
@@ -129,8 +130,8 @@ fn inverse_mass_matrix_and_solve() {
         let inv = inverse_mass_matrix(&model, &mut data, &q).unwrap().clone();
         let m = data.mass_matrix().clone();
         let n = model.nv();
-        assert!(max_abs(&(&m * &inv - DMatrix::identity(n, n))) < 1e-9, "{}", model.name());
-        assert!(max_abs(&(&inv - inv.transpose())) < 1e-9 * (1.0 + max_abs(&inv)));
+        assert!((&m * &inv - DMatrix::identity(n, n)).max_abs() < 1e-9, "{}", model.name());
+        assert!((&inv - inv.transpose()).max_abs() < 1e-9 * (1.0 + inv.max_abs()));
         let mut x = (&m * dvec(&a)).as_slice().to_vec();
         solve_mass_matrix(&model, &data, &mut x);
         assert!(close(&dvec(&x), &dvec(&a), 1e-9));
@@ -265,7 +266,7 @@ fn armature_adds_reflected_rotor_inertia() {
     assert!(close(&tau1, &want, 1e-12));
     let m0 = crba(&base, &mut d0, &q).clone();
     let m1 = crba(&model, &mut d1, &q).clone();
-    assert!(max_abs(&(m1 - m0 - DMatrix::from_diagonal(&dvec(&armature)))) < 1e-12);
+    assert!((m1 - m0 - DMatrix::from_diagonal(&dvec(&armature))).max_abs() < 1e-12);
     let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice()).unwrap();
     assert!(close(ddq, &dvec(&a), 1e-9));
 }
@@ -288,8 +289,8 @@ fn coriolis_matrix_makes_mdot_minus_2c_skew_and_gives_the_velocity_terms() {
         };
         let m_dot = (shifted(&mut data, h) - shifted(&mut data, -h)) / (2.0 * h);
         let n = &m_dot - &c * 2.0;
-        let scale = 1.0 + max_abs(&m_dot);
-        assert!(max_abs(&(&n + n.transpose())) < 1e-6 * scale, "{}: Ṁ − 2C not skew", model.name());
+        let scale = 1.0 + m_dot.max_abs();
+        assert!((&n + n.transpose()).max_abs() < 1e-6 * scale, "{}: Ṁ − 2C not skew", model.name());
     }
 }
 
@@ -305,7 +306,7 @@ fn centroidal_momentum_is_the_matrix_times_v_and_its_linear_part_is_m_cdot() {
         assert!((data.com - com).norm() < 1e-14);
         let hv = &ag * dvec(&v);
         assert!(
-            (hv - dvec(h.as_slice())).abs().max() < 1e-10 * (1.0 + h.abs().max()),
+            (hv - dvec(h.as_slice())).max_abs() < 1e-10 * (1.0 + h.max_abs()),
             "{}",
             model.name()
         );

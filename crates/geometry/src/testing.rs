@@ -17,7 +17,7 @@
 //! ```
 //!
 //! Counts are kept per thread, so tests running in parallel do not disturb each other.
-//! Without the allocator installed, [`allocations_during`] always returns 0; install it.
+//! Without the allocator installed, [`allocations_during`] panics rather than report 0.
 
 // The allocator must implement the `unsafe` trait `GlobalAlloc`; it only forwards to `System`.
 #![allow(unsafe_code)]
@@ -66,9 +66,34 @@ unsafe impl GlobalAlloc for CountingAllocator {
 }
 
 /// The number of allocations (including reallocations) the current thread made while running
-/// `f`. Meaningful only with [`CountingAllocator`] installed as the global allocator.
+/// `f`.
+///
+/// # Panics
+/// If [`CountingAllocator`] is not the global allocator: every call first makes one allocation
+/// of its own and checks that it was counted, so a test can never pass on a counter that does
+/// not count.
 pub fn allocations_during<F: FnOnce()>(f: F) -> usize {
+    let probe = COUNT.with(Cell::get);
+    drop(std::hint::black_box(Box::new(0_u64)));
+    assert!(
+        COUNT.with(Cell::get) > probe,
+        "allocations_during: the CountingAllocator is not installed; add \
+         `#[global_allocator] static ALLOCATOR: CountingAllocator = CountingAllocator;` to the test"
+    );
     let before = COUNT.with(Cell::get);
     f();
     COUNT.with(Cell::get) - before
+}
+
+#[cfg(test)]
+mod tests {
+    use super::allocations_during;
+
+    /// The library's own test binary does not install the counting allocator: the probe must
+    /// notice (the positive control of every no-allocation test).
+    #[test]
+    #[should_panic(expected = "the CountingAllocator is not installed")]
+    fn without_the_allocator_installed_counting_refuses() {
+        allocations_during(|| {});
+    }
 }

@@ -7,6 +7,7 @@ use linkwork_geometry::rotation::{self, orthonormal_deviation};
 use linkwork_geometry::{
     EulerSequence, Matrix3, Matrix4, Motion, Pose, Rotation3, Rpy, quaternion, se3, so3,
 };
+use linkwork_testkit::MaxAbs;
 
 const CASES: usize = 10_000;
 
@@ -16,7 +17,7 @@ fn assert_rotation(r: &Rotation3<f64>, what: &str) {
     let det = m.determinant();
     assert!(dev < 1e-14, "{what}: R·Rᵀ − I = {dev:e}");
     assert!((det - 1.0).abs() < 1e-14, "{what}: det R = {det}");
-    assert!((m * m.transpose() - Matrix3::identity()).abs().max() < 1e-14, "{what}");
+    assert!((m * m.transpose() - Matrix3::identity()).max_abs() < 1e-14, "{what}");
 }
 
 #[test]

@@ -7,52 +7,31 @@
 use std::f64::consts::PI;
 
 use linkwork_geometry::{
-    EulerSequence, Force, Inertia, Matrix3, Matrix6, Motion, Pose, Rotation3, Vector3, Vector6,
-    quaternion, rotation, se3, so3,
+    EulerSequence, Force, Inertia, Matrix6, Motion, Pose, Rotation3, Vector6, quaternion, rotation,
+    se3, so3,
 };
+use linkwork_testkit::{MaxAbs, array, fixture, floats, matrix, matrix3, max_diff, num, vector3};
 use serde_json::Value;
 
 fn load(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(f).collect()
-}
-
-fn v3(v: &Value) -> Vector3<f64> {
-    Vector3::from_column_slice(&floats(v))
+    fixture("geometry", name)
 }
 
 fn v6(v: &Value) -> Vector6<f64> {
     Vector6::from_column_slice(&floats(v))
 }
 
-fn m3(v: &Value) -> Matrix3<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(floats).collect();
-    Matrix3::from_fn(|r, c| rows[r][c])
-}
-
 fn m6(v: &Value) -> Matrix6<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(floats).collect();
-    Matrix6::from_fn(|r, c| rows[r][c])
+    let m = matrix(v);
+    Matrix6::from_fn(|r, c| m[(r, c)])
 }
 
 fn rot(v: &Value) -> Rotation3<f64> {
-    rotation::rotation_from_matrix(&m3(v)).unwrap()
+    rotation::rotation_from_matrix(&matrix3(v)).unwrap()
 }
 
 fn pose(v: &Value) -> Pose {
-    Pose::new(rot(&v["rotation"]), v3(&v["translation"]))
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    Pose::new(rot(&v["rotation"]), vector3(&v["translation"]))
 }
 
 /// Angles equal up to a multiple of 2π.
@@ -64,20 +43,19 @@ fn angle_diff(a: f64, b: f64) -> f64 {
 #[test]
 fn euler_angles_agree_with_scipy_in_all_24_conventions() {
     let data = load("scipy_rotations.json");
-    let cases = data["euler"].as_array().unwrap();
-    assert_eq!(cases.len(), 24);
+    let cases = array(&data["euler"], 24);
     for case in cases {
         let name = case["sequence"].as_str().unwrap();
         let seq: EulerSequence = name.parse().unwrap();
         // Angles → matrix.
-        for s in case["from_euler"].as_array().unwrap() {
+        for s in array(&case["from_euler"], 40) {
             let angles = floats(&s["angles"]);
             let r = seq.to_rotation([angles[0], angles[1], angles[2]]).unwrap();
-            let want = m3(&s["matrix"]);
-            assert!((r.matrix() - want).abs().max() < 1e-14, "{name}: {r} vs {want}");
+            let want = matrix3(&s["matrix"]);
+            assert!((r.matrix() - want).max_abs() < 1e-14, "{name}: {r} vs {want}");
         }
         // Matrix → angles, the same branch as scipy.
-        for s in case["as_euler"].as_array().unwrap() {
+        for s in array(&case["as_euler"], 40) {
             let d = seq.from_rotation(&rot(&s["matrix"]));
             let want = floats(&s["angles"]);
             assert!(!d.gimbal_lock);
@@ -86,7 +64,7 @@ fn euler_angles_agree_with_scipy_in_all_24_conventions() {
             }
         }
         // At gimbal lock: the same documented choice as scipy (third angle zero).
-        for s in case["gimbal_lock"].as_array().unwrap() {
+        for s in array(&case["gimbal_lock"], 10) {
             let r = rot(&s["matrix"]);
             let d = seq.from_rotation(&r);
             let want = floats(&s["angles"]);
@@ -105,7 +83,7 @@ fn euler_angles_agree_with_scipy_in_all_24_conventions() {
 #[test]
 fn quaternions_and_rotation_vectors_agree_with_scipy() {
     let data = load("scipy_rotations.json");
-    for s in data["quaternions"].as_array().unwrap() {
+    for s in array(&data["quaternions"], 54) {
         let r = rot(&s["matrix"]);
         let q = quaternion::quaternion_from_rotation(&r);
         let want = floats(&s["quaternion_xyzw"]);
@@ -115,25 +93,27 @@ fn quaternions_and_rotation_vectors_agree_with_scipy() {
             max_diff(&got, &want).min(max_diff(&got, &want.iter().map(|x| -x).collect::<Vec<_>>()));
         assert!(same < 1e-15, "{got:?} vs {want:?}");
         let rotvec = so3::log(&r);
-        let want = v3(&s["rotvec"]);
+        let want = vector3(&s["rotvec"]);
         let flipped = (rotvec + want).norm();
         assert!((rotvec - want).norm().min(flipped) < 1e-12, "{rotvec} vs {want}");
-        assert!(((so3::exp(&rotvec).matrix()) - r.matrix()).abs().max() < 1e-15);
+        assert!(((so3::exp(&rotvec).matrix()) - r.matrix()).max_abs() < 1e-15);
     }
 }
 
 #[test]
 fn slerp_agrees_with_scipy() {
     let data = load("scipy_rotations.json");
-    for s in data["slerp"].as_array().unwrap() {
+    for s in array(&data["slerp"], 20) {
         let q = |k: &str| {
             let x = floats(&s[k]);
             quaternion::quaternion_from_xyzw([x[0], x[1], x[2], x[3]]).unwrap()
         };
         let (q0, q1) = (q("q0_xyzw"), q("q1_xyzw"));
-        for (t, m) in floats(&s["t"]).iter().zip(s["matrices"].as_array().unwrap()) {
+        let matrices = array(&s["matrices"], 1);
+        assert_eq!(matrices.len(), floats(&s["t"]).len());
+        for (t, m) in floats(&s["t"]).iter().zip(matrices) {
             let got = quaternion::slerp(&q0, &q1, *t).to_rotation_matrix();
-            assert!((got.matrix() - m3(m)).abs().max() < 1e-14, "t = {t}");
+            assert!((got.matrix() - matrix3(m)).max_abs() < 1e-14, "t = {t}");
         }
     }
 }
@@ -141,18 +121,18 @@ fn slerp_agrees_with_scipy() {
 #[test]
 fn spatial_algebra_agrees_with_pinocchio() {
     let data = load("pinocchio_spatial.json");
-    let samples = data["samples"].as_array().unwrap();
-    assert!(!samples.is_empty());
+    let samples = array(&data["samples"], 30);
     for s in samples {
         let x = pose(&s["pose"]);
         let v = Motion::from_vector6(&v6(&s["motion"]));
         let w = Motion::from_vector6(&v6(&s["motion2"]));
         let fo = Force::from_vector6(&v6(&s["force"]));
         let i = &s["inertia"];
-        let inertia = Inertia::new(f(&i["mass"]), v3(&i["com"]), m3(&i["inertia_com"])).unwrap();
+        let inertia =
+            Inertia::new(num(&i["mass"]), vector3(&i["com"]), matrix3(&i["inertia_com"])).unwrap();
         let close6 = |got: Vector6<f64>, key: &str| {
             let want = v6(&s[key]);
-            assert!((got - want).abs().max() < 1e-13, "{key}: {got} vs {want}");
+            assert!((got - want).max_abs() < 1e-13, "{key}: {got} vs {want}");
         };
         close6(x.act_motion(&v).to_vector6(), "act_motion");
         close6(x.inv_act_motion(&v).to_vector6(), "act_inv_motion");
@@ -164,7 +144,7 @@ fn spatial_algebra_agrees_with_pinocchio() {
         close6(se3::log(&x).to_vector6(), "log6_of_pose");
         let close_m6 = |got: Matrix6<f64>, key: &str| {
             let want = m6(&s[key]);
-            assert!((got - want).abs().max() < 1e-13, "{key}: {got} vs {want}");
+            assert!((got - want).max_abs() < 1e-13, "{key}: {got} vs {want}");
         };
         close_m6(x.adjoint_matrix(), "adjoint");
         close_m6(inertia.matrix(), "inertia_matrix");
@@ -172,7 +152,7 @@ fn spatial_algebra_agrees_with_pinocchio() {
         let twist = Motion::from_vector6(&v6(&s["twist"]));
         let e = se3::exp(&twist);
         let want = pose(&s["exp6"]);
-        assert!((e.to_matrix4() - want.to_matrix4()).abs().max() < 1e-13);
-        assert!((so3::log(&x.rotation) - v3(&s["log3_of_rotation"])).norm() < 1e-13);
+        assert!((e.to_matrix4() - want.to_matrix4()).max_abs() < 1e-13);
+        assert!((so3::log(&x.rotation) - vector3(&s["log3_of_rotation"])).norm() < 1e-13);
     }
 }

@@ -7,17 +7,9 @@ use linkwork_geometry::random::Rng;
 use linkwork_geometry::{EulerSequence, Rpy, quaternion};
 use linkwork_kinematics::analysis::*;
 use linkwork_kinematics::*;
+use linkwork_testkit::{MaxAbs, array, fixture, floats};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
 
 fn jacobian_at(name: &str, q: &[f64], reference: Reference) -> Matrix6xX<f64> {
     let model = robots::load(name, &UrdfOptions::default()).unwrap().model;
@@ -36,9 +28,9 @@ fn jacobian_at(name: &str, q: &[f64], reference: Reference) -> Matrix6xX<f64> {
 
 #[test]
 fn manipulability_and_singular_values_agree_with_the_robotics_toolbox() {
-    let reference = fixture("rtb_puma560_dh.json");
-    let mut samples: Vec<&Value> = reference["samples"].as_array().unwrap().iter().collect();
-    samples.extend(reference["special_configurations"].as_array().unwrap());
+    let reference = fixture("description", "rtb_puma560_dh.json");
+    let mut samples: Vec<&Value> = array(&reference["samples"], 20).iter().collect();
+    samples.extend(array(&reference["special_configurations"], 1));
     for s in samples {
         let j = jacobian_at("puma560", &floats(&s["q"]), Reference::LocalWorldAligned);
         let m = manipulability(&j);
@@ -69,7 +61,7 @@ fn the_wrist_singularity_is_found_with_its_joints() {
     assert_eq!(s.dependent, [3, 5], "{s:?}");
     // The lost direction is one no joint can produce: orthogonal to every column.
     let lost = nalgebra::Vector6::from_row_slice(&s.lost_directions[0]);
-    assert!((lost.transpose() * &j).abs().max() < 1e-12);
+    assert!((lost.transpose() * &j).max_abs() < 1e-12);
     let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
     let mut data = Data::new(&model);
     forward_kinematics_frames(&model, &mut data, &q);
@@ -145,13 +137,13 @@ fn pseudo_inverses_agree_where_they_should_and_dls_stays_bounded() {
             continue;
         }
         let svd = pseudo_inverse(&a, 1e-12);
-        assert!((&a * &svd * &a - &a).abs().max() < 1e-12);
+        assert!((&a * &svd * &a - &a).max_abs() < 1e-12);
         // Wide, full-row-rank J: eq. 69 equals the SVD pseudo-inverse.
         let rows = pseudo_inverse_rows(&a).unwrap();
-        assert!((&rows - &svd).abs().max() < 1e-9 * svd.abs().max().max(1.0));
+        assert!((&rows - &svd).max_abs() < 1e-9 * svd.max_abs().max(1.0));
         // Tall Jᵀ: eq. 68 equals it too.
         let cols = pseudo_inverse_columns(&a.transpose()).unwrap();
-        assert!((&cols - svd.transpose()).abs().max() < 1e-9 * svd.abs().max().max(1.0));
+        assert!((&cols - svd.transpose()).max_abs() < 1e-9 * svd.max_abs().max(1.0));
         let dls = damped_least_squares(&a, 0.1);
         assert!(SVDNorm::norm2(&dls) <= 1.0 / (2.0 * 0.1) + 1e-9);
     }
@@ -238,7 +230,7 @@ fn ellipsoids_and_differential_motion() {
         assert!((v.radii[k] * f.radii[2 - k] - 1.0).abs() < 1e-12);
     }
     assert!(
-        (v.axes.transpose() * v.axes - linkwork_geometry::Matrix3::identity()).abs().max() < 1e-12
+        (v.axes.transpose() * v.axes - linkwork_geometry::Matrix3::identity()).max_abs() < 1e-12
     );
     // A small joint change moves T6 by J·dq, to first order.
     let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;

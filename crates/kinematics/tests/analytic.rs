@@ -11,16 +11,7 @@ use linkwork_geometry::random::Rng;
 use linkwork_geometry::{Matrix4, Pose};
 use linkwork_kinematics::Error;
 use linkwork_kinematics::analytic::{ArmConfiguration, SphericalWristArm, UrArm};
-use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
+use linkwork_testkit::{array, fixture, floats};
 
 fn angle_diff(a: f64, b: f64) -> f64 {
     ((a - b + PI).rem_euclid(2.0 * PI) - PI).abs()
@@ -103,11 +94,11 @@ fn puma_gives_eight_distinct_configurations_with_distinct_flags() {
 
 #[test]
 fn puma_solutions_equal_the_robotics_toolbox_ones() {
-    let reference = fixture("rtb_puma560_ikine_a.json");
+    let reference = fixture("kinematics", "rtb_puma560_ikine_a.json");
     let table = robots::dh_table("puma560").unwrap().unwrap();
     let arm = SphericalWristArm::from_dh(&table).unwrap();
-    for t in reference["targets"].as_array().unwrap() {
-        let rows: Vec<Vec<f64>> = t["T"].as_array().unwrap().iter().map(floats).collect();
+    for t in array(&reference["targets"], 5) {
+        let rows = linkwork_testkit::rows(&t["T"]);
         let target = Pose::from_matrix4(&Matrix4::from_fn(|r, c| rows[r][c])).unwrap();
         let ours = arm.solve(&target).unwrap();
         let theirs: Vec<Vec<f64>> = t["solutions"]

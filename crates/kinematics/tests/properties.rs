@@ -8,6 +8,7 @@ use linkwork_geometry::random::Rng;
 use linkwork_geometry::testing::{CountingAllocator, allocations_during};
 use linkwork_geometry::{Motion, Pose, Vector3, se3};
 use linkwork_kinematics::*;
+use linkwork_testkit::MaxAbs;
 use nalgebra::Matrix6xX;
 
 #[global_allocator]
@@ -137,7 +138,7 @@ fn jacobians_are_finite_differences_of_forward_kinematics() {
                     let err = (Vector3::new(col[0], col[1], col[2]) - lin)
                         .abs()
                         .max()
-                        .max((Vector3::new(col[3], col[4], col[5]) - omega).abs().max());
+                        .max((Vector3::new(col[3], col[4], col[5]) - omega).max_abs());
                     assert!(
                         err < 1e-7,
                         "{} frame {} column {k}: {err:e}",
@@ -210,15 +211,15 @@ fn references_are_related_by_the_adjoint_and_the_fast_path_agrees() {
                 let x = data.frame_in_world[f];
                 // World = Ad_X · Local; LocalWorldAligned = Ad_{[R 0]}-shifted.
                 let ad = x.adjoint_matrix();
-                assert!((ad * &l - &w).abs().max() < 1e-12, "{}", model.name());
+                assert!((ad * &l - &w).max_abs() < 1e-12, "{}", model.name());
                 let aligned = Pose::from_rotation(x.rotation).adjoint_matrix();
-                assert!((aligned * &l - &a).abs().max() < 1e-12, "{}", model.name());
+                assert!((aligned * &l - &a).max_abs() < 1e-12, "{}", model.name());
                 for reference in [Reference::World, Reference::Local, Reference::LocalWorldAligned]
                 {
                     let mut d2 = Data::new(&model);
                     compute_frame_jacobian(&model, &mut d2, &q, f, reference, &mut fast);
                     frame_jacobian(&model, &data, f, reference, &mut w);
-                    assert!((&fast - &w).abs().max() < 1e-14);
+                    assert!((&fast - &w).max_abs() < 1e-14);
                 }
             }
         }
@@ -247,11 +248,7 @@ fn velocities_accelerations_and_jacobian_rates_are_derivatives() {
             for i in 1..model.njoints() {
                 joint_jacobian(&model, &d2, i, Reference::Local, &mut jl);
                 let jv = &jl * nalgebra::DVector::from_column_slice(&v);
-                assert!(
-                    (jv - data.velocity[i].to_vector6()).abs().max() < 1e-12,
-                    "{}",
-                    model.name()
-                );
+                assert!((jv - data.velocity[i].to_vector6()).max_abs() < 1e-12, "{}", model.name());
             }
             // J̇ (every reference) against the central difference of J along v.
             compute_joint_jacobians_time_variation(&model, &mut data, &q, &v);
@@ -277,7 +274,7 @@ fn velocities_accelerations_and_jacobian_rates_are_derivatives() {
                         &mut j_minus,
                     );
                     let fd = (&j_plus - &j_minus) / (2.0 * h);
-                    let err = (&dj - fd).abs().max();
+                    let err = (&dj - fd).max_abs();
                     assert!(
                         err < 1e-6,
                         "{} frame {} {reference:?}: {err:e}",
@@ -302,11 +299,7 @@ fn velocities_accelerations_and_jacobian_rates_are_derivatives() {
                 frame_jacobian_time_variation(&model, &data, f, Reference::Local, &mut dj);
                 let want = &jl * nalgebra::DVector::from_column_slice(&a)
                     + &dj * nalgebra::DVector::from_column_slice(&v);
-                assert!(
-                    (want - acc.to_vector6()).abs().max() < 1e-12,
-                    "{} joint {i}",
-                    model.name()
-                );
+                assert!((want - acc.to_vector6()).max_abs() < 1e-12, "{} joint {i}", model.name());
             }
         }
     }

@@ -9,26 +9,14 @@ use linkwork_kinematics::{
     Data, Reference, compute_joint_jacobians, frame_jacobian, joint_jacobian,
     update_frame_placements,
 };
+use linkwork_testkit::{MaxAbs, array, fixture, fixture_path, floats, matrix};
 use nalgebra::{DMatrix, Matrix6xX};
 use serde_json::Value;
 
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(floats).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |r, c| rows[r][c])
-}
-
-fn max_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+/// The largest entry of `a − b` (NaN-aware), for matrices of the same shape.
+fn matrix_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     assert_eq!(a.shape(), b.shape());
-    (a - b).abs().max()
+    (a - b).max_abs()
 }
 
 fn pose_matrix(m: &Matrix4<f64>) -> DMatrix<f64> {
@@ -45,45 +33,49 @@ fn as_dmatrix(j: &Matrix6xX<f64>) -> DMatrix<f64> {
 
 #[test]
 fn ur5_agrees_with_pinocchio() {
-    let reference = fixture("ur5_ref.json");
-    let path = format!("{}/tests/fixtures/ur5_robot.urdf", env!("CARGO_MANIFEST_DIR"));
+    let reference = fixture("description", "ur5_ref.json");
+    let path = fixture_path("description", "erd/ur_description/urdf/ur5_robot.urdf");
     let model = read_urdf_file(path.as_ref(), &UrdfOptions::default()).unwrap().model;
     let mut data = Data::new(&model);
     let last = model.joint_index("wrist_3_joint").unwrap();
     let ee = model.frame_index("tool0").unwrap();
     let mut j = jac(&model);
-    for s in reference["samples"].as_array().unwrap() {
+    for s in array(&reference["samples"], 20) {
         let q = floats(&s["q"]);
         compute_joint_jacobians(&model, &mut data, &q);
         update_frame_placements(&model, &mut data);
         assert!(
-            max_diff(
+            matrix_diff(
                 &pose_matrix(&data.joint_in_world[last].to_matrix4()),
                 &matrix(&s["oMi_last_joint"])
             ) < 1e-12
         );
         assert!(
-            max_diff(&pose_matrix(&data.frame_in_world[ee].to_matrix4()), &matrix(&s["oMf_ee"]))
+            matrix_diff(&pose_matrix(&data.frame_in_world[ee].to_matrix4()), &matrix(&s["oMf_ee"]))
                 < 1e-12
         );
         joint_jacobian(&model, &data, last, Reference::World, &mut j);
-        assert!(max_diff(&as_dmatrix(&j), &matrix(&s["J_last_joint_WORLD"])) < 1e-12);
+        assert!(matrix_diff(&as_dmatrix(&j), &matrix(&s["J_last_joint_WORLD"])) < 1e-12);
         joint_jacobian(&model, &data, last, Reference::LocalWorldAligned, &mut j);
-        assert!(max_diff(&as_dmatrix(&j), &matrix(&s["J_last_joint_LOCAL_WORLD_ALIGNED"])) < 1e-12);
+        assert!(
+            matrix_diff(&as_dmatrix(&j), &matrix(&s["J_last_joint_LOCAL_WORLD_ALIGNED"])) < 1e-12
+        );
         frame_jacobian(&model, &data, ee, Reference::LocalWorldAligned, &mut j);
-        assert!(max_diff(&as_dmatrix(&j), &matrix(&s["J_ee_frame_LOCAL_WORLD_ALIGNED"])) < 1e-12);
+        assert!(
+            matrix_diff(&as_dmatrix(&j), &matrix(&s["J_ee_frame_LOCAL_WORLD_ALIGNED"])) < 1e-12
+        );
     }
 }
 
 #[test]
 fn puma560_and_planar3r_agree_with_the_robotics_toolbox() {
     for (robot, file) in [("puma560", "rtb_puma560_dh.json"), ("planar3r", "rtb_planar3_dh.json")] {
-        let reference = fixture(file);
+        let reference = fixture("description", file);
         let model = robots::load(robot, &UrdfOptions::default()).unwrap().model;
         let mut data = Data::new(&model);
         let tool = model.frame_index("tool").unwrap();
         let mut j = jac(&model);
-        let mut samples: Vec<&Value> = reference["samples"].as_array().unwrap().iter().collect();
+        let mut samples: Vec<&Value> = array(&reference["samples"], 20).iter().collect();
         if let Some(special) = reference["special_configurations"].as_array() {
             samples.extend(special);
         }
@@ -92,24 +84,26 @@ fn puma560_and_planar3r_agree_with_the_robotics_toolbox() {
             compute_joint_jacobians(&model, &mut data, &q);
             update_frame_placements(&model, &mut data);
             assert!(
-                max_diff(&pose_matrix(&data.frame_in_world[tool].to_matrix4()), &matrix(&s["T"]))
-                    < 1e-12,
+                matrix_diff(
+                    &pose_matrix(&data.frame_in_world[tool].to_matrix4()),
+                    &matrix(&s["T"])
+                ) < 1e-12,
                 "{robot} T"
             );
             frame_jacobian(&model, &data, tool, Reference::LocalWorldAligned, &mut j);
-            assert!(max_diff(&as_dmatrix(&j), &matrix(&s["jacob0"])) < 1e-12, "{robot} jacob0");
+            assert!(matrix_diff(&as_dmatrix(&j), &matrix(&s["jacob0"])) < 1e-12, "{robot} jacob0");
             frame_jacobian(&model, &data, tool, Reference::Local, &mut j);
-            assert!(max_diff(&as_dmatrix(&j), &matrix(&s["jacobe"])) < 1e-12, "{robot} jacobe");
+            assert!(matrix_diff(&as_dmatrix(&j), &matrix(&s["jacobe"])) < 1e-12, "{robot} jacobe");
         }
         // All link frames of one configuration (PUMA only).
         if let Some(all) = reference.get("fkine_all_example").filter(|v| v.is_object()) {
             let q = floats(&all["q"]);
             compute_joint_jacobians(&model, &mut data, &q);
             update_frame_placements(&model, &mut data);
-            for (i, t) in all["frames"].as_array().unwrap().iter().enumerate() {
+            for (i, t) in array(&all["frames"], 7).iter().enumerate() {
                 let f = model.frame_index(&format!("link{i}")).unwrap();
                 assert!(
-                    max_diff(&pose_matrix(&data.frame_in_world[f].to_matrix4()), &matrix(t))
+                    matrix_diff(&pose_matrix(&data.frame_in_world[f].to_matrix4()), &matrix(t))
                         < 1e-12,
                     "link{i}"
                 );

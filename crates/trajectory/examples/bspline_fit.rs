@@ -4,7 +4,9 @@
 //! `cargo run -p linkwork-trajectory --example bspline_fit`
 #![allow(clippy::print_stdout)]
 
+// The NaN-aware largest |x| of the workspace's test support (a NaN must fail the check).
 use linkwork_geometry::random::Rng;
+use linkwork_testkit::MaxAbs;
 use linkwork_trajectory::measures::{arc_length, bending_energy};
 use linkwork_trajectory::{BSpline, Trajectory};
 
@@ -21,7 +23,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             curve.point(*t, &mut p);
             (p[0] - q[0]).hypot(p[1] - q[1])
         })
-        .fold(0.0, f64::max);
+        .collect::<Vec<f64>>()
+        .max_abs();
     println!(
         "interpolating cubic B-spline through {} points: worst miss {worst:.1e}, arc length {:.6} (the arc is 3.0)",
         points.len(),
@@ -39,9 +42,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|&x| {
                 let mut p = [0.0; 2];
                 c.point(x, &mut p);
-                (p[1] - (2.0 * p[0]).sin()).abs()
+                p[1] - (2.0 * p[0]).sin()
             })
-            .fold(0.0, f64::max)
+            .collect::<Vec<f64>>()
+            .max_abs()
     };
     println!("approximating 300 noisy samples (noise ±0.1):");
     for (count, smoothing) in [(6, 0.0), (12, 0.0), (60, 0.0), (60, 1e-3)] {

@@ -1,6 +1,7 @@
 //! B-splines: the notes' properties of the basis, interpolation and approximation.
 
 use linkwork_geometry::random::Rng;
+use linkwork_testkit::{MaxAbs, max_diff};
 use linkwork_trajectory::{BSpline, BSplineBasis, Continuity, Error, Knots, Trajectory};
 
 #[test]
@@ -105,9 +106,10 @@ fn interpolation_passes_through_every_data_point() {
             .zip(&data)
             .map(|(t, q)| {
                 curve.point(*t, &mut p);
-                (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f64::max)
+                max_diff(&p, &q[..3])
             })
-            .fold(0.0, f64::max);
+            .collect::<Vec<f64>>()
+            .max_abs();
         assert!(worst < 1e-9, "m = {m}, k = {k}: {worst}");
         assert!((curve.duration() - (times[m - 1] - times[0])).abs() < 1e-12);
     }
@@ -138,9 +140,10 @@ fn least_squares_with_smoothing_trades_residual_for_bending() {
             .iter()
             .map(|&t| {
                 c.point(t, &mut p);
-                (p[1] - clean(p[0])).abs()
+                p[1] - clean(p[0])
             })
-            .fold(0.0, f64::max)
+            .collect::<Vec<f64>>()
+            .max_abs()
     };
     let few = BSpline::fit(&data, &times, 8, 4, 0.0).unwrap();
     let many = BSpline::fit(&data, &times, 40, 4, 0.0).unwrap();

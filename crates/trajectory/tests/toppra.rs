@@ -11,6 +11,7 @@
 mod common;
 
 use common::toppra_cases::{cases, panda};
+use linkwork_testkit::MaxAbs;
 use linkwork_trajectory::limits::{Limits, first_violation};
 use linkwork_trajectory::torque::torques;
 use linkwork_trajectory::{TimeOptimal, TimeOptimalOptions, TorqueLimits, Trajectory};
@@ -76,7 +77,9 @@ fn durations_within_one_percent_of_toppra_and_no_limit_exceeded() {
             let report_coarse = torques(&panda, &rough, &loose, 10_000).unwrap();
             assert_eq!(report_coarse.first_violation, None, "case {i} at 100 intervals");
             // The torque limits bind: the result is not merely kinematically limited.
-            let peak = report.max.iter().zip(tmax).map(|(m, t)| m / t).fold(0.0, f64::max);
+            let ratios: Vec<f64> = report.max.iter().zip(tmax).map(|(m, t)| m / t).collect();
+            assert!(ratios.iter().all(|r| r.is_finite()), "case {i}: {ratios:?}");
+            let peak = ratios.max_abs();
             assert!(peak > 0.99, "case {i}: peak torque ratio {peak}");
         }
     }

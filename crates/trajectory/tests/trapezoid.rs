@@ -2,6 +2,7 @@
 //! boundary states reached, synchronisation in time and in phase, and typed errors.
 
 use linkwork_geometry::random::Rng;
+use linkwork_testkit::MaxAbs;
 use linkwork_trajectory::{Error, Synchronization, Trajectory, Trapezoid, TrapezoidMove};
 
 /// Samples `p` densely and checks |v| ≤ vmax, |a| ≤ amax and that position integrates velocity.
@@ -104,7 +105,7 @@ fn synchronised_joints_finish_together_and_phase_sync_stays_on_the_line() {
         let fastest: Vec<f64> = (0..n)
             .map(|k| Trapezoid::new(q0[k], q1[k], 0.0, 0.0, vm[k], am[k]).unwrap().duration())
             .collect();
-        let slowest = fastest.iter().copied().fold(0.0, f64::max);
+        let slowest = fastest.max_abs();
         let free = TrapezoidMove::rest_to_rest(&q0, &q1, &vm, &am, Synchronization::None).unwrap();
         let time = TrapezoidMove::rest_to_rest(&q0, &q1, &vm, &am, Synchronization::Time).unwrap();
         let phase =
@@ -155,7 +156,8 @@ fn time_synchronised_moves_between_moving_states() {
         checked += 1;
         let slowest = (0..n)
             .map(|k| Trapezoid::new(q0[k], q1[k], v0[k], v1[k], vm[k], am[k]).unwrap().duration())
-            .fold(0.0, f64::max);
+            .collect::<Vec<f64>>()
+            .max_abs();
         assert!(m.duration() >= slowest - 1e-12);
         for k in 0..n {
             let p = m.profile(k);

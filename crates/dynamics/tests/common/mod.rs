@@ -149,7 +149,3 @@ pub(crate) fn mass_matrix_oracle(model: &Model, q: &[f64]) -> DMatrix<f64> {
 pub(crate) fn dvec(x: &[f64]) -> DVector<f64> {
     DVector::from_column_slice(x)
 }
-
-pub(crate) fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.abs().max()
-}

@@ -2,6 +2,7 @@
 //! as linkwork types, shared by `tests/ruckig.rs` and `benches/trajectory.rs`. The fixture's
 //! shape is fixed by its generator: a malformed file is a failure.
 
+use linkwork_testkit::{array, floats};
 use linkwork_trajectory::{JerkLimits, State};
 use serde_json::Value;
 
@@ -11,10 +12,6 @@ pub(crate) struct Case {
     pub(crate) target: State,
     pub(crate) limits: JerkLimits,
     pub(crate) duration: f64,
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
 fn state(v: &Value) -> State {
@@ -28,9 +25,7 @@ fn state(v: &Value) -> State {
 /// Every problem of the fixture.
 pub(crate) fn cases() -> Vec<Case> {
     let doc: Value = serde_json::from_str(include_str!("../fixtures/ruckig.json")).unwrap();
-    doc["cases"]
-        .as_array()
-        .unwrap()
+    array(&doc["cases"], 300)
         .iter()
         .map(|c| {
             let l = &c["limits"];

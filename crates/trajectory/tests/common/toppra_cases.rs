@@ -4,6 +4,7 @@
 
 use linkwork_description::Model;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
+use linkwork_testkit::{array, fixture_path, floats, rows};
 use linkwork_trajectory::{CubicSpline, WaypointVelocities};
 use serde_json::Value;
 
@@ -24,20 +25,10 @@ pub(crate) struct Case {
     pub(crate) probe: (Vec<f64>, [Vec<Vec<f64>>; 3]),
 }
 
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn rows(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(floats).collect()
-}
-
 /// Every path of the fixture.
 pub(crate) fn cases() -> Vec<Case> {
     let doc: Value = serde_json::from_str(include_str!("../fixtures/toppra.json")).unwrap();
-    doc["cases"]
-        .as_array()
-        .unwrap()
+    array(&doc["cases"], 16)
         .iter()
         .map(|c| {
             let (knots, waypoints) = (floats(&c["knots"]), rows(&c["waypoints"]));
@@ -67,7 +58,6 @@ pub(crate) fn cases() -> Vec<Case> {
 
 /// The Panda arm of the torque cases (example-robot-data's, as in the dynamics fixtures).
 pub(crate) fn panda() -> Model {
-    let path =
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../dynamics/tests/fixtures/erd/panda_arm.urdf");
-    read_urdf_file(path.as_ref(), &UrdfOptions::default()).unwrap().model
+    let path = fixture_path("dynamics", "panda_arm.urdf");
+    read_urdf_file(&path, &UrdfOptions::default()).unwrap().model
 }

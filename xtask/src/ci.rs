@@ -49,6 +49,16 @@ pub(crate) fn run(root: &Path) -> Result<()> {
         )?;
     }
 
+    step(
+        "packages: every published crate packages and builds on its own (cargo package, verified)",
+    );
+    let mut args = vec!["package", "--workspace", "--allow-dirty"];
+    let unpublished = tidy::unpublished_packages(root)?;
+    for p in &unpublished {
+        args.extend(["--exclude", p.as_str()]);
+    }
+    run_command(root, &cargo, &args, &[])?;
+
     step("docs, warnings and broken intra-doc links denied");
     run_command(
         root,

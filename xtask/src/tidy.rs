@@ -128,6 +128,28 @@ pub(crate) fn packages(root: &Path) -> Result<Vec<Package>> {
     Ok(out)
 }
 
+/// Names of the members with `publish = false` (internal tools and test support).
+pub(crate) fn unpublished_packages(root: &Path) -> Result<Vec<String>> {
+    let meta = metadata(root)?;
+    let members: Vec<&str> = meta["workspace_members"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .collect();
+    let mut out: Vec<String> = meta["packages"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|p| members.contains(&p["id"].as_str().unwrap_or_default()))
+        // `publish = false` appears as an empty list of allowed registries.
+        .filter(|p| p["publish"].as_array().is_some_and(Vec::is_empty))
+        .filter_map(|p| p["name"].as_str().map(str::to_owned))
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
 /// Names of the members that declare features.
 pub(crate) fn packages_with_features(root: &Path) -> Result<Vec<String>> {
     Ok(packages(root)?.into_iter().filter(|p| p.has_features).map(|p| p.name).collect())
@@ -395,6 +417,12 @@ mod tests {
             has_features: false,
             targets: Vec::new(),
         }
+    }
+
+    #[test]
+    fn only_the_tools_and_the_test_support_are_unpublished() {
+        let unpublished = unpublished_packages(&crate::workspace_root()).unwrap();
+        assert_eq!(unpublished, ["linkwork-testkit", "xtask"]);
     }
 
     #[test]

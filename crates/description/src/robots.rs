@@ -24,7 +24,7 @@ macro_rules! robot {
         Robot {
             name: $name,
             summary: $summary,
-            urdf: include_str!(concat!("../../../robots/", $name, ".urdf")),
+            urdf: include_str!(concat!("../robots/", $name, ".urdf")),
             dh: None,
         }
     };
@@ -32,8 +32,8 @@ macro_rules! robot {
         Robot {
             name: $name,
             summary: $summary,
-            urdf: include_str!(concat!("../../../robots/", $name, ".urdf")),
-            dh: Some(include_str!(concat!("../../../robots/", $name, ".dh.json"))),
+            urdf: include_str!(concat!("../robots/", $name, ".urdf")),
+            dh: Some(include_str!(concat!("../robots/", $name, ".dh.json"))),
         }
     };
 }

@@ -4,9 +4,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::Args;
-use linkwork::description::{Model, RootJoint};
+use linkwork::description::{JointOrder, Model, RootJoint};
 use linkwork::dynamics::{
     Data, aba, center_of_mass, crba, gravity, kinetic_energy, nonlinear_effects, potential_energy,
     rnea,
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::load_robot;
 use crate::format;
-use crate::kinematics_cmd::{JointOrder, read_json};
+use crate::kinematics_cmd::read_json;
 
 /// The robot of the dynamics commands, with or without a floating base.
 #[derive(Args, Debug)]
@@ -78,80 +78,10 @@ struct CaseOut {
     potential_energy: f64,
 }
 
-/// The caller's order of the velocity-like vectors: the base's six entries first (if floating),
-/// then the joints in `joint_names` order.
-struct StateOrder {
-    joints: JointOrder,
-    /// `v_index[k]`: the model's velocity index of the caller's entry `k`.
-    v_index: Vec<usize>,
-    floating: bool,
-}
-
-/// How far a free-flyer quaternion's norm may be from 1 (the library normalises; a state file
-/// with a non-unit quaternion is more likely a mistake than a convention).
-const QUATERNION_TOLERANCE: f64 = 1e-6;
-
-impl StateOrder {
-    fn new(model: &Model, names: Option<&[String]>, floating: bool) -> Result<Self> {
-        let joints = JointOrder::new(model, names)?;
-        let base = if floating { 0..6 } else { 0..0 };
-        let v_index = base.chain((0..joints.len()).map(|k| joints.v_index(k))).collect();
-        Ok(StateOrder { joints, v_index, floating })
-    }
-
-    fn base(&self, count: usize) -> usize {
-        if self.floating { count } else { 0 }
-    }
-
-    fn q(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        let nb = self.base(7);
-        if values.len() < nb {
-            bail!("{what} has {} values; a floating base needs 7 first", values.len());
-        }
-        let mut q = self.joints.to_q(model, &values[nb..], what)?;
-        if self.floating {
-            if let Some(i) = values[..7].iter().position(|x| !x.is_finite()) {
-                bail!("{what}[{i}] = {} is not finite", values[i]);
-            }
-            let norm = values[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-            if (norm - 1.0).abs() > QUATERNION_TOLERANCE {
-                bail!(
-                    "{what}[3..7]: the base quaternion has norm {norm}, not 1 (within {QUATERNION_TOLERANCE:e})"
-                );
-            }
-            q[..7].copy_from_slice(&values[..7]);
-        }
-        Ok(q)
-    }
-
-    fn v(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        let nb = self.base(6);
-        if values.len() < nb {
-            bail!("{what} has {} values; a floating base needs 6 first", values.len());
-        }
-        let mut v = self.joints.to_v(model, &values[nb..], what)?;
-        if let Some(i) = values[..nb].iter().position(|x| !x.is_finite()) {
-            bail!("{what}[{i}] = {} is not finite", values[i]);
-        }
-        v[..nb].copy_from_slice(&values[..nb]);
-        Ok(v)
-    }
-
-    fn out(&self, v: &[f64]) -> Vec<f64> {
-        self.v_index.iter().map(|&i| v[i]).collect()
-    }
-
-    fn names(&self) -> Vec<String> {
-        let base = ["x", "y", "z", "wx", "wy", "wz"].map(|c| format!("root_joint.{c}"));
-        let base = if self.floating { base.to_vec() } else { Vec::new() };
-        base.into_iter().chain(self.joints.names()).collect()
-    }
-}
-
 fn one_case(
     model: &Model,
     data: &mut Data,
-    order: &StateOrder,
+    order: &JointOrder,
     k: usize,
     case: &Case,
 ) -> Result<CaseOut> {
@@ -160,10 +90,10 @@ fn one_case(
     let v = order.v(model, &case.v, &what("v"))?;
     let a = order.v(model, &case.a, &what("a"))?;
     let tau_in = case.tau.as_ref().map(|t| order.v(model, t, &what("tau"))).transpose()?;
-    let tau = order.out(rnea(model, data, &q, &v, &a).as_slice());
+    let tau = order.velocity_values(rnea(model, data, &q, &v, &a).as_slice());
     let ddq = match tau_in {
         Some(t) => Some(
-            order.out(
+            order.velocity_values(
                 aba(model, data, &q, &v, &t)
                     .map_err(|e| anyhow::anyhow!("{}: forward dynamics failed: {e}", what("tau")))?
                     .as_slice(),
@@ -172,10 +102,10 @@ fn one_case(
         None => None,
     };
     let m = crba(model, data, &q);
-    let mass_matrix =
-        order.v_index.iter().map(|&r| order.v_index.iter().map(|&c| m[(r, c)]).collect()).collect();
-    let g = order.out(gravity(model, data, &q).as_slice());
-    let nle = order.out(nonlinear_effects(model, data, &q, &v).as_slice());
+    let idx = order.velocity_indices();
+    let mass_matrix = idx.iter().map(|&r| idx.iter().map(|&c| m[(r, c)]).collect()).collect();
+    let g = order.velocity_values(gravity(model, data, &q).as_slice());
+    let nle = order.velocity_values(nonlinear_effects(model, data, &q, &v).as_slice());
     let c = *center_of_mass(model, data, &q);
     Ok(CaseOut {
         tau,
@@ -193,7 +123,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     let model = args.robot.load()?;
     let floating = args.robot.floating;
     let input: Input = read_json(&args.input)?;
-    let order = StateOrder::new(&model, input.joint_names.as_deref(), floating)?;
+    let order = JointOrder::new(&model, input.joint_names.as_deref())?;
     let mut data = Data::new(&model);
     let results = input
         .cases
@@ -205,7 +135,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
         let doc = serde_json::json!({
             "robot": model.name(),
             "floating": floating,
-            "names": order.names(),
+            "names": order.velocity_names(),
             "results": results,
         });
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
@@ -216,7 +146,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
         "{}: {} case(s); vectors in the order {}",
         model.name(),
         results.len(),
-        order.names().join(", ")
+        order.velocity_names().join(", ")
     )?;
     for (k, r) in results.iter().enumerate() {
         writeln!(out, "case {k}")?;

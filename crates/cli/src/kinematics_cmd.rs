@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{ArgGroup, Args, ValueEnum};
 use linkwork::description::dh::DhTable;
-use linkwork::description::{JointKind, Model, RootJoint, robots};
+use linkwork::description::{JointOrder, Model, RootJoint, robots};
 use linkwork::geometry::nalgebra::Matrix6xX;
 use linkwork::geometry::{Matrix4, Pose, Rpy, quaternion};
 use linkwork::kinematics::analytic::ClosedForm;
@@ -114,138 +114,6 @@ pub(crate) struct IkArgs {
     json: bool,
 }
 
-/// The command line's joint vectors: one value per joint (continuous joints as an angle), in the
-/// model's order or in the order of a caller's `joint_names`.
-pub(crate) struct JointOrder {
-    names: Vec<String>,
-    idx_q: Vec<usize>,
-    idx_v: Vec<usize>,
-    continuous: Vec<bool>,
-    /// `perm[k]`: the one-DoF joint (index into `names`) of the caller's value `k`.
-    perm: Vec<usize>,
-}
-
-impl JointOrder {
-    pub(crate) fn new(model: &Model, caller: Option<&[String]>) -> Result<Self> {
-        let (mut names, mut idx_q, mut idx_v, mut continuous) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for (i, j) in model.joints().iter().enumerate().skip(1) {
-            match j.kind {
-                JointKind::Revolute(_) | JointKind::Prismatic(_) | JointKind::Continuous(_) => {}
-                // A free-flyer root is not a joint value: commands that take one (`dynamics
-                // --floating`) read its coordinates separately.
-                JointKind::FreeFlyer if i == 1 => continue,
-                _ => bail!(
-                    "joint \"{}\" is {}: the command line takes robots whose joints have one degree of freedom",
-                    j.name,
-                    j.kind.name()
-                ),
-            }
-            names.push(j.name.clone());
-            idx_q.push(j.idx_q);
-            idx_v.push(j.idx_v);
-            continuous.push(matches!(j.kind, JointKind::Continuous(_)));
-        }
-        let perm = match caller {
-            None => (0..names.len()).collect(),
-            Some(list) => {
-                let mut perm = Vec::with_capacity(list.len());
-                for n in list {
-                    let Some(k) = names.iter().position(|m| m == n) else {
-                        bail!(
-                            "joint_names: \"{n}\" is not a joint of {} (joints: {})",
-                            model.name(),
-                            names.join(", ")
-                        );
-                    };
-                    if perm.contains(&k) {
-                        bail!("joint_names: \"{n}\" is listed twice");
-                    }
-                    perm.push(k);
-                }
-                if perm.len() != names.len() {
-                    let missing: Vec<&str> = (0..names.len())
-                        .filter(|k| !perm.contains(k))
-                        .map(|k| names[k].as_str())
-                        .collect();
-                    bail!("joint_names: missing {}", missing.join(", "));
-                }
-                perm
-            }
-        };
-        Ok(JointOrder { names, idx_q, idx_v, continuous, perm })
-    }
-
-    /// The joint names in the caller's order.
-    pub(crate) fn names(&self) -> Vec<String> {
-        self.perm.iter().map(|&k| self.names[k].clone()).collect()
-    }
-
-    /// The model's `q` (len nq) from the caller's values.
-    pub(crate) fn to_q(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        self.check(model, values, what)?;
-        let mut q = model.neutral();
-        for (k, &m) in self.perm.iter().enumerate() {
-            let i = self.idx_q[m];
-            if self.continuous[m] {
-                q[i] = values[k].cos();
-                q[i + 1] = values[k].sin();
-            } else {
-                q[i] = values[k];
-            }
-        }
-        Ok(q)
-    }
-
-    /// The model's velocity-like vector (len nv; a free-flyer root's part is left zero) from
-    /// the caller's values, one per joint.
-    pub(crate) fn to_v(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        self.check(model, values, what)?;
-        let mut v = vec![0.0; model.nv()];
-        for (k, &m) in self.perm.iter().enumerate() {
-            v[self.idx_v[m]] = values[k];
-        }
-        Ok(v)
-    }
-
-    /// The model's velocity index of the caller's value `k`.
-    pub(crate) fn v_index(&self, k: usize) -> usize {
-        self.idx_v[self.perm[k]]
-    }
-
-    /// The number of joint values the caller gives.
-    pub(crate) fn len(&self) -> usize {
-        self.perm.len()
-    }
-
-    fn check(&self, model: &Model, values: &[f64], what: &str) -> Result<()> {
-        if values.len() != self.perm.len() {
-            bail!(
-                "{what} has {} values, {} has {} joints ({})",
-                values.len(),
-                model.name(),
-                self.perm.len(),
-                self.names().join(", ")
-            );
-        }
-        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            bail!("{what}[{i}] = {} is not finite", values[i]);
-        }
-        Ok(())
-    }
-
-    /// The caller's values from the model's `q`.
-    pub(crate) fn values_of(&self, q: &[f64]) -> Vec<f64> {
-        self.perm
-            .iter()
-            .map(|&m| {
-                let i = self.idx_q[m];
-                if self.continuous[m] { q[i + 1].atan2(q[i]) } else { q[i] }
-            })
-            .collect()
-    }
-}
-
 #[derive(Serialize)]
 struct FramePose {
     name: String,
@@ -348,16 +216,16 @@ pub(crate) fn fk(args: &FkArgs, out: &mut dyn Write) -> Result<()> {
     for (k, values) in configurations.iter().enumerate() {
         let what =
             if args.input.is_some() { format!("configurations[{k}]") } else { "--q".to_owned() };
-        let q = order.to_q(&model, values, &what)?;
+        let q = order.q(&model, values, &what)?;
         results.push(fk_one(&model, &mut data, &order, args, q)?);
     }
     if args.json {
         let doc = if args.input.is_some() {
-            serde_json::json!({ "robot": model.name(), "joint_names": order.names(), "results": results })
+            serde_json::json!({ "robot": model.name(), "joint_names": order.joint_names(), "results": results })
         } else {
             let mut v = serde_json::to_value(&results[0])?;
             v["robot"] = model.name().into();
-            v["joint_names"] = serde_json::to_value(order.names())?;
+            v["joint_names"] = serde_json::to_value(order.joint_names())?;
             v
         };
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
@@ -369,7 +237,7 @@ pub(crate) fn fk(args: &FkArgs, out: &mut dyn Write) -> Result<()> {
             "{} at q = {} (rad, m; joints {})",
             model.name(),
             format::vector(&r.q, 4),
-            order.names().join(", ")
+            order.joint_names().join(", ")
         )?;
         let width = r.frames.iter().map(|f| f.name.len()).max().unwrap_or(5).max(5);
         writeln!(out, "  {:<width$}  {:<30}  rpy (rad)", "frame", "xyz (m)")?;
@@ -658,7 +526,7 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
     };
     let seed_of = |values: Option<&Vec<f64>>, what: &str| -> Result<Vec<f64>> {
         match values {
-            Some(v) => order.to_q(&model, v, what),
+            Some(v) => Ok(order.q(&model, v, what)?),
             None => Ok(default_seed()),
         }
     };
@@ -698,12 +566,12 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
     let all_solved = results.iter().all(|r| r.status == "solved");
     if args.json {
         let doc = if input.is_some() {
-            serde_json::json!({ "robot": model.name(), "frame": args.frame, "joint_names": order.names(), "results": results })
+            serde_json::json!({ "robot": model.name(), "frame": args.frame, "joint_names": order.joint_names(), "results": results })
         } else {
             let mut v = serde_json::to_value(&results[0])?;
             v["robot"] = model.name().into();
             v["frame"] = args.frame.clone().into();
-            v["joint_names"] = serde_json::to_value(order.names())?;
+            v["joint_names"] = serde_json::to_value(order.joint_names())?;
             v
         };
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
@@ -720,7 +588,7 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
             "{head}{} ({how}) — {} solution(s); joints {}",
             r.status.replace('_', " "),
             r.solutions.len(),
-            order.names().join(", ")
+            order.joint_names().join(", ")
         )?;
         for s in &r.solutions {
             let flags = s

@@ -6,6 +6,7 @@ mod compile;
 mod description;
 mod error;
 mod joint;
+mod joint_order;
 mod model;
 mod validate;
 
@@ -20,6 +21,7 @@ pub use description::{
 };
 pub use error::{Error, Problem, Result, Warning, WarningKind};
 pub use joint::{JointAxis, JointKind};
+pub use joint_order::JointOrder;
 pub use model::{
     Frame, FrameKind, JointModel, LimitViolation, Loaded, MimicJoint, Model, RootJoint,
 };

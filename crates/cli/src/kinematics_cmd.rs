@@ -391,23 +391,12 @@ fn solve_target(
             }
         };
         let seed6: [f64; 6] = core::array::from_fn(|i| seed[i]);
-        let mut list: Vec<_> = sols.as_slice().to_vec();
-        if !args.all {
-            // The solution nearest to the seed among those within the limits.
-            let dist = |q: &[f64; 6]| -> f64 {
-                q.iter()
-                    .zip(&seed6)
-                    .map(|(a, b)| {
-                        let d = (a - b + core::f64::consts::PI).rem_euclid(core::f64::consts::TAU)
-                            - core::f64::consts::PI;
-                        d * d
-                    })
-                    .sum()
-            };
-            list.retain(|s| s.within_limits);
-            list.sort_by(|a, b| dist(&a.q).total_cmp(&dist(&b.q)));
-            list.truncate(1);
-        }
+        let list: Vec<_> = if args.all {
+            sols.as_slice().to_vec()
+        } else {
+            // The solution nearest to the seed among those within the limits (none if none is).
+            cf.nearest(target, &seed6, true).into_iter().collect()
+        };
         let side = |v: i8, pos: &'static str, neg: &'static str| if v > 0 { pos } else { neg };
         let solutions: Vec<SolutionOut> = list
             .iter()

@@ -123,6 +123,25 @@ impl ClosedForm {
         }
     }
 
+    /// The solution nearest to `seed` (the table's joint values), among those within the joint
+    /// limits if `within_limits`: the smallest sum of squared differences, revolute joints
+    /// compared modulo 2π and prismatic ones as they are (m).
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve), or [`Error::Unreachable`] if no solution is within the limits.
+    pub fn nearest(
+        &self,
+        target: &Pose,
+        seed: &[f64; 6],
+        within_limits: bool,
+    ) -> Result<super::WristSolution> {
+        let tool_target = *target * self.frame_in_tool.inverse();
+        match &self.arm {
+            Arm::Spherical(a) => a.nearest(&tool_target, seed, within_limits),
+            Arm::Ur(a) => a.nearest(&tool_target, seed, within_limits),
+        }
+    }
+
     /// `"spherical wrist"` or `"UR"`: which closed form this is.
     pub fn kind(&self) -> &'static str {
         match self.arm {
@@ -221,5 +240,47 @@ mod tests {
             }
             assert!(found, "the configuration {q:?} is not among its solutions");
         }
+    }
+
+    #[test]
+    fn the_nearest_solution_wraps_only_revolute_joints() {
+        // The Stanford arm's joint 3 is prismatic: its solutions reach the wrist with d₃ = ±r
+        // (and turned revolute joints). The seed lies halfway between a +r and a −r solution in
+        // the revolute joints, with d₃ = −r + 2π m: modulo 2π it is right at −r, as a length
+        // 2π − 2r from +r and 2π from −r. Only lengths are right for a prismatic joint.
+        let model = robots::load("stanford", &UrdfOptions::default()).unwrap().model;
+        let table = robots::dh_table("stanford").unwrap().unwrap();
+        let tool = model.link_frame("tool").unwrap();
+        let solver = ClosedForm::new(&model, &table, tool).unwrap();
+        let q = [0.3, -0.4, 1.5, core::f64::consts::FRAC_PI_2, -0.7, 0.8];
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q);
+        let target = frame_pose(&model, &data, tool);
+        let all = solver.solve(&target).unwrap().as_slice().to_vec();
+        let wrap = super::super::wrap;
+        let plus = *all.iter().find(|s| wrap(s.q[0] - q[0]).abs() < 1e-9 && s.q[2] > 1.0).unwrap();
+        let minus =
+            *all.iter().find(|s| wrap(s.q[0] - q[0]).abs() < 1e-9 && s.q[2] < -1.0).unwrap();
+        let mut seed: [f64; 6] =
+            core::array::from_fn(|i| plus.q[i] + wrap(minus.q[i] - plus.q[i]) / 2.0);
+        seed[2] = minus.q[2] + core::f64::consts::TAU;
+        let distance = |s: &super::super::WristSolution, wrap_all: bool| -> f64 {
+            (0..6)
+                .map(|i| s.q[i] - seed[i])
+                .enumerate()
+                .map(|(i, d)| if i != 2 || wrap_all { wrap(d) } else { d })
+                .map(|d| d * d)
+                .sum()
+        };
+        let pick = |wrap_all: bool| {
+            *all.iter()
+                .min_by(|a, b| distance(a, wrap_all).total_cmp(&distance(b, wrap_all)))
+                .unwrap()
+        };
+        let nearest = solver.nearest(&target, &seed, false).unwrap();
+        assert_eq!(nearest, pick(false));
+        assert_eq!(nearest.q, plus.q);
+        // The control: wrapping every coordinate would have chosen the −r solution.
+        assert_eq!(pick(true).q, minus.q);
     }
 }

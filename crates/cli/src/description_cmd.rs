@@ -1,7 +1,7 @@
 //! `linkwork info` and `linkwork urdf …`: robot descriptions from the shell.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
@@ -81,23 +81,18 @@ pub(crate) enum UrdfCommand {
 
 /// Loads a robot given as a file or a built-in name, with the default options.
 pub(crate) fn load_robot(spec: &str, root: RootJoint) -> Result<Loaded> {
-    Ok(load_robot_with(spec, &ReadArgs::default().options(root))?.0)
+    Ok(load_spec(spec, root)?.loaded)
+}
+
+/// [`load_robot`], with the robot's DH table when it has one.
+pub(crate) fn load_spec(spec: &str, root: RootJoint) -> Result<robots::LoadedSpec> {
+    Ok(robots::load_spec(spec, &ReadArgs::default().options(root))?)
 }
 
 /// Loads a robot given as a file or a built-in name, and the name its messages use.
 fn load_robot_with(spec: &str, options: &UrdfOptions) -> Result<(Loaded, String)> {
-    let path = Path::new(spec);
-    if spec.ends_with(".json") {
-        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {spec}"))?;
-        let table = DhTable::from_json(&text, spec)?;
-        let loaded = Model::with_warnings(table.to_description(), options.root)?;
-        let loaded = if options.strict { loaded.deny_warnings(spec)? } else { loaded };
-        return Ok((loaded, spec.to_owned()));
-    }
-    if path.is_file() || spec.contains('/') || spec.ends_with(".urdf") || spec.ends_with(".xacro") {
-        return Ok((urdf::read_urdf_file(path, options)?, spec.to_owned()));
-    }
-    Ok((robots::load(spec, options)?, format!("robots/{spec}.urdf")))
+    let loaded = robots::load_spec(spec, options)?;
+    Ok((loaded.loaded, loaded.source))
 }
 
 /// `FILE:LINE: ELEMENT: MESSAGE` (or `FILE: …` without a line).

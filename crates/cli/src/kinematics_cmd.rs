@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{ArgGroup, Args, ValueEnum};
-use linkwork::description::dh::DhTable;
-use linkwork::description::{JointOrder, Model, RootJoint, robots};
+use linkwork::description::{JointOrder, Model, RootJoint};
 use linkwork::geometry::nalgebra::Matrix6xX;
 use linkwork::geometry::{Matrix4, Pose, Rpy, quaternion};
 use linkwork::kinematics::analytic::ClosedForm;
@@ -15,7 +14,7 @@ use linkwork::kinematics::ik::{IkOptions, IkSolver, Search};
 use linkwork::kinematics::{Data, Reference, compute_frame_jacobian, forward_kinematics_frames};
 use serde::{Deserialize, Serialize};
 
-use crate::description_cmd::load_robot;
+use crate::description_cmd::{load_robot, load_spec};
 use crate::format;
 
 /// Which Jacobian `linkwork fk --jacobian` prints.
@@ -344,18 +343,6 @@ struct IkResult {
     message: Option<String>,
 }
 
-/// The DH table of a robot given as a built-in name or a `.json` table, if it has one.
-fn dh_table_of(spec: &str) -> Result<Option<DhTable>> {
-    if spec.ends_with(".json") {
-        let text = std::fs::read_to_string(spec).with_context(|| format!("cannot read {spec}"))?;
-        return Ok(Some(DhTable::from_json(&text, spec)?));
-    }
-    if Path::new(spec).is_file() || spec.contains('/') {
-        return Ok(None);
-    }
-    Ok(robots::dh_table(spec)?)
-}
-
 struct Solvers {
     closed_form: Option<ClosedForm>,
     numeric: IkSolver,
@@ -471,7 +458,8 @@ fn solve_target(
 
 /// `Ok(false)` when some target has no solution (the results are printed all the same).
 pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
-    let model = load_robot(&args.robot, RootJoint::Fixed)?.model;
+    let spec = load_spec(&args.robot, RootJoint::Fixed)?;
+    let model = spec.loaded.model;
     let frame = model.frame_index(&args.frame)?;
     let input: Option<IkInput> = args.input.as_deref().map(read_json).transpose()?;
     let order = JointOrder::new(&model, input.as_ref().and_then(|i| i.joint_names.as_deref()))?;
@@ -485,7 +473,7 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
         }
         choice => {
             // The robot's own DH table first; else one derived from its joint axes.
-            let found = match dh_table_of(&args.robot)? {
+            let found = match spec.dh_table {
                 Some(t) => ClosedForm::new(&model, &t, frame)
                     .or_else(|_| ClosedForm::from_model(&model, frame)),
                 None => ClosedForm::from_model(&model, frame),

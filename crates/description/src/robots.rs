@@ -4,7 +4,10 @@
 
 use crate::dh::DhTable;
 use crate::error::{Error, Result};
-use crate::urdf::{Loaded, UrdfOptions, read_urdf_str};
+use std::path::Path;
+
+use crate::model::Model;
+use crate::urdf::{Loaded, UrdfOptions, read_urdf_file, read_urdf_str};
 
 /// A built-in robot.
 #[derive(Clone, Copy, Debug)]
@@ -81,6 +84,78 @@ pub fn robot(name: &str) -> Result<&'static Robot> {
 pub fn load(name: &str, options: &UrdfOptions) -> Result<Loaded> {
     let r = robot(name)?;
     read_urdf_str(r.urdf, &format!("robots/{}.urdf", r.name), options)
+}
+
+/// How a robot is named where a user names one (a command line, a program): a built-in robot, a
+/// URDF file or a DH table file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spec<'a> {
+    /// A built-in robot's name (see [`ROBOTS`]).
+    BuiltIn(&'a str),
+    /// A URDF file.
+    Urdf(&'a Path),
+    /// A DH table in the JSON format of [`DhTable::from_json`].
+    DhTable(&'a Path),
+}
+
+impl<'a> Spec<'a> {
+    /// The one rule: a name ending in `.json` is a DH table; an existing file, a path with a `/`
+    /// or a name ending in `.urdf` or `.xacro` is a URDF file; anything else is a built-in name.
+    pub fn parse(spec: &'a str) -> Spec<'a> {
+        let path = Path::new(spec);
+        if spec.ends_with(".json") {
+            Spec::DhTable(path)
+        } else if path.is_file()
+            || spec.contains('/')
+            || spec.ends_with(".urdf")
+            || spec.ends_with(".xacro")
+        {
+            Spec::Urdf(path)
+        } else {
+            Spec::BuiltIn(spec)
+        }
+    }
+}
+
+/// A robot loaded from what a user named ([`load_spec`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedSpec {
+    /// The model and its warnings.
+    pub loaded: Loaded,
+    /// The name that messages about it use: the file, or `robots/NAME.urdf` for a built-in robot.
+    pub source: String,
+    /// Its DH table, when it has one: the table it was built from, or a built-in robot's.
+    pub dh_table: Option<DhTable>,
+}
+
+/// Loads the robot `spec` names (see [`Spec::parse`]) with `options` (root, mesh search roots,
+/// strictness — which applies to DH tables as to URDF files).
+///
+/// # Errors
+/// [`Error::UnknownRobot`], [`Error::Io`], and the errors of
+/// [`read_urdf_file`](crate::urdf::read_urdf_file) and [`DhTable::from_json`].
+pub fn load_spec(spec: &str, options: &UrdfOptions) -> Result<LoadedSpec> {
+    match Spec::parse(spec) {
+        Spec::DhTable(path) => {
+            let io =
+                |e: std::io::Error| Error::Io { path: spec.to_owned(), message: e.to_string() };
+            let text = std::fs::read_to_string(path).map_err(io)?;
+            let table = DhTable::from_json(&text, spec)?;
+            let loaded = Model::with_warnings(table.to_description(), options.root)?;
+            let loaded = if options.strict { loaded.deny_warnings(spec)? } else { loaded };
+            Ok(LoadedSpec { loaded, source: spec.to_owned(), dh_table: Some(table) })
+        }
+        Spec::Urdf(path) => Ok(LoadedSpec {
+            loaded: read_urdf_file(path, options)?,
+            source: spec.to_owned(),
+            dh_table: None,
+        }),
+        Spec::BuiltIn(name) => Ok(LoadedSpec {
+            loaded: load(name, options)?,
+            source: format!("robots/{name}.urdf"),
+            dh_table: dh_table(name)?,
+        }),
+    }
 }
 
 /// The DH table of the built-in robot `name`, if it has one.

@@ -152,3 +152,37 @@ fn random_configurations_are_within_limits_and_neutral_is_neutral() {
         }
     }
 }
+
+#[test]
+fn a_robot_named_by_a_user_is_parsed_by_one_rule() {
+    use linkwork_description::robots::{Spec, load_spec};
+    use std::path::Path;
+    assert_eq!(Spec::parse("puma560"), Spec::BuiltIn("puma560"));
+    assert_eq!(Spec::parse("arm.urdf"), Spec::Urdf(Path::new("arm.urdf")));
+    assert_eq!(Spec::parse("robots/arm"), Spec::Urdf(Path::new("robots/arm")));
+    assert_eq!(Spec::parse("arm.urdf.xacro"), Spec::Urdf(Path::new("arm.urdf.xacro")));
+    assert_eq!(Spec::parse("table.json"), Spec::DhTable(Path::new("table.json")));
+    let options = UrdfOptions::default();
+    let built_in = load_spec("puma560", &options).unwrap();
+    assert_eq!(built_in.source, "robots/puma560.urdf");
+    assert_eq!(built_in.dh_table, robots::dh_table("puma560").unwrap());
+    let table = robot_path("ur5.dh.json");
+    let from_table = load_spec(table.to_str().unwrap(), &options).unwrap();
+    assert_eq!(from_table.loaded.model.nv(), 6);
+    assert!(from_table.dh_table.is_some());
+    let file = load_spec(robot_path("ur5.urdf").to_str().unwrap(), &options).unwrap();
+    assert_eq!(file.dh_table, None);
+    assert!(matches!(
+        load_spec("r2d2", &options),
+        Err(linkwork_description::Error::UnknownRobot { .. })
+    ));
+    assert!(matches!(
+        load_spec("missing.json", &options),
+        Err(linkwork_description::Error::Io { .. })
+    ));
+    // Strictness applies to DH tables too: a table without inertias is kinematic-only.
+    let strict = UrdfOptions { strict: true, ..UrdfOptions::default() };
+    let stanford = robot_path("stanford.dh.json");
+    assert!(load_spec(stanford.to_str().unwrap(), &options).is_ok());
+    assert!(load_spec(stanford.to_str().unwrap(), &strict).is_err());
+}

@@ -13,6 +13,12 @@ use linkwork::geometry::{
 };
 
 use crate::format;
+use report::section;
+
+mod dynamics;
+mod kinematics;
+mod report;
+mod trajectory;
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 
@@ -29,21 +35,16 @@ pub(crate) fn run(out: &mut dyn Write) -> Result<()> {
     grasp(out)?;
     differential_motion(out)?;
     description(out)?;
-    crate::demo_kinematics::forward(out)?;
-    crate::demo_kinematics::inverse(out)?;
-    crate::demo_kinematics::singularities(out)?;
-    crate::demo_dynamics::torques(out)?;
-    crate::demo_trajectory::profiles(out)?;
-    crate::demo_trajectory::time_optimal(out)?;
+    kinematics::forward(out)?;
+    kinematics::inverse(out)?;
+    kinematics::singularities(out)?;
+    dynamics::torques(out)?;
+    trajectory::profiles(out)?;
+    trajectory::time_optimal(out)?;
     writeln!(
         out,
         "All checks passed. Try `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork bench dynamics puma560` or `linkwork traj SPEC.json --svg plot.svg` (docs/cli.md) next."
     )?;
-    Ok(())
-}
-
-pub(crate) fn section(out: &mut dyn Write, title: &str) -> Result<()> {
-    writeln!(out, "── {title} {}", "─".repeat(70usize.saturating_sub(title.chars().count())))?;
     Ok(())
 }
 

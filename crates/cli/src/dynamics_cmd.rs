@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::load_robot;
 use crate::format;
-use crate::kinematics_cmd::read_json;
+use crate::input::read_json;
 
 /// The robot of the dynamics commands, with or without a floating base.
 #[derive(Args, Debug)]

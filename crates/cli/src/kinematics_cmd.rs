@@ -2,7 +2,7 @@
 //! configuration or target on the command line or many from a JSON file.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{ArgGroup, Args, ValueEnum};
@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::{load_robot, load_spec};
 use crate::format;
+use crate::input::read_json;
 
 /// Which Jacobian `linkwork fk --jacobian` prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -155,13 +156,6 @@ struct FkResult {
 struct FkInput {
     joint_names: Option<Vec<String>>,
     configurations: Vec<Vec<f64>>,
-}
-
-pub(crate) fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    serde_json::from_str(&text)
-        .with_context(|| format!("{} does not match the schema of docs/cli.md", path.display()))
 }
 
 fn fk_one(

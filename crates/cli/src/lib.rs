@@ -8,13 +8,11 @@ use clap::{Parser, Subcommand};
 
 mod bench_cmd;
 mod demo;
-mod demo_dynamics;
-mod demo_kinematics;
-mod demo_trajectory;
 mod description_cmd;
 mod dynamics_cmd;
 mod format;
 mod geometry_cmd;
+mod input;
 mod kinematics_cmd;
 mod plot;
 mod traj_cmd;
@@ -83,7 +81,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let args: Vec<OsString> = args.into_iter().map(|a| plain_number(a.into())).collect();
+    let args: Vec<OsString> = args.into_iter().map(|a| input::plain_number(a.into())).collect();
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => return report_clap_error(&e, out, err),
@@ -122,19 +120,6 @@ where
             let _ = writeln!(err, "linkwork: error: {message}");
             EXIT_FAILURE
         }
-    }
-}
-
-/// clap takes a token starting with `-` as a value only when it looks like a plain number
-/// (`-1.5`, `-2e3`), not `-9e-17`: such numbers are rewritten in positional notation
-/// (`-0.00000000000000009`, the same f64) so that every negative value is accepted.
-fn plain_number(arg: OsString) -> OsString {
-    match arg.to_str() {
-        Some(s) if s.starts_with('-') && s.contains(['e', 'E']) => match s.parse::<f64>() {
-            Ok(v) if v.is_finite() => OsString::from(format!("{v}")),
-            _ => arg,
-        },
-        _ => arg,
     }
 }
 

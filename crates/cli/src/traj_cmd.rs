@@ -17,7 +17,7 @@ use linkwork::trajectory::{
 use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::load_robot;
-use crate::kinematics_cmd::read_json;
+use crate::input::read_json;
 use crate::plot::{Panel, svg};
 use linkwork::description::RootJoint;
 

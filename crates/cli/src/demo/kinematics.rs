@@ -16,7 +16,7 @@ use linkwork::kinematics::analytic::ClosedForm;
 use linkwork::kinematics::ik::{IkOptions, IkSolver};
 use linkwork::kinematics::{Data, Reference, compute_frame_jacobian, forward_kinematics_frames};
 
-use crate::demo::section;
+use super::report::section;
 use crate::format;
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
@@ -33,7 +33,7 @@ fn jacobian(model: &Model, data: &mut Data, q: &[f64], frame: usize) -> Matrix6x
     j
 }
 
-pub(crate) fn forward(out: &mut dyn Write) -> Result<()> {
+pub(super) fn forward(out: &mut dyn Write) -> Result<()> {
     section(out, "6. Forward kinematics and the Jacobian of the PUMA 560 (lectures 3–4)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);
@@ -87,7 +87,7 @@ pub(crate) fn forward(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn inverse(out: &mut dyn Write) -> Result<()> {
+pub(super) fn inverse(out: &mut dyn Write) -> Result<()> {
     section(out, "7. Inverse kinematics: the PUMA's eight solutions (lecture 3)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);
@@ -155,7 +155,7 @@ pub(crate) fn inverse(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn singularities(out: &mut dyn Write) -> Result<()> {
+pub(super) fn singularities(out: &mut dyn Write) -> Result<()> {
     section(out, "8. Singularities and manipulability (lecture 4)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);

@@ -19,7 +19,7 @@ use linkwork::trajectory::{
     TimeSeries, TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
 };
 
-use crate::demo::section;
+use super::report::section;
 use crate::plot::{Panel, svg};
 
 /// Where the demo's plots go: `linkwork-demo/` in the system's temporary directory.
@@ -56,7 +56,7 @@ fn draw(series: &TimeSeries, title: &str, path: &PathBuf) -> Result<()> {
     draw_with(series, title, path, None)
 }
 
-pub(crate) fn profiles(out: &mut dyn Write) -> Result<()> {
+pub(super) fn profiles(out: &mut dyn Write) -> Result<()> {
     section(out, "10. Trajectories of the PUMA 560 (lectures 6–7): trapezoid vs jerk-limited")?;
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
     let q0 = [0.0, -0.8, 0.5, 0.0, 0.4, 0.0];
@@ -116,7 +116,7 @@ pub(crate) fn profiles(out: &mut dyn Write) -> Result<()> {
 }
 
 /// Section 11: a time-optimal traversal of a spline path, with and without torque limits.
-pub(crate) fn time_optimal(out: &mut dyn Write) -> Result<()> {
+pub(super) fn time_optimal(out: &mut dyn Write) -> Result<()> {
     section(out, "11. Time-optimal path parameterisation of the PUMA 560 with torque limits")?;
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
     let waypoints = vec![

@@ -17,7 +17,7 @@ use nalgebra::{DVector, Matrix6, Vector6};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::inertia::add_articulated_to_parent;
-use crate::rnea::check_len;
+use linkwork_geometry::check_len;
 
 /// The joint accelerations `q̈ = M⁻¹ (τ − C q̇ − g)` (len nv) into `data.ddq`, for `q` (len nq),
 /// `v` and `tau` (len nv, N·m or N). The model's [armature](Model::armature) is included.
@@ -84,10 +84,20 @@ fn aba_impl<'a>(
     check_len("q", q.len(), model.nq());
     check_len("v", v.len(), model.nv());
     check_len("tau", tau.len(), model.nv());
+    velocity_pass(model, data, q, v, f_ext);
+    articulated_pass(model, data, tau)?;
+    acceleration_pass(model, data);
+    if let Some(k) = data.ddq.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NotFinite { what: format!("q̈[{k}]"), value: data.ddq[k] });
+    }
+    Ok(&data.ddq)
+}
+
+/// Pass 1, base to leaves: placements, velocities, velocity-product accelerations and each
+/// body's own inertia and bias force (less the external force).
+fn velocity_pass(model: &Model, data: &mut Data, q: &[f64], v: &[f64], f_ext: Option<&[Force]>) {
     let joints = model.joints();
     let n = joints.len();
-
-    // Pass 1.
     data.velocity[0] = Motion::zero();
     for i in 1..n {
         let j = &joints[i];
@@ -108,8 +118,13 @@ fn aba_impl<'a>(
         data.velocity[i] = vel;
         data.joint_in_parent[i] = x;
     }
+}
 
-    // Pass 2.
+/// Pass 2, leaves to base: each body's articulated inertia and bias force handed to its parent;
+/// fails where the articulated inertia along a joint's motion is not positive definite.
+fn articulated_pass(model: &Model, data: &mut Data, tau: &[f64]) -> Result<()> {
+    let joints = model.joints();
+    let n = joints.len();
     let armature = model.armature();
     for i in (1..n).rev() {
         let j = &joints[i];
@@ -187,8 +202,13 @@ fn aba_impl<'a>(
         let up = x.act_force(&Force::from_vector6(&pa_art));
         data.bias[j.parent] += up;
     }
+    Ok(())
+}
 
-    // Pass 3.
+/// Pass 3, base to leaves: the accelerations `q̈` into `data.ddq` and the body accelerations.
+fn acceleration_pass(model: &Model, data: &mut Data) {
+    let joints = model.joints();
+    let n = joints.len();
     data.acceleration[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 1..n {
         let j = &joints[i];
@@ -218,8 +238,4 @@ fn aba_impl<'a>(
         s.add_motion(&mut acc, &data.ddq.as_slice()[iv..iv + nvi]);
         data.acceleration[i] = acc;
     }
-    if let Some(k) = data.ddq.iter().position(|x| !x.is_finite()) {
-        return Err(Error::NotFinite { what: format!("q̈[{k}]"), value: data.ddq[k] });
-    }
-    Ok(&data.ddq)
 }

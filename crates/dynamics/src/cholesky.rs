@@ -12,7 +12,8 @@ use nalgebra::{DMatrix, DVector};
 use crate::crba::crba;
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::rnea::{check_len, nonlinear_effects};
+use crate::rnea::nonlinear_effects;
+use linkwork_geometry::check_len;
 
 /// Factorises `data.mass_matrix` into `data.factor_rows`: row `k` of `H = L + D` packed along
 /// `k`'s ancestor list (root first, `D_k` last). An ancestor's list is a prefix of its

@@ -10,7 +10,8 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::Matrix3xX;
 
 use crate::data::Data;
-use crate::rnea::{check_len, forward_pass};
+use crate::rnea::forward_pass;
+use linkwork_geometry::check_len;
 
 /// `joint_in_parent` and `joint_in_world` for `q`.
 pub(crate) fn placements(model: &Model, data: &mut Data, q: &[f64]) {

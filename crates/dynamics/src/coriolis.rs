@@ -18,7 +18,8 @@ use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 use crate::com::world_from_local;
 use crate::data::Data;
 use crate::inertia::BodyInertia;
-use crate::rnea::{check_len, forward_pass};
+use crate::rnea::forward_pass;
+use linkwork_geometry::check_len;
 
 /// `B(v, I) = ½ [(v×*) I − I (v×) + (I v)×̄]` for a world-frame inertia and velocity.
 fn body_coriolis(inertia: &BodyInertia, v: &Motion) -> Matrix6<f64> {

@@ -30,7 +30,7 @@ use nalgebra::DMatrix;
 use crate::data::Data;
 use crate::inertia::BodyInertia;
 use crate::joint::{Shape, Subspace};
-use crate::rnea::check_len;
+use linkwork_geometry::check_len;
 
 /// Marks a [`FramedJoint`] on the general path.
 const GENERAL: u8 = 3;

@@ -3,7 +3,7 @@
 
 use linkwork_description::Model;
 
-use crate::rnea::check_len;
+use linkwork_geometry::check_len;
 
 /// The torque (N·m) or force (N) each joint's friction takes at velocity `v` (len nv):
 /// `τ_f,k = damping_k · v_k + friction_k · σ(v_k / ε)` with `σ(x) = clamp(x, −1, 1)`, a

@@ -9,15 +9,12 @@
 //! joint's share `τ_i = S_iᵀ f_i`.
 
 use linkwork_description::Model;
+use linkwork_geometry::check_len;
 use linkwork_geometry::{Force, Motion};
 use linkwork_kinematics::joint::transform;
 use nalgebra::DVector;
 
 use crate::data::Data;
-
-pub(crate) fn check_len(what: &str, got: usize, want: usize) {
-    assert_eq!(got, want, "{what} has length {got}, the model needs {want}");
-}
 
 /// `τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q)`: the joint torques (N·m) and forces (N) that give the
 /// robot acceleration `a` at configuration `q` and velocity `v`, into `data.tau` (len nv).

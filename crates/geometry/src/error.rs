@@ -208,10 +208,32 @@ pub fn ensure_finite(what: &str, value: f64) -> Result<f64> {
 
 /// Checks that every entry of `values` is finite; the error names `what[index]`.
 pub(crate) fn ensure_all_finite(what: &str, values: &[f64]) -> Result<()> {
-    for (i, &v) in values.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(Error::not_finite(format!("{what}[{i}]"), v));
-        }
+    check_finite(what, values, Error::not_finite)
+}
+
+/// Checks that every entry of `values` is finite; otherwise the error `not_finite` makes of the
+/// entry's name (`what[i]`) and value. The one check behind every crate's `ensure_finite`, each
+/// with its own error type.
+///
+/// # Errors
+/// `not_finite("what[i]", value)` for the first NaN or infinite entry.
+pub fn check_finite<E>(
+    what: &str,
+    values: &[f64],
+    not_finite: impl FnOnce(String, f64) -> E,
+) -> core::result::Result<(), E> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(not_finite(format!("{what}[{i}]"), values[i])),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// The check of a vector sized by a model (`q` of length nq, `v` of length nv, …): a wrong
+/// length is the caller's bug, so it panics.
+///
+/// # Panics
+/// With `"{what} has length {got}, the model needs {want}"` when `got ≠ want`.
+#[track_caller]
+pub fn check_len(what: &str, got: usize, want: usize) {
+    assert_eq!(got, want, "{what} has length {got}, the model needs {want}");
 }

@@ -49,8 +49,5 @@ pub enum Error {
 
 /// Checks that every entry of `values` is finite; the error names `what[i]`.
 pub(crate) fn ensure_finite(what: &str, values: &[f64]) -> Result<()> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(Error::NotFinite { what: format!("{what}[{i}]"), value: values[i] }),
-        None => Ok(()),
-    }
+    linkwork_geometry::check_finite(what, values, |what, value| Error::NotFinite { what, value })
 }

@@ -2,6 +2,7 @@
 
 use linkwork_description::Model;
 use linkwork_geometry::Pose;
+use linkwork_geometry::check_len;
 
 use crate::data::Data;
 use crate::joint;
@@ -24,10 +25,6 @@ pub fn check_configuration(model: &Model, q: &[f64]) -> crate::Result<()> {
         .into());
     }
     crate::error::ensure_finite("q", q)
-}
-
-fn check_len(what: &str, got: usize, want: usize) {
-    assert_eq!(got, want, "{what} has length {got}, the model needs {want}");
 }
 
 /// The placement pass: `data.joint_in_parent` and `data.joint_in_world` for `q` (len

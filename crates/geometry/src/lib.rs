@@ -14,6 +14,7 @@ pub mod se3;
 pub mod so3;
 pub mod spatial;
 pub mod testing;
+pub mod transform_equation;
 pub mod trig;
 
 #[cfg(feature = "serde")]
@@ -21,9 +22,10 @@ mod serde_impls;
 
 pub use error::{Error, Result, check_finite, check_len, ensure_finite};
 pub use euler::{Axis, Decomposition, EulerKind, EulerSequence, Rpy};
-pub use frame_graph::{FrameGraph, LoopTolerance, Residual, Solution, TransformEquation};
+pub use frame_graph::{FrameGraph, LoopTolerance, Residual, Solution};
 pub use pose::Pose;
 pub use spatial::{Force, Inertia, Motion};
+pub use transform_equation::TransformEquation;
 
 /// The nalgebra this crate is built on, so that dependants use the very same types.
 pub use nalgebra;

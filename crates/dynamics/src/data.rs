@@ -4,9 +4,9 @@ use linkwork_description::Model;
 use linkwork_geometry::{Force, Inertia, Motion, Pose, Rotation3, Vector3};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX};
 
-use crate::crba::{FramedModel, FramedTransform, frame_model};
 use crate::inertia::BodyInertia;
 use crate::joint::Subspace;
+use crate::reframe::{FramedModel, FramedTransform, frame_model};
 
 /// Marks "no parent degree of freedom" in [`Data::dof_parent`].
 pub(crate) const NO_DOF: usize = usize::MAX;

@@ -15,6 +15,7 @@ mod friction;
 mod inertia;
 mod joint;
 pub mod lagrange;
+mod reframe;
 mod rnea;
 
 pub use aba::{aba, aba_with_external_forces};

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use linkwork::trajectory::limits::{PiecewisePolynomial, max_abs_derivative};
+use linkwork::trajectory::PiecewisePolynomial;
+use linkwork::trajectory::limits::max_abs_derivative;
 use linkwork::trajectory::{
     BSpline, Blend, CubicSpline, FormalTime, JerkLimited, JerkLimits, LinearInterpolation,
     PolynomialSegment, State, Synchronization, TimeOptimal, TimeOptimalOptions, TimeSeries,

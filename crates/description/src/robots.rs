@@ -133,7 +133,7 @@ pub struct LoadedSpec {
 ///
 /// # Errors
 /// [`Error::UnknownRobot`], [`Error::Io`], and the errors of
-/// [`read_urdf_file`](crate::urdf::read_urdf_file) and [`DhTable::from_json`].
+/// [`read_urdf_file`] and [`DhTable::from_json`].
 pub fn load_spec(spec: &str, options: &UrdfOptions) -> Result<LoadedSpec> {
     match Spec::parse(spec) {
         Spec::DhTable(path) => {

@@ -127,7 +127,7 @@ pub struct Data {
     /// First moment `Σ m c` (world) of each subtree.
     pub(crate) subtree_moment: Vec<Vector3<f64>>,
     /// The tree-sparse `Lᵀ D L` factor of `M`, rows packed along the ancestor lists (see
-    /// `cholesky.rs`).
+    /// `factorization.rs`).
     pub(crate) factor_rows: Vec<f64>,
 }
 

@@ -5,12 +5,12 @@
 #![allow(clippy::needless_range_loop, clippy::op_ref)]
 
 mod aba;
-mod cholesky;
 mod com;
 mod coriolis;
 mod crba;
 mod data;
 mod error;
+mod factorization;
 mod friction;
 mod inertia;
 mod joint;
@@ -19,7 +19,6 @@ mod reframe;
 mod rnea;
 
 pub use aba::{aba, aba_with_external_forces};
-pub use cholesky::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
 pub use com::{
     center_of_mass, center_of_mass_acceleration, center_of_mass_jacobian, center_of_mass_velocity,
     kinetic_energy, potential_energy,
@@ -28,5 +27,6 @@ pub use coriolis::{centroidal_momentum, centroidal_momentum_matrix, coriolis_mat
 pub use crba::crba;
 pub use data::Data;
 pub use error::{Error, Result, ensure_finite};
+pub use factorization::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
 pub use friction::joint_friction;
 pub use rnea::{gravity, nonlinear_effects, rnea, rnea_with_external_forces};

@@ -7,7 +7,7 @@
 #![allow(clippy::print_stdout)]
 
 use linkwork_description::{robots, urdf::UrdfOptions};
-use linkwork_kinematics::analysis::{
+use linkwork_kinematics::jacobian_analysis::{
     Part, damped_least_squares, manipulability, pseudo_inverse, singularity, task_rows,
     velocity_ellipsoid,
 };

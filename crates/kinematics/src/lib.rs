@@ -4,7 +4,6 @@
 // 96-byte poses by reference so that the hot loops do not copy them.
 #![allow(clippy::needless_range_loop, clippy::op_ref)]
 
-pub mod analysis;
 pub mod analytic;
 pub mod configuration;
 mod data;
@@ -13,8 +12,9 @@ pub mod fk;
 pub mod hessian;
 pub mod ik;
 pub mod jacobian;
+pub mod jacobian_analysis;
 pub mod joint;
-pub mod workspace;
+pub mod reachable;
 
 pub use configuration::{clamp_to_limits, difference, integrate};
 pub use data::Data;

@@ -6,7 +6,9 @@
 
 use linkwork_description::urdf::UrdfOptions;
 use linkwork_description::{Model, robots};
-use linkwork_kinematics::analysis::{damped_least_squares, manipulability, pseudo_inverse};
+use linkwork_kinematics::jacobian_analysis::{
+    damped_least_squares, manipulability, pseudo_inverse,
+};
 use linkwork_kinematics::{
     Data, Error, Reference, check_configuration, compute_frame_jacobian, compute_joint_jacobians,
     forward_kinematics, forward_kinematics_velocity, frame_jacobian,

@@ -168,7 +168,7 @@ fn null_space_objectives_do_their_job() {
     let manipulability = |data: &mut Data, q: &[f64]| -> f64 {
         let mut j = Matrix6xX::zeros(7);
         compute_frame_jacobian(&model, data, q, tool, Reference::LocalWorldAligned, &mut j);
-        linkwork_kinematics::analysis::manipulability(&j).translational
+        linkwork_kinematics::jacobian_analysis::manipulability(&j).translational
     };
     let base = IkOptions { max_iterations: 300, ..IkOptions::default().position_only() };
     let mut plain = IkSolver::new(&model, base).unwrap();

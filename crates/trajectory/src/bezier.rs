@@ -6,7 +6,9 @@
 //! with control points `k (b_{i+1} − b_i)`.
 
 use crate::error::{Error, Result, ensure_duration, ensure_finite};
+use crate::polynomial::Polynomial;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
 /// The binomial coefficient `C(k, i)` as a float (exact for `k ≤ 56`).
 pub fn binomial(k: usize, i: usize) -> f64 {
@@ -124,6 +126,34 @@ impl Trajectory for Bezier {
         out.velocity *= inv;
         out.acceleration *= inv * inv;
         out.jerk *= inv * inv * inv;
+    }
+}
+
+impl PiecewisePolynomial for Bezier {
+    /// One piece: the Bernstein form expanded into powers of `t`,
+    /// `c_j = C(k, j) Σ_{i ≤ j} (−1)^{j−i} C(j, i) b_i / T^j`.
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        let b = self.control_points();
+        let k = self.degree();
+        let t = self.duration();
+        let polynomials = (0..self.dim())
+            .map(|c| {
+                Polynomial::new(
+                    (0..=k)
+                        .map(|j| {
+                            let sum: f64 = (0..=j)
+                                .map(|i| {
+                                    let sign = if (j - i) % 2 == 0 { 1.0 } else { -1.0 };
+                                    sign * binomial(j, i) * b[i][c]
+                                })
+                                .sum();
+                            binomial(k, j) * sum / t.powi(j as i32)
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        vec![PolynomialPiece { start: 0.0, end: t, polynomials }]
     }
 }
 

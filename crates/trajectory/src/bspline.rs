@@ -530,10 +530,10 @@ fn bending_gram(basis: &BSplineBasis) -> DMatrix<f64> {
     g
 }
 
-impl crate::limits::PiecewisePolynomial for BSpline {
+impl crate::trajectory::PiecewisePolynomial for BSpline {
     /// One piece per knot span of the domain: coordinate c is `Σ_i x⁽ⁱ⁾(t_j) (t − t_j)^i / i!`,
     /// the span's Taylor expansion (degree k − 1), from the derivative curves.
-    fn pieces(&self) -> Vec<crate::limits::PolynomialPiece> {
+    fn pieces(&self) -> Vec<crate::trajectory::PolynomialPiece> {
         let k = self.basis().order;
         // Derivative curves up to order k − 1 (four are kept; higher orders are built here).
         let mut levels: Vec<(BSplineBasis, Vec<Vec<f64>>)> = self.levels.clone();
@@ -564,7 +564,7 @@ impl crate::limits::PiecewisePolynomial for BSpline {
                         coefficients[c][i] = value[c] / factorial;
                     }
                 }
-                crate::limits::PolynomialPiece {
+                crate::trajectory::PolynomialPiece {
                     start: w[0] - lo,
                     end: w[1] - lo,
                     polynomials: coefficients.into_iter().map(Polynomial::new).collect(),

@@ -7,8 +7,8 @@
 use linkwork_description::Model;
 use linkwork_geometry::quaternion::slerp;
 use linkwork_geometry::{Motion, Pose, Rotation3, Unit, UnitQuaternion, Vector3};
-use linkwork_kinematics::analysis::manipulability;
 use linkwork_kinematics::ik::IkSolver;
+use linkwork_kinematics::jacobian_analysis::manipulability;
 use linkwork_kinematics::{
     Data, Reference, compute_frame_jacobian, forward_kinematics, frame_pose,
 };

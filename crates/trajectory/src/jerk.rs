@@ -14,8 +14,8 @@ use rsruckig::prelude::{
 };
 
 use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
-use crate::limits::{PiecewisePolynomial, PolynomialPiece};
 use crate::trajectory::{Continuity, Sample, Trajectory};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 use crate::trapezoid::Synchronization;
 
 /// A kinematic state of n joints: position (rad or m), velocity (per s), acceleration (per s²),
@@ -254,7 +254,7 @@ impl PiecewisePolynomial for JerkLimited {
         breaks.retain(|&t| t >= 0.0 && t <= duration);
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
-        crate::limits::taylor_pieces(self, &breaks)
+        crate::trajectory::taylor_pieces(self, &breaks)
     }
 }
 

@@ -6,6 +6,7 @@
 pub mod bezier;
 pub mod bspline;
 pub mod cartesian;
+pub mod concatenation;
 mod error;
 pub mod interpolation;
 pub mod jerk;
@@ -13,7 +14,6 @@ pub mod limits;
 pub mod linear;
 pub mod measures;
 pub mod pick_place;
-pub mod piecewise;
 pub mod polynomial;
 pub mod spline;
 pub mod topp;
@@ -28,15 +28,17 @@ pub use cartesian::{
     BoundedDeviation, CartesianArc, CartesianLimits, CartesianLine, DeviationOptions,
     bounded_deviation,
 };
+pub use concatenation::Concatenation;
 pub use error::{Error, Result, ensure_finite};
 pub use interpolation::{Lagrange, Newton};
 pub use jerk::{JerkLimited, JerkLimits, State};
 pub use linear::LinearInterpolation;
 pub use pick_place::{PickAndPlace, PickAndPlaceSpec};
-pub use piecewise::Piecewise;
 pub use polynomial::{Blend, FormalTime, Polynomial, PolynomialSegment};
 pub use spline::{CubicSpline, WaypointVelocities};
 pub use topp::{TimeOptimal, TimeOptimalOptions, TorqueLimits};
-pub use trajectory::{Continuity, Sample, TimeSeries, Trajectory, sample_series};
+pub use trajectory::{
+    Continuity, PiecewisePolynomial, PolynomialPiece, Sample, TimeSeries, Trajectory, sample_series,
+};
 pub use trapezoid::{Synchronization, Trapezoid, TrapezoidMove};
 pub use via::CartesianViaPath;

@@ -1,4 +1,4 @@
-//! Exact limit checks on polynomial pieces (lecture 6, the dynamical constraints
+//! Exact limit checks on polynomial pieces (the [`PiecewisePolynomial`] trajectories) (lecture 6, the dynamical constraints
 //! `|q̇| ≤ q̇_max`, `|q̈| ≤ q̈_max`, eqs. 83–84, and the jerk): the largest `|q⁽ʳ⁾|` per joint is
 //! found from the real roots of `q⁽ʳ⁺¹⁾` on each piece — not by sampling — and a check reports
 //! the first violation in time (joint, time, value).
@@ -6,30 +6,9 @@
 //! Roots are isolated recursively: between consecutive roots of `p'` the polynomial `p` is
 //! monotone, so each such interval holds at most one root, found by bisection to the last bit.
 
-use crate::bezier::binomial;
 use crate::error::{Error, Result, ensure_len};
 use crate::polynomial::Polynomial;
-use crate::spline::CubicSpline;
-use crate::trajectory::{Sample, Trajectory};
-use crate::{Bezier, LinearInterpolation, PolynomialSegment, Trapezoid, TrapezoidMove};
-
-/// One polynomial piece of a trajectory: on `[start, end]` (s), coordinate k is
-/// `polynomials[k]` evaluated at `t − start`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PolynomialPiece {
-    /// Start time (s).
-    pub start: f64,
-    /// End time (s).
-    pub end: f64,
-    /// One polynomial per coordinate, in time from `start`.
-    pub polynomials: Vec<Polynomial>,
-}
-
-/// A trajectory made of polynomial pieces, which the exact checks of this module read.
-pub trait PiecewisePolynomial: Trajectory {
-    /// The pieces, in time order, covering `[0, duration]`.
-    fn pieces(&self) -> Vec<PolynomialPiece>;
-}
+use crate::trajectory::PiecewisePolynomial;
 
 /// The real roots of `p` in `[a, b]`, sorted (a root of multiplicity > 1 is reported once when
 /// `p` touches zero there within rounding).
@@ -240,121 +219,12 @@ pub fn first_violation(
     Ok(first)
 }
 
-/// The pieces of a trajectory whose pieces have degree ≤ 3 between `breaks` (sorted, from 0 to
-/// the duration): each cubic is recovered exactly from the state at the piece's midpoint.
-pub(crate) fn taylor_pieces(trajectory: &dyn Trajectory, breaks: &[f64]) -> Vec<PolynomialPiece> {
-    let n = trajectory.dim();
-    let mut s = Sample::zeros(n);
-    breaks
-        .windows(2)
-        .filter(|w| w[1] > w[0])
-        .map(|w| {
-            let (start, end) = (w[0], w[1]);
-            let mid = 0.5 * (start + end);
-            trajectory.sample_into(mid, &mut s);
-            let h = mid - start;
-            let polynomials = (0..n)
-                .map(|k| {
-                    // p(x) around the midpoint, re-expanded around the start: x = h + y.
-                    let (p, v, a, j) = (s.position[k], s.velocity[k], s.acceleration[k], s.jerk[k]);
-                    Polynomial::new(vec![
-                        p - v * h + 0.5 * a * h * h - j * h * h * h / 6.0,
-                        v - a * h + 0.5 * j * h * h,
-                        0.5 * a - 0.5 * j * h,
-                        j / 6.0,
-                    ])
-                })
-                .collect();
-            PolynomialPiece { start, end, polynomials }
-        })
-        .collect()
-}
-
-impl PiecewisePolynomial for PolynomialSegment {
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        vec![PolynomialPiece {
-            start: 0.0,
-            end: self.duration(),
-            polynomials: (0..self.dim()).map(|k| self.polynomial(k).clone()).collect(),
-        }]
-    }
-}
-
-impl PiecewisePolynomial for CubicSpline {
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        let t = self.times();
-        (0..t.len() - 1)
-            .map(|s| PolynomialPiece {
-                start: t[s],
-                end: t[s + 1],
-                polynomials: (0..self.dim()).map(|k| self.polynomial(s, k).clone()).collect(),
-            })
-            .collect()
-    }
-}
-
-fn trapezoid_breaks(profiles: &[&Trapezoid], duration: f64) -> Vec<f64> {
-    let mut breaks = vec![0.0, duration];
-    for p in profiles {
-        let [t1, t2, _] = p.phases();
-        breaks.extend([t1, t1 + t2, p.duration()].into_iter().filter(|&t| t > 0.0 && t < duration));
-    }
-    breaks.sort_by(f64::total_cmp);
-    breaks.dedup();
-    breaks
-}
-
-impl PiecewisePolynomial for Trapezoid {
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        taylor_pieces(self, &trapezoid_breaks(&[self], self.duration()))
-    }
-}
-
-impl PiecewisePolynomial for TrapezoidMove {
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        let profiles: Vec<&Trapezoid> = (0..self.dim()).map(|k| self.profile(k)).collect();
-        taylor_pieces(self, &trapezoid_breaks(&profiles, self.duration()))
-    }
-}
-
-impl PiecewisePolynomial for LinearInterpolation {
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        taylor_pieces(self, &[0.0, self.duration()])
-    }
-}
-
-impl PiecewisePolynomial for Bezier {
-    /// One piece: the Bernstein form expanded into powers of `t`,
-    /// `c_j = C(k, j) Σ_{i ≤ j} (−1)^{j−i} C(j, i) b_i / T^j`.
-    fn pieces(&self) -> Vec<PolynomialPiece> {
-        let b = self.control_points();
-        let k = self.degree();
-        let t = self.duration();
-        let polynomials = (0..self.dim())
-            .map(|c| {
-                Polynomial::new(
-                    (0..=k)
-                        .map(|j| {
-                            let sum: f64 = (0..=j)
-                                .map(|i| {
-                                    let sign = if (j - i) % 2 == 0 { 1.0 } else { -1.0 };
-                                    sign * binomial(j, i) * b[i][c]
-                                })
-                                .sum();
-                            binomial(k, j) * sum / t.powi(j as i32)
-                        })
-                        .collect(),
-                )
-            })
-            .collect();
-        vec![PolynomialPiece { start: 0.0, end: t, polynomials }]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::Synchronization;
+    use crate::trajectory::Trajectory;
+    use crate::{Bezier, CubicSpline, PolynomialSegment, TrapezoidMove};
 
     #[test]
     fn roots_are_isolated_exactly() {

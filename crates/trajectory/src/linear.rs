@@ -10,6 +10,7 @@
 
 use crate::error::{Result, ensure_duration, ensure_finite, ensure_len, ensure_positive};
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece, taylor_pieces};
 
 /// The velocity (per s, len n) the naive approach commands when it jumps from `a` to `b` (len
 /// n each) within one control period `dt` (s): `(b − a)/dt`. Shown to be avoided, not used.
@@ -98,6 +99,12 @@ impl Trajectory for LinearInterpolation {
             let d = self.b[k] - self.a[k];
             out.set(k, [self.a[k] + s * d, d / duration, 0.0, 0.0]);
         }
+    }
+}
+
+impl PiecewisePolynomial for LinearInterpolation {
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        taylor_pieces(self, &[0.0, self.duration()])
     }
 }
 

@@ -14,8 +14,8 @@
 
 use crate::error::Result;
 use crate::jerk::{JerkLimited, JerkLimits, State};
-use crate::limits::{PiecewisePolynomial, PolynomialPiece};
 use crate::trajectory::{Continuity, Sample, Trajectory};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 use crate::trapezoid::{Synchronization, TrapezoidMove};
 
 /// The configurations of a pick-and-place (each len n).
@@ -179,7 +179,7 @@ impl Trajectory for PickAndPlace {
     }
 
     fn sample_into(&self, t: f64, out: &mut Sample) {
-        let k = crate::piecewise::piece_at(&self.starts, t);
+        let k = crate::concatenation::piece_at(&self.starts, t);
         self.legs[k].sample_into(t - self.starts[k], out);
     }
 }

@@ -4,6 +4,7 @@
 
 use crate::error::{Result, ensure_duration, ensure_finite, ensure_len};
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
 /// A polynomial `a₀ + a₁ t + … + a_d t^d` in one variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -275,9 +276,9 @@ impl Blend {
     }
 }
 
-impl crate::limits::PiecewisePolynomial for FormalTime {
+impl crate::trajectory::PiecewisePolynomial for FormalTime {
     /// One piece: coordinate k is `A_k f(t/T) + B_k f(1 − t/T)`.
-    fn pieces(&self) -> Vec<crate::limits::PolynomialPiece> {
+    fn pieces(&self) -> Vec<crate::trajectory::PolynomialPiece> {
         let f = self.blend.polynomial();
         let (forward, backward) = (
             f.compose(&Polynomial::new(vec![0.0, 1.0 / self.duration])),
@@ -299,7 +300,7 @@ impl crate::limits::PiecewisePolynomial for FormalTime {
                 )
             })
             .collect();
-        vec![crate::limits::PolynomialPiece { start: 0.0, end: self.duration, polynomials }]
+        vec![crate::trajectory::PolynomialPiece { start: 0.0, end: self.duration, polynomials }]
     }
 }
 
@@ -333,6 +334,16 @@ impl Trajectory for FormalTime {
                 ],
             );
         }
+    }
+}
+
+impl PiecewisePolynomial for PolynomialSegment {
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        vec![PolynomialPiece {
+            start: 0.0,
+            end: self.duration(),
+            polynomials: (0..self.dim()).map(|k| self.polynomial(k).clone()).collect(),
+        }]
     }
 }
 

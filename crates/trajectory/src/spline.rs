@@ -5,6 +5,7 @@
 use crate::error::{Error, Result, ensure_finite};
 use crate::polynomial::{Polynomial, cubic_hermite};
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
 /// How the velocities at the waypoints are chosen.
 #[derive(Clone, Debug, PartialEq)]
@@ -236,11 +237,24 @@ impl Trajectory for CubicSpline {
 
     fn sample_into(&self, t: f64, out: &mut Sample) {
         let t = clamp_time(t, self.duration());
-        let s = crate::piecewise::piece_at(&self.times, t);
+        let s = crate::concatenation::piece_at(&self.times, t);
         let local = t - self.times[s];
         for (k, p) in self.segments[s].iter().enumerate() {
             out.set(k, p.eval_derivatives(local));
         }
+    }
+}
+
+impl PiecewisePolynomial for CubicSpline {
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        let t = self.times();
+        (0..t.len() - 1)
+            .map(|s| PolynomialPiece {
+                start: t[s],
+                end: t[s + 1],
+                polynomials: (0..self.dim()).map(|k| self.polynomial(s, k).clone()).collect(),
+            })
+            .collect()
     }
 }
 

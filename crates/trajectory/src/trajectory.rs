@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Result, ensure_duration};
+use crate::polynomial::Polynomial;
 
 /// How smooth a trajectory is: `C(k)` when the derivatives up to the k-th exist and are
 /// continuous over the whole duration (the notes: "smooth" is at least `C(2)`), `Smooth` for a
@@ -160,4 +161,52 @@ pub fn sample_series(trajectory: &dyn Trajectory, dt: f64) -> Result<TimeSeries>
 #[inline]
 pub(crate) fn clamp_time(t: f64, duration: f64) -> f64 {
     if t > 0.0 { t.min(duration) } else { 0.0 }
+}
+
+/// One polynomial piece of a trajectory: on `[start, end]` (s), coordinate k is
+/// `polynomials[k]` evaluated at `t − start`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PolynomialPiece {
+    /// Start time (s).
+    pub start: f64,
+    /// End time (s).
+    pub end: f64,
+    /// One polynomial per coordinate, in time from `start`.
+    pub polynomials: Vec<Polynomial>,
+}
+
+/// A trajectory made of polynomial pieces, which the exact checks of this module read.
+pub trait PiecewisePolynomial: Trajectory {
+    /// The pieces, in time order, covering `[0, duration]`.
+    fn pieces(&self) -> Vec<PolynomialPiece>;
+}
+
+/// The pieces of a trajectory whose pieces have degree ≤ 3 between `breaks` (sorted, from 0 to
+/// the duration): each cubic is recovered exactly from the state at the piece's midpoint.
+pub(crate) fn taylor_pieces(trajectory: &dyn Trajectory, breaks: &[f64]) -> Vec<PolynomialPiece> {
+    let n = trajectory.dim();
+    let mut s = Sample::zeros(n);
+    breaks
+        .windows(2)
+        .filter(|w| w[1] > w[0])
+        .map(|w| {
+            let (start, end) = (w[0], w[1]);
+            let mid = 0.5 * (start + end);
+            trajectory.sample_into(mid, &mut s);
+            let h = mid - start;
+            let polynomials = (0..n)
+                .map(|k| {
+                    // p(x) around the midpoint, re-expanded around the start: x = h + y.
+                    let (p, v, a, j) = (s.position[k], s.velocity[k], s.acceleration[k], s.jerk[k]);
+                    Polynomial::new(vec![
+                        p - v * h + 0.5 * a * h * h - j * h * h * h / 6.0,
+                        v - a * h + 0.5 * j * h * h,
+                        0.5 * a - 0.5 * j * h,
+                        j / 6.0,
+                    ])
+                })
+                .collect();
+            PolynomialPiece { start, end, polynomials }
+        })
+        .collect()
 }

@@ -12,6 +12,7 @@
 
 use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece, taylor_pieces};
 
 /// One coordinate's trapezoidal (or triangular) profile from `q₀` with velocity `v₀`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -460,5 +461,29 @@ impl Trajectory for TrapezoidMove {
         for (k, p) in self.profiles.iter().enumerate() {
             out.set(k, p.eval(t));
         }
+    }
+}
+
+fn trapezoid_breaks(profiles: &[&Trapezoid], duration: f64) -> Vec<f64> {
+    let mut breaks = vec![0.0, duration];
+    for p in profiles {
+        let [t1, t2, _] = p.phases();
+        breaks.extend([t1, t1 + t2, p.duration()].into_iter().filter(|&t| t > 0.0 && t < duration));
+    }
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    breaks
+}
+
+impl PiecewisePolynomial for Trapezoid {
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        taylor_pieces(self, &trapezoid_breaks(&[self], self.duration()))
+    }
+}
+
+impl PiecewisePolynomial for TrapezoidMove {
+    fn pieces(&self) -> Vec<PolynomialPiece> {
+        let profiles: Vec<&Trapezoid> = (0..self.dim()).map(|k| self.profile(k)).collect();
+        taylor_pieces(self, &trapezoid_breaks(&profiles, self.duration()))
     }
 }

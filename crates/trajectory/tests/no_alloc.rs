@@ -41,7 +41,7 @@ fn sampling_allocates_nothing() {
         Box::new(Bezier::new(&control, 2.0).unwrap()),
         Box::new(BSpline::interpolate(&waypoints, &[0.0, 1.0, 2.0], 3).unwrap()),
         Box::new(
-            Piecewise::new(
+            Concatenation::new(
                 vec![
                     Box::new(
                         TrapezoidMove::rest_to_rest(&q0, &q1, &vm, &am, Synchronization::Phase)

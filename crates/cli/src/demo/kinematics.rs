@@ -9,11 +9,11 @@ use linkwork::description::urdf::UrdfOptions;
 use linkwork::description::{JointKind, Model, robots};
 use linkwork::geometry::Pose;
 use linkwork::geometry::nalgebra::Matrix6xX;
-use linkwork::kinematics::analysis::{
-    SingularityKind, classify_singularity, manipulability, singularity,
-};
 use linkwork::kinematics::analytic::ClosedForm;
 use linkwork::kinematics::ik::{IkOptions, IkSolver};
+use linkwork::kinematics::jacobian_analysis::{
+    SingularityKind, classify_singularity, manipulability, singularity,
+};
 use linkwork::kinematics::{Data, Reference, compute_frame_jacobian, forward_kinematics_frames};
 
 use super::report::section;

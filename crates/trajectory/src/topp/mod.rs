@@ -35,17 +35,17 @@
 //! limit beyond rounding (1e-9 relative) at 100 or 1000 intervals (`tests/toppra.rs`), where the
 //! quadratic alone went 1.2e-7 over at 1000.
 
-mod rows;
+mod constraints;
 mod stage;
 
 use linkwork_description::Model;
 use linkwork_dynamics::Data;
 
 use crate::error::{Error, Result, ensure_len, ensure_positive};
-use crate::limits::{PiecewisePolynomial, PolynomialPiece};
 use crate::polynomial::Polynomial;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
-use rows::{Geometry, Node, Scratch};
+use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
+use constraints::{Geometry, Node, Scratch};
 use stage::{Constraints, Interval, controllable, u_range};
 
 #[cfg(doc)]
@@ -353,13 +353,13 @@ impl TimeOptimal {
     /// The interval of the grid playing at time `t`, and the time since its start.
     fn locate(&self, t: f64) -> (usize, f64) {
         let t = clamp_time(t, self.duration());
-        let k = crate::piecewise::piece_at(&self.times, t);
+        let k = crate::concatenation::piece_at(&self.times, t);
         (k, t - self.times[k])
     }
 
     /// The path piece holding grid interval `i`.
     fn piece_of_interval(&self, i: usize) -> usize {
-        crate::piecewise::piece_at(&self.breaks, 0.5 * (self.grid[i] + self.grid[i + 1]))
+        crate::concatenation::piece_at(&self.breaks, 0.5 * (self.grid[i] + self.grid[i + 1]))
     }
 }
 

@@ -2,7 +2,7 @@
 //! acceleration `u` at a squared path speed `x`, and the interval of `x` from which a stage can
 //! reach the next gridpoint's controllable set.
 
-use super::rows::Row;
+use super::constraints::Row;
 
 /// The admissible set of `x = ṡ²` at a gridpoint, `[lo, hi]`.
 #[derive(Clone, Copy, Debug, PartialEq)]

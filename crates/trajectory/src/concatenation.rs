@@ -4,18 +4,18 @@ use crate::error::{Error, Result};
 use crate::trajectory::{Continuity, Sample, Trajectory};
 
 /// Trajectories played one after the other: piece `k` runs from the sum of the earlier
-/// durations. Built by [`Piecewise::new`], which checks that each piece starts where the previous
+/// durations. Built by [`Concatenation::new`], which checks that each piece starts where the previous
 /// one ends and finds the continuity class of the whole.
-pub struct Piecewise {
+pub struct Concatenation {
     pieces: Vec<Box<dyn Trajectory + Send + Sync>>,
     /// Start time (s) of each piece, and the total duration last.
     starts: Vec<f64>,
     continuity: Continuity,
 }
 
-impl core::fmt::Debug for Piecewise {
+impl core::fmt::Debug for Concatenation {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("Piecewise")
+        f.debug_struct("Concatenation")
             .field("pieces", &self.pieces.len())
             .field("starts", &self.starts)
             .field("continuity", &self.continuity)
@@ -23,7 +23,7 @@ impl core::fmt::Debug for Piecewise {
     }
 }
 
-impl Piecewise {
+impl Concatenation {
     /// Joins `pieces` (at least one, all of the same dimension). At each join the position must
     /// agree within `tolerance` (absolute, per coordinate); the velocity, acceleration and jerk
     /// are compared with the same tolerance to find the continuity class: the whole is `C(k)`
@@ -86,7 +86,7 @@ impl Piecewise {
             let last = *starts.last().unwrap_or(&0.0);
             starts.push(last + piece.duration());
         }
-        Ok(Piecewise { pieces, starts, continuity })
+        Ok(Concatenation { pieces, starts, continuity })
     }
 
     /// The number of pieces.
@@ -94,7 +94,7 @@ impl Piecewise {
         self.pieces.len()
     }
 
-    /// Always false: a `Piecewise` has at least one piece.
+    /// Always false: a `Concatenation` has at least one piece.
     pub fn is_empty(&self) -> bool {
         self.pieces.is_empty()
     }
@@ -114,7 +114,7 @@ pub(crate) fn piece_at(starts: &[f64], t: f64) -> usize {
     starts[1..starts.len() - 1].partition_point(|&s| s <= t)
 }
 
-impl Trajectory for Piecewise {
+impl Trajectory for Concatenation {
     fn dim(&self) -> usize {
         self.pieces[0].dim()
     }
@@ -143,14 +143,14 @@ mod tests {
     fn joins_are_checked_and_classified() {
         let a = PolynomialSegment::cubic(&[0.0], &[1.0], &[0.0], &[0.5], 1.0).unwrap();
         let b = PolynomialSegment::cubic(&[1.0], &[2.0], &[0.5], &[0.0], 2.0).unwrap();
-        let whole = Piecewise::new(vec![Box::new(a.clone()), Box::new(b)], 1e-12).unwrap();
+        let whole = Concatenation::new(vec![Box::new(a.clone()), Box::new(b)], 1e-12).unwrap();
         // Velocities match; accelerations of two cubics generally do not: C1.
         assert_eq!(whole.continuity(), Continuity::C(1));
         assert!((whole.duration() - 3.0).abs() < 1e-15);
         assert!((whole.sample(1.0).position[0] - 1.0).abs() < 1e-14);
         assert!((whole.sample(3.0).position[0] - 2.0).abs() < 1e-14);
         let gap = PolynomialSegment::cubic(&[1.1], &[2.0], &[0.5], &[0.0], 2.0).unwrap();
-        let err = Piecewise::new(vec![Box::new(a.clone()), Box::new(gap)], 1e-9).unwrap_err();
+        let err = Concatenation::new(vec![Box::new(a.clone()), Box::new(gap)], 1e-9).unwrap_err();
         assert!(matches!(err, Error::Discontinuous { previous: 0, segment: 1, joint: 0, .. }));
         let wrong = TrapezoidMove::rest_to_rest(
             &[0.0, 0.0],
@@ -160,8 +160,8 @@ mod tests {
             Synchronization::Time,
         )
         .unwrap();
-        let err = Piecewise::new(vec![Box::new(a), Box::new(wrong)], 1e-9).unwrap_err();
+        let err = Concatenation::new(vec![Box::new(a), Box::new(wrong)], 1e-9).unwrap_err();
         assert!(matches!(err, Error::Dimension { expected: 1, found: 2, .. }));
-        assert!(Piecewise::new(vec![], 0.0).is_err());
+        assert!(Concatenation::new(vec![], 0.0).is_err());
     }
 }

@@ -11,7 +11,7 @@ use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_geometry::{Vector3, random::Rng};
 use linkwork_kinematics::Data;
 use linkwork_kinematics::ik::{IkOptions, IkSolver};
-use linkwork_kinematics::workspace::{dexterity, sample_reachable};
+use linkwork_kinematics::reachable::{dexterity, sample_reachable};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::load("puma560", &UrdfOptions::default())?.model;

@@ -5,7 +5,7 @@
 use linkwork_description::{robots, urdf::UrdfOptions};
 use linkwork_geometry::random::Rng;
 use linkwork_geometry::{EulerSequence, Rpy, quaternion};
-use linkwork_kinematics::analysis::*;
+use linkwork_kinematics::jacobian_analysis::*;
 use linkwork_kinematics::*;
 use linkwork_testkit::{MaxAbs, array, fixture, floats};
 use nalgebra::{DMatrix, DVector, Matrix6xX};

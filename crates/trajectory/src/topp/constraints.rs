@@ -6,8 +6,8 @@ use linkwork_dynamics::{Data, gravity, rnea};
 
 use super::TorqueLimits;
 use crate::bezier::binomial;
-use crate::limits::PolynomialPiece;
 use crate::polynomial::Polynomial;
+use crate::trajectory::PolynomialPiece;
 
 /// One linear constraint `α x + β u ≤ γ` of a stage.
 #[derive(Clone, Copy, Debug)]
@@ -54,7 +54,7 @@ impl<'p> Geometry<'p> {
 
     /// The piece holding `[s0, s1]` (a grid interval never straddles a join).
     pub(super) fn piece_for(&self, s0: f64, s1: f64) -> usize {
-        crate::piecewise::piece_at(self.breaks, 0.5 * (s0 + s1))
+        crate::concatenation::piece_at(self.breaks, 0.5 * (s0 + s1))
     }
 
     /// The velocity and acceleration rows on `[s0, s1]` (see the module docs).

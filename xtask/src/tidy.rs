@@ -1,6 +1,6 @@
 //! `cargo xtask tidy`: the rules of ARCHITECTURE.md, checked from `cargo metadata`, the
-//! manifests and the sources. Also run as a test (`cargo test -p xtask`), so `cargo test` fails
-//! when a rule breaks.
+//! manifests and the sources. Also run as a test (`cargo test -p xtask`), so `cargo test
+//! --workspace` (and `cargo xtask ci`) fails when a rule breaks.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

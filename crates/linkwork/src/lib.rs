@@ -14,8 +14,10 @@ pub use linkwork_dynamics as dynamics;
 /// Forward kinematics, Jacobians, singularities, inverse kinematics (closed-form and numerical)
 /// and workspaces. See [`linkwork_kinematics`].
 pub use linkwork_kinematics as kinematics;
-/// Trajectory generation: linear interpolation, trapezoidal profiles synchronised across joints,
-/// polynomials in time, piecewise concatenation. See [`linkwork_trajectory`].
+/// Trajectory generation (lectures 6–7): trapezoidal profiles synchronised across joints,
+/// polynomials, splines and B-splines, Bézier curves, jerk-limited motion, time-optimal path
+/// parameterisation under velocity, acceleration and torque limits, Cartesian lines, arcs and
+/// via points, pick-and-place, concatenation. See [`linkwork_trajectory`].
 pub use linkwork_trajectory as trajectory;
 
 /// The names most programs need, in one `use linkwork::prelude::*;`.

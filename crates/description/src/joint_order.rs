@@ -159,15 +159,7 @@ impl JointOrder {
     /// `what[i]`), or a root quaternion whose norm is not 1 within
     /// [`QUATERNION_TOLERANCE`](Self::QUATERNION_TOLERANCE).
     pub fn q(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        let nb = if self.floating { 7 } else { 0 };
-        if values.len() < nb {
-            return Err(invalid(format!(
-                "{what} has {} values; a floating base needs 7 first",
-                values.len()
-            )));
-        }
-        let joints = &values[nb..];
-        self.check(model, joints, what)?;
+        let joints = self.split(model, values, 7, what)?;
         let mut q = model.neutral();
         for (k, &m) in self.perm.iter().enumerate() {
             let i = self.idx_q[m];
@@ -199,15 +191,8 @@ impl JointOrder {
     /// # Errors
     /// [`Error::Configuration`] for a wrong number of values or a NaN or infinity.
     pub fn v(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
-        let nb = if self.floating { 6 } else { 0 };
-        if values.len() < nb {
-            return Err(invalid(format!(
-                "{what} has {} values; a floating base needs 6 first",
-                values.len()
-            )));
-        }
-        let joints = &values[nb..];
-        self.check(model, joints, what)?;
+        let joints = self.split(model, values, 6, what)?;
+        let nb = values.len() - joints.len();
         ensure_finite(&values[..nb], what)?;
         let mut v = vec![0.0; model.nv()];
         v[..nb].copy_from_slice(&values[..nb]);
@@ -242,6 +227,27 @@ impl JointOrder {
     /// [`velocity_names`](Self::velocity_names)).
     pub fn velocity_values(&self, v: &[f64]) -> Vec<f64> {
         self.velocity_indices().into_iter().map(|i| v[i]).collect()
+    }
+
+    /// The joint values of `values`, after a free-flyer root's `base` entries if the model has
+    /// one; checked for their number and that they are finite.
+    fn split<'v>(
+        &self,
+        model: &Model,
+        values: &'v [f64],
+        base: usize,
+        what: &str,
+    ) -> Result<&'v [f64]> {
+        let nb = if self.floating { base } else { 0 };
+        if values.len() < nb {
+            return Err(invalid(format!(
+                "{what} has {} values; a floating base needs {base} first",
+                values.len()
+            )));
+        }
+        let joints = &values[nb..];
+        self.check(model, joints, what)?;
+        Ok(joints)
     }
 
     /// The joint values: their number, and that they are finite.

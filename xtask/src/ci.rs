@@ -52,7 +52,9 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     step(
         "packages: every published crate packages and builds on its own (cargo package, verified)",
     );
-    let mut args = vec!["package", "--workspace", "--allow-dirty"];
+    remove_stale_packages(root)?;
+    let mut args =
+        vec!["package", "--workspace", "--allow-dirty", "--target-dir", PACKAGE_TARGET_DIR];
     let unpublished = tidy::unpublished_packages(root)?;
     for p in &unpublished {
         args.extend(["--exclude", p.as_str()]);
@@ -93,4 +95,50 @@ fn examples(root: &Path) -> Result<Vec<(String, String)>> {
     }
     found.sort();
     Ok(found)
+}
+
+/// Where the package verification builds: its own directory, because cargo takes a registry
+/// crate's version as its identity, and the packaged `linkwork-geometry 0.1.0` of an earlier run
+/// would otherwise be reused (compiled, in the shared target directory) instead of today's.
+const PACKAGE_TARGET_DIR: &str = "target/package-check";
+
+/// Cargo verifies each packaged crate against the others through a temporary local registry,
+/// whose crates it unpacks under `target/package` and `$CARGO_HOME/registry/src/-HASH/`, and
+/// compiles, once per version: an earlier run's `linkwork-geometry 0.1.0` would be built instead
+/// of today's sources. Those copies, and their compiled artifacts in [`PACKAGE_TARGET_DIR`], are
+/// removed first (the local registry's source directories are the ones whose name starts with
+/// `-`; crates.io's is named after its host). The dependencies stay compiled.
+fn remove_stale_packages(root: &Path) -> Result<()> {
+    let remove = |dir: &Path| match std::fs::remove_dir_all(dir) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    };
+    remove(&root.join("target/package"))?;
+    let built = root.join(PACKAGE_TARGET_DIR).join("debug");
+    for dir in [built.join(".fingerprint"), built.join("deps")] {
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with("linkwork") || name.starts_with("liblinkwork") {
+                let path = entry.path();
+                if path.is_dir() { remove(&path)? } else { std::fs::remove_file(&path)? }
+            }
+        }
+    }
+    let cargo_home = std::env::var_os("CARGO_HOME")
+        .map(std::path::PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| std::path::PathBuf::from(h).join(".cargo")));
+    let Some(src) = cargo_home.map(|h| h.join("registry/src")) else { return Ok(()) };
+    let Ok(registries) = std::fs::read_dir(&src) else { return Ok(()) };
+    for registry in registries.flatten() {
+        if !registry.file_name().to_string_lossy().starts_with('-') {
+            continue;
+        }
+        for unpacked in std::fs::read_dir(registry.path())?.flatten() {
+            if unpacked.file_name().to_string_lossy().starts_with("linkwork") {
+                remove(&unpacked.path())?;
+            }
+        }
+    }
+    Ok(())
 }

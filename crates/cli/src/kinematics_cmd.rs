@@ -466,13 +466,8 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
             None
         }
         choice => {
-            // The robot's own DH table first; else one derived from its joint axes.
-            let found = match spec.dh_table {
-                Some(t) => ClosedForm::new(&model, &t, frame)
-                    .or_else(|_| ClosedForm::from_model(&model, frame)),
-                None => ClosedForm::from_model(&model, frame),
-            }
-            .map_err(anyhow::Error::from);
+            let found = ClosedForm::find(&model, spec.dh_table.as_ref(), frame)
+                .map_err(anyhow::Error::from);
             match (found, choice) {
                 (Ok(cf), _) => Some(cf),
                 (Err(e), SolverChoice::Analytic) => return Err(e.context("--solver analytic")),

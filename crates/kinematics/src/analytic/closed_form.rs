@@ -101,6 +101,22 @@ impl ClosedForm {
         ClosedForm::new(model, &table, frame)
     }
 
+    /// The closed form of frame `frame` of `model` found the way a user would look for one: from
+    /// the robot's own DH table when it has one (a built-in robot's, the table a model was built
+    /// from) and that table covers the frame, else from the joint axes
+    /// ([`from_model`](Self::from_model)).
+    ///
+    /// # Errors
+    /// As [`from_model`](Self::from_model), when neither way finds one.
+    pub fn find(model: &Model, table: Option<&DhTable>, frame: usize) -> Result<Self> {
+        match table {
+            Some(t) => {
+                ClosedForm::new(model, t, frame).or_else(|_| ClosedForm::from_model(model, frame))
+            }
+            None => ClosedForm::from_model(model, frame),
+        }
+    }
+
     /// The frame's world pose for `q` (the table's joint values, rad and m).
     pub fn forward(&self, q: &[f64; 6]) -> Pose {
         let tool = match &self.arm {
@@ -282,5 +298,25 @@ mod tests {
         assert_eq!(nearest.q, plus.q);
         // The control: wrapping every coordinate would have chosen the −r solution.
         assert_eq!(pick(true).q, minus.q);
+    }
+
+    #[test]
+    fn find_takes_the_robots_table_first_and_else_the_joint_axes() {
+        let puma = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
+        let tool = puma.link_frame("tool").unwrap();
+        let table = robots::dh_table("puma560").unwrap().unwrap();
+        let with_table = ClosedForm::find(&puma, Some(&table), tool).unwrap();
+        assert_eq!(with_table, ClosedForm::new(&puma, &table, tool).unwrap());
+        assert_eq!(ClosedForm::find(&puma, None, tool).unwrap().kind(), "spherical wrist");
+        // A table that does not describe the model falls back to the joint axes.
+        let ur5 = robots::dh_table("ur5").unwrap().unwrap();
+        assert_eq!(
+            ClosedForm::find(&puma, Some(&ur5), tool).unwrap(),
+            ClosedForm::find(&puma, None, tool).unwrap()
+        );
+        // Neither way: the planar 3R arm has three joints.
+        let planar = robots::load("planar3r", &UrdfOptions::default()).unwrap().model;
+        let tool = planar.link_frame("tool").unwrap();
+        assert!(ClosedForm::find(&planar, None, tool).is_err());
     }
 }

@@ -293,13 +293,18 @@ fn range(lo: &[Option<f64>], hi: &[Option<f64>], unit: &str) -> String {
     }
 }
 
+/// Levels of indentation in `linkwork info`'s tree before lines give their depth as a number.
+const TREE_INDENT_LEVELS: usize = 24;
+
 /// The description tree, root first, children in model order.
 fn write_tree(out: &mut dyn Write, model: &Model) -> Result<()> {
     let d = model.description();
     let root = model.joint(0).link;
+    let link_index: std::collections::BTreeMap<&str, usize> =
+        d.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); d.links.len()];
     for (u, j) in d.joints.iter().enumerate() {
-        if let Some(p) = d.links.iter().position(|l| l.name == j.parent) {
+        if let Some(&p) = link_index.get(j.parent.as_str()) {
             children[p].push(u);
         }
     }
@@ -308,11 +313,17 @@ fn write_tree(out: &mut dyn Write, model: &Model) -> Result<()> {
     }
     let mass = |l: usize| d.links[l].inertial.map_or(0.0, |i| i.mass);
     writeln!(out, "{} ({:.3} kg)", d.links[root].name, mass(root))?;
-    let mut stack: Vec<(usize, String)> =
-        children[root].iter().rev().map(|&u| (u, String::new())).collect();
-    while let Some((u, indent)) = stack.pop() {
+    let mut stack: Vec<(usize, usize)> = children[root].iter().rev().map(|&u| (u, 0)).collect();
+    while let Some((u, depth)) = stack.pop() {
+        // Indentation grows to TREE_INDENT_LEVELS levels; deeper lines say their depth instead, so
+        // that a long chain prints in linear size.
+        let indent = if depth <= TREE_INDENT_LEVELS {
+            "   ".repeat(depth)
+        } else {
+            format!("{}[depth {depth}] ", "   ".repeat(TREE_INDENT_LEVELS))
+        };
         let j = &d.joints[u];
-        let child = d.links.iter().position(|l| l.name == j.child).unwrap_or(0);
+        let child = link_index.get(j.child.as_str()).copied().unwrap_or(0);
         let detail = match model.joint_index(&j.name).ok().map(|k| model.joint(k)) {
             Some(mj) => {
                 let unit = if matches!(mj.kind, JointKind::Prismatic(_)) { "m" } else { "rad" };
@@ -329,9 +340,8 @@ fn write_tree(out: &mut dyn Write, model: &Model) -> Result<()> {
             None => "fixed".to_owned(),
         };
         writeln!(out, "{indent}└─ {} ({detail}) → {} ({:.3} kg)", j.name, j.child, mass(child))?;
-        let deeper = format!("{indent}   ");
         for &c in children[child].iter().rev() {
-            stack.push((c, deeper.clone()));
+            stack.push((c, depth + 1));
         }
     }
     Ok(())

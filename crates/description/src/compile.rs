@@ -94,12 +94,21 @@ impl Builder<'_> {
         self.frames.len() - 1
     }
 
-    /// Visits the child joints of `link`, whose frame is `x_j_link` in the frame of model joint
-    /// `j` and whose body frame is `link_frame`.
+    /// Visits the subtree below `link`, whose frame is `x_j_link` in the frame of model joint `j`
+    /// and whose body frame is `link_frame`: depth first, each link's child joints in the order
+    /// of `children` (a child's whole subtree before its next sibling). Iterative, with an
+    /// explicit stack, so that a chain of any length is compiled without deep recursion.
     fn visit(&mut self, link: usize, j: usize, x_j_link: Pose, link_frame: usize) {
         let d = self.d;
-        let children = self.children[link].clone();
-        for u in children {
+        // (link, its model joint, its pose in that joint's frame, its body frame, next child).
+        let mut stack = vec![(link, j, x_j_link, link_frame, 0_usize)];
+        while let Some(top) = stack.last_mut() {
+            let (link, j, x_j_link, link_frame, next) = *top;
+            let Some(&u) = self.children[link].get(next) else {
+                stack.pop();
+                continue;
+            };
+            top.4 += 1;
             let uj = &d.joints[u];
             let child = self.link_index[uj.child.as_str()];
             let x_j_joint = x_j_link * uj.origin.pose();
@@ -113,7 +122,7 @@ impl Builder<'_> {
                     let merged =
                         self.joints[j].inertia + x_j_joint.act_inertia(&link_inertia(d, child));
                     self.joints[j].inertia = merged;
-                    self.visit(child, j, x_j_joint, body);
+                    stack.push((child, j, x_j_joint, body, 0));
                 }
                 Some(kind) => {
                     let k = self.add_joint(uj.name.clone(), kind, j, x_j_joint, child, Some(u));
@@ -122,7 +131,7 @@ impl Builder<'_> {
                         self.add_frame(&uj.name, FrameKind::Joint, k, link_frame, Pose::identity());
                     let body = self.add_frame(&uj.child, FrameKind::Body, k, f, Pose::identity());
                     self.link_frames[child] = body;
-                    self.visit(child, k, Pose::identity(), body);
+                    stack.push((child, k, Pose::identity(), body, 0));
                 }
             }
         }
@@ -225,13 +234,15 @@ pub(crate) fn compile(description: RobotDescription, root: RootJoint) -> Model {
 
     let joint_index: BTreeMap<String, usize> =
         b.joints.iter().enumerate().map(|(i, j)| (j.name.clone(), i)).collect();
+    let description_index: BTreeMap<&str, usize> =
+        d.joints.iter().enumerate().map(|(u, j)| (j.name.as_str(), u)).collect();
     let mimics = d
         .joints
         .iter()
         .enumerate()
         .filter_map(|(u, j)| {
             let m = j.mimic.as_ref()?;
-            let target_u = d.joints.iter().position(|t| t.name == m.joint)?;
+            let target_u = *description_index.get(m.joint.as_str())?;
             Some(MimicJoint {
                 joint: b.model_joint[u]?,
                 target: b.model_joint[target_u]?,

@@ -277,19 +277,24 @@ fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
             black_box(dy::crba(&model, &mut data, q));
         }),
     );
-    let mut singular = false;
+    // The first failure of ABA or M⁻¹ on the benchmark's states, reported as it is.
+    let mut failure: Option<String> = None;
     push(
         "aba",
         time_per_call(|| {
             let [q, v, _, tau] = next();
-            singular |= black_box(dy::aba(&model, &mut data, q, v, tau)).is_err();
+            if let Err(e) = black_box(dy::aba(&model, &mut data, q, v, tau)) {
+                failure.get_or_insert_with(|| format!("forward dynamics (ABA): {e}"));
+            }
         }),
     );
     push(
         "minv",
         time_per_call(|| {
             let [q, _, _, _] = next();
-            singular |= black_box(dy::inverse_mass_matrix(&model, &mut data, q)).is_err();
+            if let Err(e) = black_box(dy::inverse_mass_matrix(&model, &mut data, q)) {
+                failure.get_or_insert_with(|| format!("the inverse mass matrix: {e}"));
+            }
         }),
     );
     push(
@@ -300,8 +305,8 @@ fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
             black_box(&kin.joint_in_world);
         }),
     );
-    if singular {
-        anyhow::bail!("{}: the mass matrix is singular (a joint moves no inertia)", model.name());
+    if let Some(e) = failure {
+        anyhow::bail!("{}: on the benchmark's random states, {e}", model.name());
     }
     if args.json {
         let doc = serde_json::json!({

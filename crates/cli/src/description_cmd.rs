@@ -25,7 +25,7 @@ pub(crate) struct ReadArgs {
 
 impl ReadArgs {
     /// The URDF options for `root`: these roots first, then the ROS environment's.
-    fn options(&self, root: RootJoint) -> UrdfOptions {
+    fn options(&self, root: RootJoint) -> Result<UrdfOptions> {
         let mut package_roots = self.package_paths.clone();
         let split = |var: &str| {
             std::env::var_os(var)
@@ -34,7 +34,12 @@ impl ReadArgs {
         };
         package_roots.extend(split("ROS_PACKAGE_PATH"));
         package_roots.extend(split("AMENT_PREFIX_PATH").into_iter().map(|p| p.join("share")));
-        UrdfOptions { root, package_roots, strict: self.strict }
+        Ok(UrdfOptions {
+            root,
+            package_roots,
+            strict: self.strict,
+            max_file_bytes: Some(crate::input::max_input_bytes()?),
+        })
     }
 }
 
@@ -86,7 +91,7 @@ pub(crate) fn load_robot(spec: &str, root: RootJoint) -> Result<Loaded> {
 
 /// [`load_robot`], with the robot's DH table when it has one.
 pub(crate) fn load_spec(spec: &str, root: RootJoint) -> Result<robots::LoadedSpec> {
-    Ok(robots::load_spec(spec, &ReadArgs::default().options(root))?)
+    Ok(robots::load_spec(spec, &ReadArgs::default().options(root)?)?)
 }
 
 /// Loads a robot given as a file or a built-in name, and the name its messages use.
@@ -358,7 +363,7 @@ pub(crate) fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
         bail!("give a robot (a URDF file, a DH table or a built-in name)")
     };
     let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
-    let (loaded, source) = load_robot_with(spec, &args.read.options(root))?;
+    let (loaded, source) = load_robot_with(spec, &args.read.options(root)?)?;
     let model = &loaded.model;
     if args.json {
         let info = info_of(model, &loaded.warnings);
@@ -401,7 +406,7 @@ fn problems_out(list: &[Problem]) -> Vec<ProblemOut<'_>> {
 pub(crate) fn urdf(command: &UrdfCommand, out: &mut dyn Write) -> Result<bool> {
     match command {
         UrdfCommand::Check { file, json, read } => {
-            let report = urdf::check_urdf_file(file, &read.options(RootJoint::Fixed))?;
+            let report = urdf::check_urdf_file(file, &read.options(RootJoint::Fixed)?)?;
             let name = file.display().to_string();
             if *json {
                 #[derive(Serialize)]
@@ -441,8 +446,7 @@ pub(crate) fn urdf(command: &UrdfCommand, out: &mut dyn Write) -> Result<bool> {
             Ok(report.problems.is_empty())
         }
         UrdfCommand::FromDh { table, output } => {
-            let text = std::fs::read_to_string(table)
-                .with_context(|| format!("cannot read {}", table.display()))?;
+            let text = crate::input::read_text(table)?;
             let table = DhTable::from_json(&text, &table.display().to_string())?;
             let urdf = urdf::write_urdf(&table.to_model()?);
             match output {

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::description_cmd::load_robot;
 use crate::format;
 use crate::input::read_json;
+use crate::stream::JsonList;
 
 /// The robot of the dynamics commands, with or without a floating base.
 #[derive(Args, Debug)]
@@ -107,7 +108,7 @@ fn one_case(
     let g = order.velocity_values(gravity(model, data, &q).as_slice());
     let nle = order.velocity_values(nonlinear_effects(model, data, &q, &v).as_slice());
     let c = *center_of_mass(model, data, &q);
-    Ok(CaseOut {
+    let out = CaseOut {
         tau,
         ddq,
         mass_matrix,
@@ -116,7 +117,38 @@ fn one_case(
         com: [c.x, c.y, c.z],
         kinetic_energy: kinetic_energy(model, data, &q, &v),
         potential_energy: potential_energy(model, data, &q),
-    })
+    };
+    ensure_finite_output(&out, &case.v, &case.a, k)?;
+    Ok(out)
+}
+
+/// No NaN or infinity is printed as a result: a case whose dynamics overflow f64 is an error
+/// naming the output and the largest velocity or acceleration given.
+fn ensure_finite_output(out: &CaseOut, v: &[f64], a: &[f64], k: usize) -> Result<()> {
+    let vectors: [(&str, &[f64]); 5] = [
+        ("tau", &out.tau),
+        ("ddq", out.ddq.as_deref().unwrap_or(&[])),
+        ("g", &out.g),
+        ("nle", &out.nle),
+        ("com", &out.com),
+    ];
+    let bad = vectors
+        .iter()
+        .find_map(|(name, x)| x.iter().position(|x| !x.is_finite()).map(|i| format!("{name}[{i}]")))
+        .or_else(|| {
+            out.mass_matrix.iter().flatten().any(|x| !x.is_finite()).then(|| "M".to_owned())
+        })
+        .or_else(|| (!out.kinetic_energy.is_finite()).then(|| "kinetic_energy".to_owned()));
+    if let Some(what) = bad {
+        let largest = |x: &[f64]| x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        anyhow::bail!(
+            "cases[{k}]: {what} overflows f64 (the largest |v| is {}, |a| {}): products of \
+             velocities in the equations of motion pass 1e308; give values below about 1e150",
+            linkwork::geometry::Num(largest(v)),
+            linkwork::geometry::Num(largest(a))
+        );
+    }
+    Ok(())
 }
 
 pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
@@ -124,31 +156,33 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     let floating = args.robot.floating;
     let input: Input = read_json(&args.input)?;
     let order = JointOrder::new(&model, input.joint_names.as_deref())?;
+    // Every case is checked before anything is written; the results are then written one at a
+    // time (memory of one result).
+    for (k, case) in input.cases.iter().enumerate() {
+        check_case(&model, &order, k, case)?;
+    }
     let mut data = Data::new(&model);
-    let results = input
-        .cases
-        .iter()
-        .enumerate()
-        .map(|(k, c)| one_case(&model, &mut data, &order, k, c))
-        .collect::<Result<Vec<_>>>()?;
     if args.json {
-        let doc = serde_json::json!({
-            "robot": model.name(),
-            "floating": floating,
-            "names": order.velocity_names(),
-            "results": results,
-        });
-        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
-        return Ok(());
+        let head = vec![
+            ("robot", model.name().into()),
+            ("floating", floating.into()),
+            ("names", serde_json::to_value(order.velocity_names())?),
+        ];
+        let mut list = JsonList::begin(out, head, "results")?;
+        for (k, case) in input.cases.iter().enumerate() {
+            list.push(&one_case(&model, &mut data, &order, k, case)?)?;
+        }
+        return list.finish();
     }
     writeln!(
         out,
         "{}: {} case(s); vectors in the order {}",
         model.name(),
-        results.len(),
+        input.cases.len(),
         order.velocity_names().join(", ")
     )?;
-    for (k, r) in results.iter().enumerate() {
+    for (k, case) in input.cases.iter().enumerate() {
+        let r = one_case(&model, &mut data, &order, k, case)?;
         writeln!(out, "case {k}")?;
         writeln!(out, "  tau (RNEA)   {}", format::vector(&r.tau, 4))?;
         if let Some(d) = &r.ddq {
@@ -163,6 +197,18 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
             r.kinetic_energy, r.potential_energy
         )?;
         writeln!(out, "  M =\n{}", format::rows(&r.mass_matrix, 4, 4))?;
+    }
+    Ok(())
+}
+
+/// The checks of [`one_case`]'s inputs, without the computation.
+fn check_case(model: &Model, order: &JointOrder, k: usize, case: &Case) -> Result<()> {
+    let what = |field: &str| format!("cases[{k}].{field}");
+    order.q(model, &case.q, &what("q"))?;
+    order.v(model, &case.v, &what("v"))?;
+    order.v(model, &case.a, &what("a"))?;
+    if let Some(t) = &case.tau {
+        order.v(model, t, &what("tau"))?;
     }
     Ok(())
 }

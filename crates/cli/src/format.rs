@@ -26,6 +26,16 @@ pub(crate) fn matrix4_rows(m: &Matrix4<f64>) -> Vec<Vec<f64>> {
     (0..4).map(|r| (0..4).map(|c| m[(r, c)]).collect()).collect()
 }
 
+/// `v` with `decimals` digits after the point, or in scientific notation (with as many
+/// significant digits) when it is 1e9 or more in size, so that 1e300 is not printed as 301 digits.
+pub(crate) fn number(v: f64, decimals: usize) -> String {
+    if v.is_finite() && v.abs() >= 1e9 {
+        format!("{v:.decimals$e}")
+    } else {
+        format!("{:.decimals$}", clean(v, decimals))
+    }
+}
+
 /// Values that print as zero print as "0.000…", never "-0.000…".
 fn clean(v: f64, decimals: usize) -> f64 {
     let half_unit = 0.5 * 10f64.powi(-i32::try_from(decimals).unwrap_or(i32::MAX));

@@ -1,7 +1,7 @@
 //! `linkwork geometry …`: rotation conversion and transform equations.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
@@ -12,6 +12,7 @@ use linkwork::geometry::{
 use serde::{Deserialize, Serialize};
 
 use crate::format;
+use crate::input::read_json;
 
 #[derive(Subcommand, Debug)]
 pub(crate) enum GeometryCommand {
@@ -200,9 +201,9 @@ struct TransformEntry {
     parent: Option<String>,
     child: Option<String>,
     name: Option<String>,
-    matrix: Option<[[f64; 4]; 4]>,
-    xyz: Option<[f64; 3]>,
-    rpy: Option<[f64; 3]>,
+    matrix: Option<Vec<Vec<f64>>>,
+    xyz: Option<Vec<f64>>,
+    rpy: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -222,8 +223,8 @@ struct EquationSides {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 struct ToleranceEntry {
-    translation: f64,
-    rotation: f64,
+    translation: Option<f64>,
+    rotation: Option<f64>,
 }
 
 #[derive(Serialize, Debug)]
@@ -255,11 +256,28 @@ impl TransformEntry {
                 bail!("{label}: give either \"matrix\" or \"xyz\"/\"rpy\", not both")
             }
             (Some(m), false) => {
+                if m.len() != 4 || m.iter().any(|r| r.len() != 4) {
+                    let shape: Vec<String> = m.iter().map(|r| r.len().to_string()).collect();
+                    bail!(
+                        "{label}.matrix must be 4 rows of 4 numbers, got {} rows of [{}]",
+                        m.len(),
+                        shape.join(", ")
+                    );
+                }
                 let m = Matrix4::from_fn(|r, c| m[r][c]);
                 Pose::from_matrix4(&m).with_context(|| label.to_owned())
             }
             (None, true) => {
-                Pose::from_xyz_rpy(self.xyz.unwrap_or_default(), self.rpy.unwrap_or_default())
+                let three = |v: &Option<Vec<f64>>, what: &str| -> Result<[f64; 3]> {
+                    match v.as_deref() {
+                        None => Ok([0.0; 3]),
+                        Some(&[a, b, c]) => Ok([a, b, c]),
+                        Some(other) => {
+                            bail!("{label}.{what} must have 3 numbers, got {}", other.len())
+                        }
+                    }
+                };
+                Pose::from_xyz_rpy(three(&self.xyz, "xyz")?, three(&self.rpy, "rpy")?)
                     .with_context(|| label.to_owned())
             }
             (None, false) => bail!("{label}: needs \"matrix\" or \"xyz\"/\"rpy\""),
@@ -267,14 +285,8 @@ impl TransformEntry {
     }
 }
 
-fn read_solve_file(path: &Path) -> Result<SolveFile> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("{}", path.display()))
-}
-
 fn solve(args: &SolveArgs, out: &mut dyn Write) -> Result<()> {
-    let file = read_solve_file(&args.file)?;
+    let file: SolveFile = read_json(&args.file)?;
     let where_ = args.file.display().to_string();
     let output = match (&file.equation, &file.unknown) {
         (Some(_), Some(_)) => bail!("{where_}: give either \"equation\" or \"unknown\", not both"),
@@ -352,14 +364,18 @@ fn solve_graph(file: &SolveFile, unknown: &FramePair) -> Result<SolveOutput> {
     graph.add_unknown(&unknown.parent, &unknown.child).context("unknown")?;
     let tolerance = match &file.tolerance {
         Some(t) => {
+            // Each key is optional: a missing one keeps its default.
+            let default = LoopTolerance::default();
+            let translation = t.translation.unwrap_or(default.translation);
+            let rotation = t.rotation.unwrap_or(default.rotation);
             for (what, v) in
-                [("tolerance.translation", t.translation), ("tolerance.rotation", t.rotation)]
+                [("tolerance.translation", translation), ("tolerance.rotation", rotation)]
             {
                 if !(v.is_finite() && v >= 0.0) {
                     bail!("{what} must be a non-negative number, got {v}");
                 }
             }
-            LoopTolerance { translation: t.translation, rotation: t.rotation }
+            LoopTolerance { translation, rotation }
         }
         None => LoopTolerance::default(),
     };
@@ -387,6 +403,7 @@ fn solve_equation(file: &SolveFile, sides: &EquationSides) -> Result<SolveOutput
     let lhs: Vec<&str> = sides.lhs.iter().map(String::as_str).collect();
     let rhs: Vec<&str> = sides.rhs.iter().map(String::as_str).collect();
     let mut eq = TransformEquation::new(&lhs, &rhs).context("equation")?;
+    let mut given: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
     for (i, t) in file.transforms.iter().enumerate() {
         let label = format!("transforms[{i}]");
         if t.parent.is_some() || t.child.is_some() {
@@ -395,6 +412,9 @@ fn solve_equation(file: &SolveFile, sides: &EquationSides) -> Result<SolveOutput
             );
         }
         let Some(name) = &t.name else { bail!("{label}: needs \"name\"") };
+        if let Some(first) = given.insert(name, i) {
+            bail!("{label}: transform \"{name}\" is already given by transforms[{first}]");
+        }
         eq.set(name, t.pose(&label)?).with_context(|| label.clone())?;
     }
     let (name, pose) = eq.solve()?;

@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::description_cmd::{load_robot, load_spec};
 use crate::format;
 use crate::input::read_json;
+use crate::stream::JsonList;
 
 /// Which Jacobian `linkwork fk --jacobian` prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -197,64 +198,87 @@ fn fk_one(
 pub(crate) fn fk(args: &FkArgs, out: &mut dyn Write) -> Result<()> {
     let model = load_robot(&args.robot, RootJoint::Fixed)?.model;
     let mut data = Data::new(&model);
-    let (order, configurations) = match (&args.q, &args.input) {
-        (Some(q), _) => (JointOrder::new(&model, None)?, vec![q.clone()]),
-        (None, Some(path)) => {
-            let input: FkInput = read_json(path)?;
-            (JointOrder::new(&model, input.joint_names.as_deref())?, input.configurations)
-        }
-        (None, None) => bail!("give --q or --input"),
-    };
-    let mut results = Vec::with_capacity(configurations.len());
-    for (k, values) in configurations.iter().enumerate() {
-        let what =
-            if args.input.is_some() { format!("configurations[{k}]") } else { "--q".to_owned() };
-        let q = order.q(&model, values, &what)?;
-        results.push(fk_one(&model, &mut data, &order, args, q)?);
+    if let Some(name) = &args.frame {
+        model.frame_index(name)?;
     }
-    if args.json {
-        let doc = if args.input.is_some() {
-            serde_json::json!({ "robot": model.name(), "joint_names": order.joint_names(), "results": results })
-        } else {
-            let mut v = serde_json::to_value(&results[0])?;
+    let Some(path) = &args.input else {
+        let Some(values) = &args.q else { bail!("give --q or --input") };
+        let order = JointOrder::new(&model, None)?;
+        let q = order.q(&model, values, "--q")?;
+        let r = fk_one(&model, &mut data, &order, args, q)?;
+        if args.json {
+            let mut v = serde_json::to_value(&r)?;
             v["robot"] = model.name().into();
             v["joint_names"] = serde_json::to_value(order.joint_names())?;
-            v
-        };
-        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
-        return Ok(());
+            writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+            return Ok(());
+        }
+        return write_fk_text(out, &model, &order, args, &r);
+    };
+    let input: FkInput = read_json(path)?;
+    let order = JointOrder::new(&model, input.joint_names.as_deref())?;
+    let what = |k: usize| format!("configurations[{k}]");
+    // Every configuration is checked before anything is written, so that a bad one leaves no
+    // partial output; the results are then written one at a time (memory of one result).
+    for (k, values) in input.configurations.iter().enumerate() {
+        order.q(&model, values, &what(k))?;
     }
-    for r in &results {
+    if args.json {
+        let head = vec![
+            ("robot", model.name().into()),
+            ("joint_names", serde_json::to_value(order.joint_names())?),
+        ];
+        let mut list = JsonList::begin(out, head, "results")?;
+        for (k, values) in input.configurations.iter().enumerate() {
+            let q = order.q(&model, values, &what(k))?;
+            list.push(&fk_one(&model, &mut data, &order, args, q)?)?;
+        }
+        return list.finish();
+    }
+    for (k, values) in input.configurations.iter().enumerate() {
+        let q = order.q(&model, values, &what(k))?;
+        let r = fk_one(&model, &mut data, &order, args, q)?;
+        write_fk_text(out, &model, &order, args, &r)?;
+    }
+    Ok(())
+}
+
+fn write_fk_text(
+    out: &mut dyn Write,
+    model: &Model,
+    order: &JointOrder,
+    args: &FkArgs,
+    r: &FkResult,
+) -> Result<()> {
+    writeln!(
+        out,
+        "{} at q = {} (rad, m; joints {})",
+        model.name(),
+        format::vector(&r.q, 4),
+        order.joint_names().join(", ")
+    )?;
+    let width = r.frames.iter().map(|f| f.name.len()).max().unwrap_or(5).max(5);
+    writeln!(out, "  {:<width$}  {:<30}  rpy (rad)", "frame", "xyz (m)")?;
+    for f in &r.frames {
         writeln!(
             out,
-            "{} at q = {} (rad, m; joints {})",
-            model.name(),
-            format::vector(&r.q, 4),
-            order.joint_names().join(", ")
+            "  {:<width$}  {:<30}  {}",
+            f.name,
+            format::vector(&f.xyz, 4),
+            format::vector(&f.rpy, 4)
         )?;
-        let width = r.frames.iter().map(|f| f.name.len()).max().unwrap_or(5).max(5);
-        writeln!(out, "  {:<width$}  {:<30}  rpy (rad)", "frame", "xyz (m)")?;
-        for f in &r.frames {
-            writeln!(
-                out,
-                "  {:<width$}  {:<30}  {}",
-                f.name,
-                format::vector(&f.xyz, 4),
-                format::vector(&f.rpy, 4)
-            )?;
-        }
-        if r.frames.len() == 1 {
-            writeln!(out, "  T =\n{}", format::rows(&r.frames[0].matrix, 6, 4))?;
-        }
-        if let Some(j) = &r.jacobian {
-            writeln!(
-                out,
-                "  Jacobian of {} ({}), rows vx vy vz ωx ωy ωz:",
-                j.frame,
-                describe(args.jacobian)
-            )?;
-            writeln!(out, "{}", format::rows(&j.rows, 6, 4))?;
-        }
+    }
+    if r.frames.len() == 1 {
+        writeln!(out, "  T =\n{}", format::rows(&r.frames[0].matrix, 6, 4))?;
+    }
+    if let Some(j) = &r.jacobian {
+        writeln!(
+            out,
+            "  Jacobian of {} ({}), rows vx vy vz ωx ωy ωz:",
+            j.frame,
+            describe(args.jacobian)
+        )?;
+        writeln!(out, "{}", format::rows(&j.rows, 6, 4))?;
     }
     Ok(())
 }
@@ -411,7 +435,20 @@ fn solve_target(
             message,
         });
     }
-    let report = solvers.numeric.solve(model, frame, target, seed)?;
+    let report = match solvers.numeric.solve(model, frame, target, seed) {
+        Ok(report) => report,
+        Err(linkwork::kinematics::Error::Unreachable { reason }) => {
+            return Ok(IkResult {
+                status: "unreachable",
+                solver: "numeric",
+                solutions: Vec::new(),
+                iterations: Some(0),
+                restarts: Some(0),
+                message: Some(format!("unreachable: {reason}")),
+            });
+        }
+        Err(e) => return Err(e.into()),
+    };
     let mut solutions = Vec::new();
     let found: Vec<Vec<f64>> = if report.converged && args.all {
         solvers.numeric.solutions().map(<[f64]>::to_vec).collect()
@@ -496,83 +533,96 @@ pub(crate) fn ik(args: &IkArgs, out: &mut dyn Write) -> Result<bool> {
             None => Ok(default_seed()),
         }
     };
-    let mut results = Vec::new();
-    match &input {
-        Some(input) => {
-            for (k, t) in input.targets.iter().enumerate() {
-                let what = format!("targets[{k}]");
-                let flat: Option<Vec<f64>> =
-                    t.pose.as_ref().map(|rows| rows.iter().flatten().copied().collect());
-                if t.pose
-                    .as_ref()
-                    .is_some_and(|rows| rows.len() != 4 || rows.iter().any(|r| r.len() != 4))
-                {
-                    bail!("{what}.pose must be 4 rows of 4 numbers");
-                }
-                let target = target_of(flat.as_deref(), t.xyz_rpy.as_deref(), &what)?;
-                let seed =
-                    seed_of(t.seed.as_ref().or(args.seed.as_ref()), &format!("{what}.seed"))?;
-                results.push(solve_target(
-                    &model,
-                    &order,
-                    &mut solvers,
-                    args,
-                    frame,
-                    &target,
-                    &seed,
-                )?);
-            }
-        }
-        None => {
-            let target = target_of(args.pose.as_deref(), args.xyz_rpy.as_deref(), "the target")?;
-            let seed = seed_of(args.seed.as_ref(), "--seed")?;
-            results.push(solve_target(&model, &order, &mut solvers, args, frame, &target, &seed)?);
-        }
-    }
-    let all_solved = results.iter().all(|r| r.status == "solved");
-    if args.json {
-        let doc = if input.is_some() {
-            serde_json::json!({ "robot": model.name(), "frame": args.frame, "joint_names": order.joint_names(), "results": results })
-        } else {
-            let mut v = serde_json::to_value(&results[0])?;
+    let Some(input) = &input else {
+        let target = target_of(args.pose.as_deref(), args.xyz_rpy.as_deref(), "the target")?;
+        let seed = seed_of(args.seed.as_ref(), "--seed")?;
+        let r = solve_target(&model, &order, &mut solvers, args, frame, &target, &seed)?;
+        if args.json {
+            let mut v = serde_json::to_value(&r)?;
             v["robot"] = model.name().into();
             v["frame"] = args.frame.clone().into();
             v["joint_names"] = serde_json::to_value(order.joint_names())?;
-            v
-        };
-        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+            writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+        } else {
+            write_ik_text(out, &order, None, &r)?;
+        }
+        return Ok(r.status == "solved");
+    };
+    // Every target and seed is checked before anything is written; the results are then written
+    // one at a time (memory of one result).
+    let mut problems: Vec<(Pose, Vec<f64>)> = Vec::with_capacity(input.targets.len());
+    for (k, t) in input.targets.iter().enumerate() {
+        let what = format!("targets[{k}]");
+        if t.pose.as_ref().is_some_and(|rows| rows.len() != 4 || rows.iter().any(|r| r.len() != 4))
+        {
+            bail!("{what}.pose must be 4 rows of 4 numbers");
+        }
+        let flat: Option<Vec<f64>> =
+            t.pose.as_ref().map(|rows| rows.iter().flatten().copied().collect());
+        let target = target_of(flat.as_deref(), t.xyz_rpy.as_deref(), &what)?;
+        let seed = seed_of(t.seed.as_ref().or(args.seed.as_ref()), &format!("{what}.seed"))?;
+        problems.push((target, seed));
+    }
+    let mut all_solved = true;
+    if args.json {
+        let head = vec![
+            ("robot", model.name().into()),
+            ("frame", args.frame.clone().into()),
+            ("joint_names", serde_json::to_value(order.joint_names())?),
+        ];
+        let mut list = JsonList::begin(out, head, "results")?;
+        for (target, seed) in &problems {
+            let r = solve_target(&model, &order, &mut solvers, args, frame, target, seed)?;
+            all_solved &= r.status == "solved";
+            list.push(&r)?;
+        }
+        list.finish()?;
         return Ok(all_solved);
     }
-    for (k, r) in results.iter().enumerate() {
-        let head = if results.len() > 1 { format!("target {k}: ") } else { String::new() };
-        let how = match (r.solver, r.iterations, r.restarts) {
-            ("numeric", Some(i), Some(n)) => format!("numeric, {i} iterations, {n} restarts"),
-            _ => "closed form".to_owned(),
-        };
-        writeln!(
-            out,
-            "{head}{} ({how}) — {} solution(s); joints {}",
-            r.status.replace('_', " "),
-            r.solutions.len(),
-            order.joint_names().join(", ")
-        )?;
-        for s in &r.solutions {
-            let flags = s
-                .configuration
-                .as_ref()
-                .map_or(String::new(), |c| format!("{:<5} {:<5} {:<4} ", c.arm, c.elbow, c.wrist));
-            writeln!(
-                out,
-                "  {flags}q = {}  errors {:.1e} m, {:.1e} rad{}",
-                format::vector(&s.q, 4),
-                s.position_error,
-                s.orientation_error,
-                if s.within_limits { "" } else { "  (outside the limits)" }
-            )?;
-        }
-        if let Some(m) = &r.message {
-            writeln!(out, "  {m}")?;
-        }
+    let numbered = problems.len() > 1;
+    for (k, (target, seed)) in problems.iter().enumerate() {
+        let r = solve_target(&model, &order, &mut solvers, args, frame, target, seed)?;
+        all_solved &= r.status == "solved";
+        write_ik_text(out, &order, numbered.then_some(k), &r)?;
     }
     Ok(all_solved)
+}
+
+/// One target's result as text; `k` numbers it in a batch of several.
+fn write_ik_text(
+    out: &mut dyn Write,
+    order: &JointOrder,
+    k: Option<usize>,
+    r: &IkResult,
+) -> Result<()> {
+    let head = k.map_or(String::new(), |k| format!("target {k}: "));
+    let how = match (r.solver, r.iterations, r.restarts) {
+        ("numeric", Some(i), Some(n)) => format!("numeric, {i} iterations, {n} restarts"),
+        _ => "closed form".to_owned(),
+    };
+    writeln!(
+        out,
+        "{head}{} ({how}) — {} solution(s); joints {}",
+        r.status.replace('_', " "),
+        r.solutions.len(),
+        order.joint_names().join(", ")
+    )?;
+    for s in &r.solutions {
+        let flags = s
+            .configuration
+            .as_ref()
+            .map_or(String::new(), |c| format!("{:<5} {:<5} {:<4} ", c.arm, c.elbow, c.wrist));
+        writeln!(
+            out,
+            "  {flags}q = {}  errors {:.1e} m, {:.1e} rad{}",
+            format::vector(&s.q, 4),
+            s.position_error,
+            s.orientation_error,
+            if s.within_limits { "" } else { "  (outside the limits)" }
+        )?;
+    }
+    if let Some(m) = &r.message {
+        writeln!(out, "  {m}")?;
+    }
+    Ok(())
 }

@@ -15,6 +15,7 @@ mod geometry_cmd;
 mod input;
 mod kinematics_cmd;
 mod plot;
+mod stream;
 mod traj_cmd;
 
 /// Exit code of a successful run.
@@ -116,7 +117,18 @@ where
         // A closed pipe (`linkwork … | head`) is the reader's choice, not an error.
         Err(e) if is_broken_pipe(&e) => EXIT_OK,
         Err(e) => {
-            let message = format!("{e:#}").replace('\n', " ");
+            let mut message = format!("{e:#}").replace('\n', " ");
+            if e.chain().any(|c| {
+                matches!(
+                    c.downcast_ref::<linkwork::description::Error>(),
+                    Some(linkwork::description::Error::FileTooLarge { .. })
+                )
+            }) {
+                message.push_str(&format!(
+                    "; raise the limit with the environment variable {}=BYTES",
+                    input::MAX_INPUT_VAR
+                ));
+            }
             let _ = writeln!(err, "linkwork: error: {message}");
             EXIT_FAILURE
         }

@@ -11,6 +11,16 @@ fn main() {
     }));
     let stdout = std::io::stdout();
     let stderr = std::io::stderr();
-    let code = linkwork_cli::run(std::env::args_os(), &mut stdout.lock(), &mut stderr.lock());
+    // Batch outputs are written in many small pieces: buffer them (stdout alone flushes at each
+    // line).
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let mut code = linkwork_cli::run(std::env::args_os(), &mut out, &mut stderr.lock());
+    if let Err(e) = out.flush()
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+        && code == linkwork_cli::EXIT_OK
+    {
+        let _ = writeln!(std::io::stderr(), "linkwork: error: cannot write the output: {e}");
+        code = linkwork_cli::EXIT_FAILURE;
+    }
     std::process::exit(code);
 }

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use linkwork::geometry::nalgebra::DMatrix;
 use linkwork::trajectory::PiecewisePolynomial;
 use linkwork::trajectory::limits::max_abs_derivative;
 use linkwork::trajectory::{
@@ -18,6 +19,7 @@ use linkwork::trajectory::{
 use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::load_robot;
+use crate::format;
 use crate::input::read_json;
 use crate::plot::{Panel, svg};
 use linkwork::description::RootJoint;
@@ -27,7 +29,7 @@ pub(crate) struct TrajArgs {
     /// The generator and its inputs, a JSON file (schema in docs/cli.md).
     spec: PathBuf,
     /// Sampling period of the series (s).
-    #[arg(long, default_value_t = 0.001)]
+    #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
     dt: f64,
     /// Print JSON instead of text.
     #[arg(long)]
@@ -156,8 +158,11 @@ fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
     v.clone().unwrap_or_else(|| vec![0.0; n])
 }
 
-fn build(spec: &Spec) -> Result<Box<dyn PiecewisePolynomial>> {
-    Ok(match spec {
+/// The generator of `spec`, and notes on what it did differently from what was asked (phase
+/// synchronisation that could not hold, a refined grid).
+fn build(spec: &Spec) -> Result<(Box<dyn PiecewisePolynomial>, Vec<String>)> {
+    let mut notes = Vec::new();
+    let built: Box<dyn PiecewisePolynomial> = match spec {
         Spec::Linear { a, b, max_velocity, period } => {
             Box::new(LinearInterpolation::new(a, b, max_velocity, *period)?)
         }
@@ -179,7 +184,15 @@ fn build(spec: &Spec) -> Result<Box<dyn PiecewisePolynomial>> {
                 jerk: max_jerk.clone(),
             };
             let sync = sync.map_or(Synchronization::Time, Into::into);
-            Box::new(JerkLimited::new(&start.state(), &target.state(), &limits, sync)?)
+            let motion = JerkLimited::new(&start.state(), &target.state(), &limits, sync)?;
+            if sync == Synchronization::Phase && motion.synchronization() != sync {
+                notes.push(
+                    "phase synchronisation is impossible for these states (they are not on one \
+                     straight line in joint space); time synchronisation was used"
+                        .to_owned(),
+                );
+            }
+            Box::new(motion)
         }
         Spec::Cubic { q0, qf, v0, vf, duration } => {
             let n = q0.len();
@@ -223,7 +236,9 @@ fn build(spec: &Spec) -> Result<Box<dyn PiecewisePolynomial>> {
             Box::new(CubicSpline::new(waypoints, times, v)?)
         }
         Spec::Bspline { points, times, order } => {
-            Box::new(BSpline::interpolate(points, times, order.unwrap_or(4))?)
+            // Cubic by default, or the highest order the points allow (2 points: linear).
+            let order = order.unwrap_or_else(|| points.len().clamp(2, 4));
+            Box::new(BSpline::interpolate(points, times, order)?)
         }
         Spec::TimeOptimal {
             waypoints,
@@ -254,9 +269,19 @@ fn build(spec: &Spec) -> Result<Box<dyn PiecewisePolynomial>> {
             if let (Some(model), Some(max_torque)) = (&model, max_torque) {
                 options.torque = Some(TorqueLimits { model, max_torque });
             }
-            Box::new(TimeOptimal::with_options(&path, &options)?)
+            let motion = TimeOptimal::with_options(&path, &options)?;
+            if motion.grid_intervals() > options.intervals + waypoints.len() {
+                notes.push(format!(
+                    "the grid was refined from {} to {} intervals ({} per piece of the path at least)",
+                    options.intervals,
+                    motion.grid_intervals(),
+                    linkwork::trajectory::MIN_INTERVALS_PER_PIECE
+                ));
+            }
+            Box::new(motion)
         }
-    })
+    };
+    Ok((built, notes))
 }
 
 #[derive(Serialize)]
@@ -266,7 +291,7 @@ struct Maximum {
 }
 
 #[derive(Serialize)]
-struct Output {
+struct Output<'a> {
     duration: f64,
     dimension: usize,
     continuity: String,
@@ -276,15 +301,34 @@ struct Output {
     max_acceleration: Vec<Maximum>,
     max_jerk: Vec<Maximum>,
     dt: f64,
-    times: Vec<f64>,
-    position: Vec<Vec<f64>>,
-    velocity: Vec<Vec<f64>>,
-    acceleration: Vec<Vec<f64>>,
-    jerk: Vec<Vec<f64>>,
+    /// What the generator did differently from what was asked.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    notes: Vec<String>,
+    times: &'a [f64],
+    position: Columns<'a>,
+    velocity: Columns<'a>,
+    acceleration: Columns<'a>,
+    jerk: Columns<'a>,
+}
+
+/// A series matrix written per joint (column): one list of the samples of each, serialised from
+/// the matrix without a copy.
+struct Columns<'a>(&'a DMatrix<f64>);
+
+impl Serialize for Columns<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let m = self.0;
+        let mut outer = serializer.serialize_seq(Some(m.ncols()))?;
+        for k in 0..m.ncols() {
+            outer.serialize_element(m.column(k).as_slice())?;
+        }
+        outer.end()
+    }
 }
 
 /// Per joint (column), the rows of a series matrix as one list.
-fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+fn columns(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
 }
 
@@ -293,7 +337,7 @@ pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
         bail!("--dt must be positive, got {}", args.dt);
     }
     let spec: Spec = read_json(&args.spec)?;
-    let built = build(&spec).with_context(|| format!("{}", args.spec.display()))?;
+    let (built, notes) = build(&spec).with_context(|| format!("{}", args.spec.display()))?;
     let t: &dyn Trajectory = built.as_ref();
     let series: TimeSeries = sample_series(t, args.dt)?;
     // Exact for every generator: each is made of polynomial pieces.
@@ -314,51 +358,58 @@ pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
         max_acceleration,
         max_jerk,
         dt: args.dt,
-        position: columns(&series.position),
-        velocity: columns(&series.velocity),
-        acceleration: columns(&series.acceleration),
-        jerk: columns(&series.jerk),
-        times: series.times.clone(),
+        notes,
+        position: Columns(&series.position),
+        velocity: Columns(&series.velocity),
+        acceleration: Columns(&series.acceleration),
+        jerk: Columns(&series.jerk),
+        times: &series.times,
     };
     if let Some(path) = &args.svg {
-        let names: Vec<String> = (1..=t.dim()).map(|k| format!("joint {k}")).collect();
+        let names: Vec<String> = (0..t.dim()).map(|k| format!("joint {k}")).collect();
         let panels = [
-            Panel { title: "position", unit: "rad or m", lines: output.position.clone() },
-            Panel { title: "velocity", unit: "per s", lines: output.velocity.clone() },
-            Panel { title: "acceleration", unit: "per s²", lines: output.acceleration.clone() },
-            Panel { title: "jerk", unit: "per s³", lines: output.jerk.clone() },
+            Panel { title: "position", unit: "rad or m", lines: columns(&series.position) },
+            Panel { title: "velocity", unit: "per s", lines: columns(&series.velocity) },
+            Panel { title: "acceleration", unit: "per s²", lines: columns(&series.acceleration) },
+            Panel { title: "jerk", unit: "per s³", lines: columns(&series.jerk) },
         ];
         let title =
             format!("{} — {:.4} s, {}", args.spec.display(), output.duration, output.continuity);
-        std::fs::write(path, svg(&title, &output.times, &panels, &names))
+        std::fs::write(path, svg(&title, output.times, &panels, &names))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if args.json {
-        // Serialised first, so that a closed pipe is an io error the caller recognises.
-        let text = serde_json::to_string(&output)?;
-        writeln!(out, "{text}")?;
+        // Written as it is serialised; an io error (a closed pipe) stays an io error, which the
+        // caller recognises.
+        serde_json::to_writer(&mut *out, &output).map_err(|e| {
+            if e.is_io() { anyhow::Error::from(std::io::Error::from(e)) } else { e.into() }
+        })?;
+        writeln!(out)?;
         return Ok(());
     }
     writeln!(
         out,
-        "duration {:.6} s, {} coordinates, continuity {}, {} samples every {} s",
-        output.duration,
+        "duration {} s, {} coordinates, continuity {}, {} samples every {} s",
+        format::number(output.duration, 6),
         output.dimension,
         output.continuity,
         output.times.len(),
         args.dt
     )?;
+    for note in &output.notes {
+        writeln!(out, "note: {note}")?;
+    }
     writeln!(out, "maxima ({}):", output.maxima_method)?;
     for k in 0..output.dimension {
+        let n = |v: f64| format::number(v, 6);
         writeln!(
             out,
-            "  joint {}: |v| {:.6} at {:.4} s, |a| {:.6} at {:.4} s, |j| {:.6} at {:.4} s",
-            k + 1,
-            output.max_velocity[k].value,
+            "  joint {k}: |v| {} at {:.4} s, |a| {} at {:.4} s, |j| {} at {:.4} s",
+            n(output.max_velocity[k].value),
             output.max_velocity[k].time,
-            output.max_acceleration[k].value,
+            n(output.max_acceleration[k].value),
             output.max_acceleration[k].time,
-            output.max_jerk[k].value,
+            n(output.max_jerk[k].value),
             output.max_jerk[k].time
         )?;
     }

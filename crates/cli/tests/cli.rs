@@ -2,6 +2,8 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 mod common;
+#[path = "cli/hardening.rs"]
+mod hardening;
 
 use common::linkwork;
 
@@ -152,14 +154,14 @@ fn user_errors_are_one_line_with_a_non_zero_exit_code() {
             "angle is not finite",
         ),
         (
-            &["geometry", "convert", "--axis-angle", "1e-200", "0", "0", "1"],
+            &["geometry", "convert", "--axis-angle", "0", "0", "0", "1"],
             1,
-            "rotation axis [1e-200, 0, 0] has zero length",
+            "rotation axis [0, 0, 0] has zero length",
         ),
         (
             &["geometry", "solve", "/definitely/not/here.json"],
             1,
-            "cannot read /definitely/not/here.json",
+            "/definitely/not/here.json: cannot be read",
         ),
         (&["geometry"], 2, "usage: linkwork geometry <COMMAND>"),
         (&["teleport"], 2, "unrecognized subcommand 'teleport'"),

@@ -218,9 +218,11 @@ fn ik_numeric_solves_many_targets_from_a_file() {
         assert!(s["orientation_error"].as_f64().unwrap() <= 1e-9);
         assert_eq!(s["within_limits"], true);
     }
-    assert_eq!(results[2]["status"], "not_converged");
-    assert!(results[2]["solutions"][0]["position_error"].as_f64().unwrap() > 1.0);
-    assert!(results[2]["message"].as_str().unwrap().contains("best position error"));
+    // 3 m is beyond the Panda's reach bound (the sum of its link offsets): unreachable without a
+    // search.
+    assert_eq!(results[2]["status"], "unreachable");
+    assert_eq!(results[2]["solutions"].as_array().unwrap().len(), 0);
+    assert!(results[2]["message"].as_str().unwrap().contains("reaches at most"), "{}", results[2]);
 }
 
 #[test]
@@ -231,7 +233,7 @@ fn kinematics_input_errors_are_one_line() {
     );
     let bad_names = format!("--input={}", file);
     let cases: &[(&str, i32, &str)] = &[
-        ("fk puma560 --q 0 0 0", 1, "--q has 3 values, puma560 has 6 joints"),
+        ("fk puma560 --q 0 0 0", 1, "--q has 3 values; puma560 needs 6: 6 joint values"),
         ("fk puma560 --q 0 0 0 0 0 NaN", 1, "--q[5] = NaN is not finite"),
         ("fk puma560 --q 0 0 0 0 0 0 --frame hand", 1, "hand"),
         ("fk puma560 --q 0 0 0 0 0 0 --jacobian world", 2, "--frame"),

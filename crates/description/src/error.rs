@@ -229,6 +229,26 @@ pub enum Error {
         message: String,
     },
 
+    /// A file named as input is a directory, FIFO, socket or device.
+    #[error("{path}: is {kind}, not a regular file; give a file")]
+    NotAFile {
+        /// The path.
+        path: String,
+        /// What it is, e.g. `a FIFO (named pipe)`.
+        kind: &'static str,
+    },
+
+    /// A file named as input is larger than the limit.
+    #[error("{path}: {bytes} bytes exceed the input limit of {limit} bytes")]
+    FileTooLarge {
+        /// The path.
+        path: String,
+        /// Its size (bytes), or the bytes read before the limit was passed.
+        bytes: u64,
+        /// The limit (bytes).
+        limit: u64,
+    },
+
     /// A `.xacro` file (or a URDF still containing xacro macros) was given.
     #[error(
         "{file}: this is a xacro file; expand it into plain URDF first, e.g. \

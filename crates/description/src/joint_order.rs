@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::joint::JointKind;
-use crate::model::{Model, RootJoint};
+use crate::model::Model;
 
 /// The names of a free-flyer root's velocity entries, as [`JointOrder::velocity_names`] gives
 /// them: linear then angular, in the body frame.
@@ -110,7 +110,8 @@ impl JointOrder {
                 perm
             }
         };
-        let floating = model.root() == RootJoint::FreeFlyer;
+        // A free-flyer first joint: the root's, or a URDF's `floating` joint from the world link.
+        let floating = model.joints().get(1).is_some_and(|j| j.kind == JointKind::FreeFlyer);
         Ok(JointOrder { names, idx_q, idx_v, continuous, perm, floating })
     }
 
@@ -239,10 +240,23 @@ impl JointOrder {
         what: &str,
     ) -> Result<&'v [f64]> {
         let nb = if self.floating { base } else { 0 };
-        if values.len() < nb {
+        let expected = nb + self.perm.len();
+        if values.len() != expected {
+            let joints = match self.perm.len() {
+                0 => "no joint values".to_owned(),
+                n => format!("{n} joint values ({})", self.joint_names().join(", ")),
+            };
+            let base_part = if self.floating {
+                let coordinates =
+                    if base == 7 { "x, y, z, qx, qy, qz, qw" } else { "vx, vy, vz, ωx, ωy, ωz" };
+                format!("{base} for its floating base ({coordinates}), then ")
+            } else {
+                String::new()
+            };
             return Err(invalid(format!(
-                "{what} has {} values; a floating base needs {base} first",
-                values.len()
+                "{what} has {} values; {} needs {expected}: {base_part}{joints}",
+                values.len(),
+                model.name(),
             )));
         }
         let joints = &values[nb..];
@@ -311,7 +325,7 @@ mod tests {
         let v: Vec<f64> = (0..18).map(f64::from).collect();
         assert_eq!(order.velocity_values(&order.v(&model, &v, "v").unwrap()), v);
         let err = order.v(&model, &[0.0; 3], "v").unwrap_err();
-        assert_eq!(err.to_string(), "v has 3 values; a floating base needs 6 first");
+        assert!(err.to_string().starts_with("v has 3 values; biped needs 18: 6 for its floating base (vx, vy, vz, ωx, ωy, ωz), then 12 joint values"), "{err}");
     }
 
     #[test]
@@ -324,7 +338,7 @@ mod tests {
         assert_eq!(err(&["joint2"]), "joint_names: missing joint1");
         let order = JointOrder::new(&model, None).unwrap();
         let e = order.q(&model, &[0.0], "--q").unwrap_err().to_string();
-        assert_eq!(e, "--q has 1 values, planar2r has 2 joints (joint1, joint2)");
+        assert_eq!(e, "--q has 1 values; planar2r needs 2: 2 joint values (joint1, joint2)");
         let e = order.v(&model, &[0.0, f64::NAN], "v").unwrap_err().to_string();
         assert_eq!(e, "v[1] = NaN is not finite");
     }

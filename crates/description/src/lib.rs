@@ -5,6 +5,7 @@ mod builder;
 mod compile;
 mod description;
 mod error;
+mod file;
 mod joint;
 mod joint_order;
 mod model;
@@ -20,8 +21,10 @@ pub use description::{
     Material, Mesh, Mimic, Origin, RobotDescription, SafetyController, Visual,
 };
 pub use error::{Error, Problem, Result, Warning, WarningKind};
+pub use file::{DEFAULT_MAX_FILE_BYTES, read_text_file};
 pub use joint::{JointAxis, JointKind};
 pub use joint_order::JointOrder;
 pub use model::{
-    Frame, FrameKind, JointModel, LimitViolation, Loaded, MimicJoint, Model, RootJoint,
+    Frame, FrameKind, JointModel, LIMIT_TOLERANCE, LimitViolation, Loaded, MimicJoint, Model,
+    RootJoint,
 };

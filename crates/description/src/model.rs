@@ -10,6 +10,11 @@ use crate::description::RobotDescription;
 use crate::error::{Error, Result, Warning};
 use crate::joint::JointKind;
 
+/// How far (rad or m) a joint value may be past a position limit and still count as within it,
+/// in [`Model::within_limits`] and the closed-form solvers' limit checks: a value computed at a
+/// limit (an IK solution for a pose generated there) lands within a few ulps of it, on either side.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
 /// A model with the warnings found while building it (e.g. meshes that are not there, an
 /// inertia that no rigid body has); see [`WarningKind`](crate::WarningKind) for what each kind means.
 #[derive(Clone, Debug, PartialEq)]
@@ -522,9 +527,9 @@ impl Model {
     }
 
     /// `true` if `q` (len [`nq`](Self::nq)) is within every limit (see
-    /// [`limit_violations`](Self::limit_violations), tolerance 1e-12).
+    /// [`limit_violations`](Self::limit_violations), with [`LIMIT_TOLERANCE`]).
     pub fn within_limits(&self, q: &[f64]) -> bool {
-        self.limit_violations(q, 1e-12).is_empty()
+        self.limit_violations(q, LIMIT_TOLERANCE).is_empty()
     }
 
     /// World pose `X_WF` of frame `frame` at `q` (len [`nq`](Self::nq)), composing

@@ -99,16 +99,19 @@ pub enum Spec<'a> {
 }
 
 impl<'a> Spec<'a> {
-    /// The one rule: a name ending in `.json` is a DH table; an existing file, a path with a `/`
-    /// or a name ending in `.urdf` or `.xacro` is a URDF file; anything else is a built-in name.
+    /// The one rule: a name ending in `.json` is a DH table; a name with a path separator or an
+    /// extension (`robot.urdf`, `./puma560`) is a URDF file; a bare name is a built-in robot when
+    /// there is one of that name (a file of the same name in the current directory does not
+    /// replace it: write `./NAME` for the file), else a URDF file when one exists, else an
+    /// unknown built-in name.
     pub fn parse(spec: &'a str) -> Spec<'a> {
         let path = Path::new(spec);
+        let has_separator = spec.contains('/') || spec.contains(std::path::MAIN_SEPARATOR);
         if spec.ends_with(".json") {
             Spec::DhTable(path)
-        } else if path.is_file()
-            || spec.contains('/')
-            || spec.ends_with(".urdf")
-            || spec.ends_with(".xacro")
+        } else if has_separator
+            || path.extension().is_some()
+            || (robot(spec).is_err() && path.exists())
         {
             Spec::Urdf(path)
         } else {
@@ -137,9 +140,7 @@ pub struct LoadedSpec {
 pub fn load_spec(spec: &str, options: &UrdfOptions) -> Result<LoadedSpec> {
     match Spec::parse(spec) {
         Spec::DhTable(path) => {
-            let io =
-                |e: std::io::Error| Error::Io { path: spec.to_owned(), message: e.to_string() };
-            let text = std::fs::read_to_string(path).map_err(io)?;
+            let text = crate::read_text_file(path, options.file_limit())?;
             let table = DhTable::from_json(&text, spec)?;
             let loaded = Model::with_warnings(table.to_description(), options.root)?;
             let loaded = if options.strict { loaded.deny_warnings(spec)? } else { loaded };
@@ -165,4 +166,45 @@ pub fn load_spec(spec: &str, options: &UrdfOptions) -> Result<LoadedSpec> {
 pub fn dh_table(name: &str) -> Result<Option<DhTable>> {
     let r = robot(name)?;
     r.dh.map(|text| DhTable::from_json(text, &format!("robots/{}.dh.json", r.name))).transpose()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_built_in_name_wins_over_a_file_of_that_name_unless_the_path_says_file() {
+        // Regression (issue 14): a file named like a built-in robot in the current directory
+        // silently replaced the built-in.
+        let dir = std::env::temp_dir().join(format!("linkwork-spec-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("puma560");
+        std::fs::write(&file, "<robot name=\"impostor\"><link name=\"a\"/></robot>").unwrap();
+        assert_eq!(Spec::parse("puma560"), Spec::BuiltIn("puma560"));
+        let path = file.to_str().unwrap();
+        assert_eq!(Spec::parse(path), Spec::Urdf(Path::new(path)));
+        assert_eq!(Spec::parse("./puma560"), Spec::Urdf(Path::new("./puma560")));
+        assert_eq!(Spec::parse("arm.urdf"), Spec::Urdf(Path::new("arm.urdf")));
+        assert_eq!(Spec::parse("arm.json"), Spec::DhTable(Path::new("arm.json")));
+        assert_eq!(Spec::parse("nonesuch"), Spec::BuiltIn("nonesuch"));
+        assert!(matches!(
+            load_spec("nonesuch", &UrdfOptions::default()),
+            Err(Error::UnknownRobot { .. })
+        ));
+        let loaded = load_spec(path, &UrdfOptions::default()).unwrap();
+        assert_eq!(loaded.loaded.model.name(), "impostor");
+    }
+
+    #[test]
+    fn input_files_above_the_limit_or_not_regular_are_refused() {
+        let options = UrdfOptions { max_file_bytes: Some(10), ..UrdfOptions::default() };
+        let dir = std::env::temp_dir().join(format!("linkwork-limit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("arm.urdf");
+        std::fs::write(&file, "<robot name=\"r\"><link name=\"a\"/></robot>").unwrap();
+        let e = load_spec(file.to_str().unwrap(), &options).unwrap_err();
+        assert!(matches!(e, Error::FileTooLarge { limit: 10, .. }), "{e}");
+        let e = load_spec(dir.to_str().unwrap(), &UrdfOptions::default()).unwrap_err();
+        assert!(matches!(e, Error::NotAFile { .. }), "{e}");
+    }
 }

@@ -172,7 +172,7 @@ pub enum Error {
 /// Formats a number for a message: plainly when it reads well that way (`0.25`, `-1`, `NaN`),
 /// in scientific notation when it is very small or very large (`1e-200`, not 200 digits).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Num(pub(crate) f64);
+pub struct Num(pub f64);
 
 impl core::fmt::Display for Num {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {

@@ -23,9 +23,6 @@ pub const ROTATION_TOLERANCE: f64 = 1e-6;
 /// orthonormal" stops meaning anything and the projection would not be the nearest rotation.
 pub const MAX_ROTATION_TOLERANCE: f64 = 1e-2;
 
-/// Below this length (after the finite check) an axis counts as zero and cannot be normalised.
-pub const AXIS_EPSILON: f64 = 1e-12;
-
 /// Elementary rotation about x by `angle` (rad), the notes' R_{x,φ}:
 ///
 /// ```text
@@ -74,8 +71,9 @@ pub fn rot_z(angle: f64) -> Rotation3<f64> {
 /// Checks a user's axis and normalises it.
 ///
 /// # Errors
-/// [`Error::NotFinite`] for a NaN or infinite component, [`Error::ZeroAxis`] for a vector shorter
-/// than [`AXIS_EPSILON`].
+/// [`Error::NotFinite`] for a NaN or infinite component, [`Error::ZeroAxis`] for the zero vector.
+/// Any other length is normalised exactly (an axis of length 1e-300 included): the vector is
+/// scaled by its largest component before its norm is taken.
 pub fn unit_axis(axis: &Vector3<f64>) -> Result<Unit<Vector3<f64>>> {
     ensure_all_finite("axis", axis.as_slice())?;
     // Scaling by the largest component first keeps the norm finite for huge axes and exact for
@@ -83,7 +81,7 @@ pub fn unit_axis(axis: &Vector3<f64>) -> Result<Unit<Vector3<f64>>> {
     let largest = axis.amax();
     let scaled = if largest > 0.0 { axis / largest } else { *axis };
     let norm = scaled.norm() * largest;
-    if norm.is_nan() || norm < AXIS_EPSILON {
+    if largest == 0.0 || norm.is_nan() {
         return Err(Error::ZeroAxis { axis: [axis.x, axis.y, axis.z] });
     }
     Ok(Unit::new_normalize(scaled))
@@ -331,15 +329,13 @@ mod tests {
 
     #[test]
     fn huge_and_tiny_axes_are_normalised_exactly() {
-        for scale in [1e-11, 1e200, 1e307, f64::MAX] {
+        // Regression (issue 14): an axis of length 1e-15 was refused as "zero length" although
+        // the docs promise any non-zero length.
+        for scale in [1e-300, 1e-15, 1e-11, 1e200, 1e307, f64::MAX, f64::MIN_POSITIVE * 1e-10] {
             let r = rot_axis(&(Vector3::new(1.0, 1.0, 1.0) * scale), 1.0).unwrap();
             let unit = rot_axis(&Vector3::new(1.0, 1.0, 1.0), 1.0).unwrap();
             assert!((r.matrix() - unit.matrix()).abs().max() < 1e-15, "{scale}");
         }
-        assert!(matches!(
-            rot_axis(&Vector3::new(1e-13, 0.0, 0.0), 1.0),
-            Err(Error::ZeroAxis { .. })
-        ));
     }
 
     #[test]

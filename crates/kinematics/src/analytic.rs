@@ -10,7 +10,7 @@ mod ur;
 pub use closed_form::ClosedForm;
 pub use planar::{Planar2R, Planar3R, PlanarSolution};
 pub use spherical::{ArmConfiguration, Solutions, SphericalWristArm, WristSolution};
-pub use ur::UrArm;
+pub use ur::{UrArm, WRIST_SINGULAR_TOLERANCE};
 
 use linkwork_geometry::trig::{atan2, sin_cos};
 use linkwork_geometry::{Pose, Rotation3, Rpy};
@@ -55,8 +55,49 @@ pub(crate) fn wrap(x: f64) -> f64 {
     }
 }
 
+/// How far a closed-form solution's pose may be from the target and still be a solution: 1e-6 m
+/// per metre of the arm's size (at least 1 m) and 1e-6 rad. An exact branch is off by ~1e-15; a
+/// branch further off came from rounding at the workspace's edge or from overflow, and is
+/// dropped (so that no "solution" is ever returned that does not reach the target).
+pub const RESIDUAL_TOLERANCE: f64 = 1e-6;
+
+/// Keeps the solutions whose pose by `forward` is within [`RESIDUAL_TOLERANCE`] of `target`
+/// (`size`: the arm's size, m); [`Error::Unreachable`] with the best residual when none is.
+pub(crate) fn keep_reaching(
+    solutions: Solutions,
+    target: &Pose,
+    size: f64,
+    forward: impl Fn(&[f64; 6]) -> Pose,
+) -> Result<Solutions> {
+    let position_tolerance = RESIDUAL_TOLERANCE * size.max(1.0);
+    let mut kept = Solutions::empty();
+    let mut best = (f64::INFINITY, f64::INFINITY);
+    for s in solutions.as_slice() {
+        let (dp, dr) = forward(&s.q).distance(target);
+        if dp <= position_tolerance && dr <= RESIDUAL_TOLERANCE {
+            kept.push(*s);
+        } else if dp.is_finite() && dp + dr < best.0 + best.1 {
+            best = (dp, dr);
+        }
+    }
+    if kept.is_empty() {
+        return Err(Error::Unreachable {
+            reason: if best.0.is_finite() {
+                format!(
+                    "no branch reaches the target: the closest is off by {:.3e} m and {:.3e} rad",
+                    best.0, best.1
+                )
+            } else {
+                "the target is out of the arm's reach".into()
+            },
+        });
+    }
+    Ok(kept)
+}
+
 /// Shifts revolute values by ±2π into `limits` where possible; `true` if every value is then
-/// within its limits.
+/// within its limits, compared with [`LIMIT_TOLERANCE`](linkwork_description::LIMIT_TOLERANCE)
+/// (a value past a limit by no more than that is set to the limit).
 pub(crate) fn shift_into_limits(
     mut q: [f64; 6],
     limits: &[[f64; 2]; 6],
@@ -64,16 +105,21 @@ pub(crate) fn shift_into_limits(
 ) -> ([f64; 6], bool) {
     let two_pi = 2.0 * core::f64::consts::PI;
     let mut ok = true;
+    let tol = linkwork_description::LIMIT_TOLERANCE;
     for i in 0..6 {
         let [lo, hi] = limits[i];
         if q[i] >= lo && q[i] <= hi {
             continue;
         }
+        if q[i] >= lo - tol && q[i] <= hi + tol {
+            q[i] = q[i].clamp(lo, hi);
+            continue;
+        }
         match [q[i] - two_pi, q[i] + two_pi]
             .into_iter()
-            .find(|v| revolute[i] && *v >= lo && *v <= hi)
+            .find(|v| revolute[i] && *v >= lo - tol && *v <= hi + tol)
         {
-            Some(v) => q[i] = v,
+            Some(v) => q[i] = v.clamp(lo, hi),
             None => ok = false,
         }
     }
@@ -108,12 +154,18 @@ pub(crate) fn nearest_of(
 /// `θ = 2·atan2(b ± sqrt(a² + b² − c²), a + c)` so that `a + c = 0` (θ = π) needs no special case.
 /// Two solutions (equal when tangent), or none when `|c| > sqrt(a² + b²)` by more than `1e-12`
 /// relative (a value just past it, from rounding, is clamped).
+///
+/// Inputs whose squares overflow (|c| ≈ 1e200 from a target far out of reach) or that are not
+/// finite have no solution: the comparison is made on `|c|` against `sqrt(a² + b²)`, never on
+/// differences of infinities.
 pub fn solve_trig(a: f64, b: f64, c: f64) -> Option<[f64; 2]> {
-    let r2 = a * a + b * b;
-    let disc = r2 - c * c;
-    if r2 == 0.0 || disc < -1e-12 * r2.max(c * c) {
+    let r = a.hypot(b);
+    if !(r > 0.0 && r.is_finite() && c.abs() <= r * (1.0 + 1e-12)) {
         return None;
     }
+    let r2 = r * r;
+    // a² + b² − c² as (r − |c|)(r + |c|): no overflow, no cancellation of two large squares.
+    let disc = (r - c.abs()) * (r + c.abs());
     let root = disc.max(0.0).sqrt();
     if (a + c).abs() <= 1e-15 * r2.sqrt() {
         // The quadratic in t degenerates: t = ∞ (θ = π) and the root of −2b·t + (c − a) = 0.

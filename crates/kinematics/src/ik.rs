@@ -284,6 +284,14 @@ impl IkSolver {
     /// A solver for `model` with `options` (checked by [`IkOptions::validate`]).
     pub fn new(model: &Model, options: IkOptions) -> Result<Self> {
         options.validate()?;
+        if model.nv() == 0 {
+            return Err(Error::Unsupported {
+                reason: format!(
+                    "\"{}\" has no moving joints: inverse kinematics has nothing to solve for",
+                    model.name()
+                ),
+            });
+        }
         let (nq, nv) = (model.nq(), model.nv());
         let hessian = match options.null_space {
             NullSpace::Manipulability { .. } => vec![Matrix6xX::zeros(nv); nv],
@@ -327,11 +335,11 @@ impl IkSolver {
     /// solver's own random sequence, so repeated solves differ unless the solver is rebuilt.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a NaN or infinite target or seed entry.
-    ///
-    /// # Panics
-    /// If `seed` does not have length nq, `frame` is out of range or `model` is not the model the
-    /// solver was built for (different nq or nv).
+    /// [`Error::NotFinite`] for a NaN or infinite target or seed entry; [`Error::Dimension`] for
+    /// a seed whose length is not nq, or a `model` whose nq or nv differ from the solver's;
+    /// [`Error::Index`] for a frame out of range; [`Error::Unsupported`] for a frame no joint
+    /// moves; [`Error::Unreachable`] for a target farther (over the kept axes) from the chain's
+    /// first joint than the chain's [`reach_bound`](crate::reachable::reach_bound).
     pub fn solve(
         &mut self,
         model: &Model,
@@ -339,21 +347,41 @@ impl IkSolver {
         target: &Pose,
         seed: &[f64],
     ) -> Result<IkReport> {
-        assert_eq!(seed.len(), self.q.len(), "the seed must have length nq = {}", self.q.len());
-        assert_eq!(
-            model.nv(),
-            self.dq.len(),
-            "the solver was built for a model with nv = {}",
-            self.dq.len()
-        );
-        assert!(
-            frame < model.frames().len(),
-            "frame index {frame} out of range ({} frames)",
-            model.frames().len()
-        );
+        let dimension = |what: &str, expected: usize, found: usize| {
+            Err(Error::Dimension { what: what.to_owned(), expected, found })
+        };
+        if model.nq() != self.q.len() {
+            return dimension(
+                "the model's q (the solver was built for another)",
+                self.q.len(),
+                model.nq(),
+            );
+        }
+        if model.nv() != self.dq.len() {
+            return dimension(
+                "the model's v (the solver was built for another)",
+                self.dq.len(),
+                model.nv(),
+            );
+        }
+        if seed.len() != self.q.len() {
+            return dimension("seed", self.q.len(), seed.len());
+        }
+        if frame >= model.frames().len() {
+            return Err(Error::Index { what: "frame", index: frame, len: model.frames().len() });
+        }
         ensure_finite("seed", seed)?;
         ensure_finite("target translation", target.translation.as_slice())?;
         ensure_finite("target rotation", target.rotation.matrix().as_slice())?;
+        if model.frame(frame).parent_joint == 0 {
+            return Err(Error::Unsupported {
+                reason: format!(
+                    "frame \"{}\" is fixed to the world: no joint moves it",
+                    model.frame(frame).name
+                ),
+            });
+        }
+        self.check_reach(model, frame, target)?;
         let start = Instant::now();
         self.seed.copy_from_slice(seed);
         self.found.clear();
@@ -397,6 +425,27 @@ impl IkSolver {
             restarts: attempts - 1,
             solutions,
         })
+    }
+
+    /// [`Error::Unreachable`] when the target's position (over the kept axes) is farther from
+    /// the chain's first joint than the chain can reach.
+    fn check_reach(&self, model: &Model, frame: usize, target: &Pose) -> Result<()> {
+        let Some(bound) = crate::reachable::reach_bound(model, frame) else { return Ok(()) };
+        let d = target.translation - bound.centre;
+        let kept: f64 = (0..3).filter(|&k| self.options.mask[k]).map(|k| d[k] * d[k]).sum();
+        let distance = kept.sqrt();
+        // A margin for rounding: a target exactly at full stretch stays reachable.
+        if distance > bound.radius * (1.0 + 1e-9) + 1e-9 {
+            return Err(Error::Unreachable {
+                reason: format!(
+                    "the target is {} m from the first joint of frame \"{}\"'s chain, which reaches at most {} m",
+                    crate::error::metres(distance),
+                    model.frame(frame).name,
+                    crate::error::metres(bound.radius)
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// The configuration of the last [`solve`](Self::solve) (len nq).
@@ -698,6 +747,9 @@ pub fn project_into_limits(model: &Model, q: &mut [f64]) {
     let (lo, hi) = (model.lower_limits(), model.upper_limits());
     for j in model.joints() {
         let i = j.idx_q;
+        if !matches!(j.kind, JointKind::Revolute(_) | JointKind::Prismatic(_)) {
+            continue;
+        }
         let (l, h) = (lo[i], hi[i]);
         match j.kind {
             JointKind::Revolute(_) if q[i] < l || q[i] > h => {

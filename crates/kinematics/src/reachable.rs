@@ -29,6 +29,58 @@ pub struct Reach {
     pub min: f64,
 }
 
+/// A sphere that holds every position a frame's origin can take (world frame, m): the origin
+/// stays within `radius` of `centre`, the world position of the first joint that moves it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReachBound {
+    /// The origin of the topmost moving joint of the frame's chain (m, world), which no joint
+    /// moves (a revolute joint turns about it, a prismatic one's travel is in the radius).
+    pub centre: Vector3<f64>,
+    /// The sum of the chain's link offsets below it and the prismatic travels (m).
+    pub radius: f64,
+}
+
+/// The [`ReachBound`] of frame `frame` (an index into `model.frames()`): an upper bound of its
+/// reach computed from the model's placements, exact for a chain whose links can all line up.
+/// `None` when no bound exists: a planar or free-flyer joint, or a prismatic joint without
+/// finite limits, in the chain; or a frame that no joint moves (it has one position).
+///
+/// # Panics
+/// If `frame` is out of range.
+pub fn reach_bound(model: &Model, frame: usize) -> Option<ReachBound> {
+    use linkwork_description::JointKind;
+    let f = model.frame(frame);
+    // From the frame up to the root (allocation-free: the IK solver calls this per solve). Each
+    // joint's placement is a link offset, except the topmost joint's, which is the centre.
+    let mut radius = f.placement.translation.norm();
+    let mut j = f.parent_joint;
+    if j == 0 {
+        return None;
+    }
+    loop {
+        let joint = model.joint(j);
+        match joint.kind {
+            JointKind::Revolute(_) | JointKind::Continuous(_) | JointKind::Universe => {}
+            JointKind::Prismatic(_) => {
+                let (lo, hi) =
+                    (model.lower_limits()[joint.idx_q], model.upper_limits()[joint.idx_q]);
+                let travel = lo.abs().max(hi.abs());
+                if !travel.is_finite() {
+                    return None;
+                }
+                radius += travel;
+            }
+            JointKind::Planar { .. } | JointKind::FreeFlyer => return None,
+        }
+        if joint.parent == 0 {
+            // The placements above the topmost joint are fixed: its origin is the centre.
+            return Some(ReachBound { centre: joint.placement.translation, radius });
+        }
+        radius += joint.placement.translation.norm();
+        j = joint.parent;
+    }
+}
+
 /// Samples `samples` configurations uniformly within the limits (`rng`) and records where frame
 /// `frame`'s origin is.
 ///
@@ -232,7 +284,12 @@ pub fn dexterity(
     let mut reached = 0;
     for _ in 0..orientations {
         let target = Pose::new(rng.rotation(), *point);
-        let report = solver.solve(model, frame, &target, &seed)?;
+        let report = match solver.solve(model, frame, &target, &seed) {
+            Ok(report) => report,
+            // Beyond the chain's reach: no orientation is reached there.
+            Err(Error::Unreachable { .. }) => return Ok(0.0),
+            Err(e) => return Err(e),
+        };
         if report.converged {
             reached += 1;
             // The next orientation starts from this solution: neighbours in SO(3) are not, but a

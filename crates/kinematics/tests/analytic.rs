@@ -182,3 +182,75 @@ fn singular_unreachable_and_unsupported_cases() {
     }
     let _ = robots::load("puma560", &UrdfOptions::default()).unwrap();
 }
+
+#[test]
+fn ur5_at_its_singular_wrist_gives_the_flagged_family_exactly() {
+    // Regression (issue 14): UR5 IK at its wrist singularity returned 4 branches with 5e-10 m
+    // error and `wrist_singular` false.
+    let table = robots::dh_table("ur5").unwrap().unwrap();
+    let arm = UrArm::from_dh(&table).unwrap();
+    let mut rng = Rng::seed_from_u64(41);
+    for _ in 0..200 {
+        let mut q = random_q(&mut rng, &table);
+        // θ₅ = q₅ + offset₅ at 0 or π: axes 4 and 6 aligned.
+        let theta5 = if rng.uniform() < 0.5 { 0.0 } else { PI };
+        q[4] = theta5 - table.links[4].offset;
+        let target = arm.forward(&q);
+        let sols = arm.solve(&target).unwrap();
+        // The shoulder branch of q has the singular wrist (one member per elbow); the other
+        // shoulder branch need not.
+        for s in sols.as_slice() {
+            assert!(pose_error(&arm.forward(&s.q), &target) < 1e-12, "{s:?}");
+        }
+        let flagged = sols.as_slice().iter().filter(|s| s.wrist_singular).count();
+        assert!((1..=4).contains(&flagged), "{flagged} of {}", sols.len());
+    }
+    // Positive control: away from the singularity no solution is flagged.
+    let q = [0.3, -1.0, 1.2, -0.5, 0.7, 0.4];
+    let sols = arm.solve(&arm.forward(&q)).unwrap();
+    assert_eq!(sols.len(), 8);
+    assert!(sols.as_slice().iter().all(|s| !s.wrist_singular));
+}
+
+#[test]
+fn closed_forms_never_return_a_solution_that_misses_the_target() {
+    // Regression (issue 14): `ik puma560 --xyz-rpy 1e100 0 0 0 0 0` gave a "solution" 1e100 m
+    // off (the trigonometric equation compared infinities).
+    let puma = SphericalWristArm::from_dh(&robots::dh_table("puma560").unwrap().unwrap()).unwrap();
+    let ur5 = UrArm::from_dh(&robots::dh_table("ur5").unwrap().unwrap()).unwrap();
+    for x in [1e100, 1e154, 1e200, 1e300, -1e300, 1e10] {
+        let far = Pose::translation_xyz(x, 0.0, 0.0);
+        let err = puma.solve(&far).unwrap_err();
+        assert!(matches!(err, Error::Unreachable { .. }), "{x}: {err}");
+        assert!(!err.to_string().contains("0000000000"), "{err}");
+        let err = ur5.solve(&far).unwrap_err();
+        assert!(matches!(err, Error::Unreachable { .. }), "{x}: {err}");
+    }
+    assert!(linkwork_kinematics::analytic::solve_trig(1.0, 0.0, 1e200).is_none());
+    assert!(linkwork_kinematics::analytic::solve_trig(1e200, 0.0, 1e200).is_some());
+    assert!(linkwork_kinematics::analytic::solve_trig(f64::NAN, 0.0, 0.0).is_none());
+}
+
+#[test]
+fn a_pose_generated_at_a_joint_limit_is_within_the_limits() {
+    // Regression (issue 14): IK at a pose exactly at the joint limits marked the matching branch
+    // `within_limits: false` (q5 = 1.7453292519943298 against 1.7453292519943295).
+    let table = robots::dh_table("puma560").unwrap().unwrap();
+    let arm = SphericalWristArm::from_dh(&table).unwrap();
+    let limits: Vec<[f64; 2]> = table.links.iter().map(|l| l.qlim.unwrap()).collect();
+    let mut hits = 0;
+    for (k, range) in limits.iter().enumerate() {
+        for &limit in range {
+            let mut q = [0.3, -0.4, 0.5, 0.2, 0.6, -0.3];
+            q[k] = limit;
+            let target = arm.forward(&q);
+            let sols = arm.solve(&target).unwrap();
+            let same = sols.as_slice().iter().find(|s| same_configuration(&s.q, &q));
+            if let Some(s) = same {
+                hits += 1;
+                assert!(s.within_limits, "joint {k} at {limit}: {s:?}");
+            }
+        }
+    }
+    assert!(hits >= 10, "{hits} of 12 limit poses found their branch");
+}

@@ -261,14 +261,15 @@ fn all_solutions_of_the_puma_are_its_closed_form_ones() {
 fn budgets_bound_the_attempts() {
     let model = load("puma560");
     let tool = model.link_frame("tool").unwrap();
-    let far = Pose::from_translation(Vector3::new(3.0, 0.0, 0.0));
+    // Within the reach bound (1.0 m from the shoulder, the arm reaches ≈ 0.86 m) but not
+    // reachable: every attempt is tried, and the best iterate stretches towards the target.
+    let far = Pose::from_translation(Vector3::new(1.0, 0.0, 0.0));
     let mut solver =
         IkSolver::new(&model, IkOptions { max_attempts: 7, ..IkOptions::default() }).unwrap();
     let report = solver.solve(&model, tool, &far, &model.neutral()).unwrap();
     assert!(!report.converged);
     assert_eq!(report.restarts, 6);
-    // Unreachable: the best iterate stretches towards the target (reach ≈ 0.86 m).
-    assert!(report.position_error > 2.0 && report.position_error < 2.3, "{report:?}");
+    assert!(report.position_error > 0.1 && report.position_error < 0.5, "{report:?}");
     assert!(solver.solution().iter().all(|v| v.is_finite()));
     let timed = IkOptions { time_budget: Some(Duration::ZERO), ..IkOptions::default() };
     let mut solver = IkSolver::new(&model, timed).unwrap();
@@ -331,12 +332,59 @@ fn bad_input_is_an_error() {
 }
 
 #[test]
-#[should_panic(expected = "the seed must have length nq = 6")]
-fn a_wrong_seed_length_is_a_caller_bug() {
+fn a_wrong_seed_length_or_frame_index_is_a_typed_error() {
     let model = load("ur5");
     let tool = model.link_frame("tool").unwrap();
     let mut solver = IkSolver::new(&model, IkOptions::default()).unwrap();
-    let _ = solver.solve(&model, tool, &Pose::identity(), &[0.0; 5]);
+    let err = solver.solve(&model, tool, &Pose::identity(), &[0.0; 5]).unwrap_err();
+    assert!(matches!(err, Error::Dimension { expected: 6, found: 5, .. }), "{err}");
+    let err = solver.solve(&model, 10_000, &Pose::identity(), &[0.0; 6]).unwrap_err();
+    assert!(matches!(err, Error::Index { what: "frame", index: 10_000, .. }), "{err}");
+    let panda = load("panda");
+    let err = solver.solve(&panda, 0, &Pose::identity(), &[0.0; 7]).unwrap_err();
+    assert!(matches!(err, Error::Dimension { .. }), "{err}");
+}
+
+#[test]
+fn a_robot_without_moving_joints_or_a_fixed_frame_is_a_typed_error() {
+    // Regression (issue 14): `linkwork ik` on a URDF with only fixed joints panicked with an
+    // index out of bounds in project_into_limits.
+    let text = r#"<robot name="fixedbot"><link name="base"/><link name="tool"/>
+        <joint name="j" type="fixed"><parent link="base"/><child link="tool"/></joint></robot>"#;
+    let model = linkwork_description::urdf::read_urdf_str(text, "fixed.urdf", &Default::default())
+        .unwrap()
+        .model;
+    let mut q = model.neutral();
+    linkwork_kinematics::ik::project_into_limits(&model, &mut q);
+    let err = IkSolver::new(&model, IkOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("no moving joints"), "{err}");
+    let ur5 = load("ur5");
+    let base = ur5.link_frame("base").unwrap();
+    let mut solver = IkSolver::new(&ur5, IkOptions::default()).unwrap();
+    let err = solver.solve(&ur5, base, &Pose::identity(), &ur5.neutral()).unwrap_err();
+    assert!(err.to_string().contains("fixed to the world"), "{err}");
+}
+
+#[test]
+fn a_target_beyond_the_reach_bound_is_unreachable_for_every_robot() {
+    // Regression (issue 14): `ik puma560 --xyz-rpy 1e100 0 0 0 0 0` said "solved" with a
+    // position error of 1e100.
+    for name in ["puma560", "ur5", "panda", "stanford", "lwr4", "pa10_7c", "scara", "planar2r"] {
+        let model = load(name);
+        let tool = model.link_frame("tool").unwrap();
+        let mut solver = IkSolver::new(&model, IkOptions::default()).unwrap();
+        for x in [1e100, 1e200, 1e300, 50.0] {
+            let far = Pose::from_translation(Vector3::new(x, 0.0, 0.0));
+            let err = solver.solve(&model, tool, &far, &model.neutral()).unwrap_err();
+            assert!(matches!(err, Error::Unreachable { .. }), "{name} {x}: {err}");
+            assert!(!err.to_string().contains("0000000000"), "{err}");
+        }
+        // Positive control: a pose the robot reaches is not refused by the bound.
+        let mut data = Data::new(&model);
+        let q = model.random_configuration(&mut Rng::seed_from_u64(5));
+        let target = pose_of(&model, &mut data, &q, tool);
+        assert!(solver.solve(&model, tool, &target, &model.neutral()).is_ok(), "{name}");
+    }
 }
 
 #[test]

@@ -7,6 +7,7 @@
 
 use crate::error::{Error, Result, ensure_duration, ensure_finite};
 use crate::polynomial::Polynomial;
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
@@ -59,7 +60,10 @@ impl Bezier {
         let d1 = derive(control);
         let d2 = derive(&d1);
         let d3 = derive(&d2);
-        Ok(Bezier { levels: [control.to_vec(), d1, d2, d3], duration })
+        representable(
+            Bezier { levels: [control.to_vec(), d1, d2, d3], duration },
+            "the Bézier curve",
+        )
     }
 
     /// The degree `k`.

@@ -13,6 +13,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result, ensure_finite};
 use crate::polynomial::Polynomial;
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 
 /// The highest order (degree + 1) supported: evaluation works in fixed stack buffers.
@@ -254,7 +255,7 @@ impl BSpline {
                 levels.last().map(|(b, c)| derivative(b, c)).unwrap_or_else(|| unreachable!());
             levels.push((b, c));
         }
-        Ok(BSpline { levels })
+        representable(BSpline { levels }, "the B-spline")
     }
 
     /// Interpolates `data` (each len n) at parameters `times` (strictly increasing) with order
@@ -271,7 +272,11 @@ impl BSpline {
         if order < 2 || order > m {
             return Err(sequence(
                 "order",
-                format!("must be in 2..={m} (the data points), got {order}"),
+                format!(
+                    "{order} (degree {}) needs at least {order} data points and {m} are given; \
+                     the order must be 2 to {m} (2 linear, 3 quadratic, 4 cubic)",
+                    order.saturating_sub(1)
+                ),
             ));
         }
         let mut knots = vec![times[0]; order];

@@ -1,5 +1,7 @@
 //! The crate's one error type.
 
+use linkwork_geometry::Num;
+
 /// Result alias of this crate.
 pub type Result<T, E = Error> = core::result::Result<T, E>;
 
@@ -8,7 +10,7 @@ pub type Result<T, E = Error> = core::result::Result<T, E>;
 #[non_exhaustive]
 pub enum Error {
     /// A value that must be finite is not.
-    #[error("{what} is not finite: {value}")]
+    #[error("{what} is not finite: {}", Num(*value))]
     NotFinite {
         /// Which value, e.g. `q0[3]`.
         what: String,
@@ -16,7 +18,7 @@ pub enum Error {
         value: f64,
     },
     /// A limit (velocity, acceleration, jerk, torque) or a duration that must be positive is not.
-    #[error("{what} must be positive and finite, got {value}")]
+    #[error("{what} must be positive and finite, got {}", Num(*value))]
     NotPositive {
         /// Which limit, e.g. `max_velocity[2]` or `duration`.
         what: String,
@@ -95,6 +97,33 @@ pub enum Error {
         parameter: f64,
         /// Why, with the numbers.
         reason: String,
+    },
+    /// A trajectory whose values cannot be represented: the inputs are finite, but a
+    /// coefficient, a derivative or a duration computed from them overflows f64 (a distance of
+    /// 1e300 rad, a duration of 1e-300 s).
+    #[error("{what} overflows: {reason}")]
+    Overflow {
+        /// Which trajectory and part, e.g. `joint 0's jerk on piece 2`.
+        what: String,
+        /// Which inputs make it so, and what would be valid.
+        reason: String,
+    },
+    /// A sampled series that would hold more values than the limit.
+    #[error(
+        "{} samples of {dimension} coordinates exceed the limit of {} values per quantity; use dt ≥ {}",
+        Num(*samples),
+        Num(*limit),
+        Num(*min_dt)
+    )]
+    TooManySamples {
+        /// The samples asked for (duration / dt + 1).
+        samples: f64,
+        /// Coordinates per sample.
+        dimension: usize,
+        /// The limit on samples × coordinates.
+        limit: f64,
+        /// The smallest period within the limit (s).
+        min_dt: f64,
     },
     /// Knots or times that must increase do not, or a sequence is too short.
     #[error("{what}: {reason}")]

@@ -14,6 +14,7 @@ use rsruckig::prelude::{
 };
 
 use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 use crate::trapezoid::Synchronization;
@@ -55,8 +56,26 @@ pub struct JerkLimits {
 
 /// Ruckig's error as ours: [`Error::Infeasible`] naming the joint where its message names a
 /// degree of freedom (without the input dump it appends), else [`Error::Sequence`].
-fn ruckig_failure(error: &rsruckig::prelude::RuckigError) -> Error {
+fn ruckig_failure(error: &rsruckig::prelude::RuckigError, limits: &JerkLimits) -> Error {
     let message = error.to_string();
+    if message.contains("Calculator error") {
+        // Ruckig's root finding fails on limits far from 1; say which and what to do.
+        let all = limits.velocity.iter().chain(&limits.acceleration).chain(&limits.jerk);
+        let (lo, hi) = all.fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        let joint = ["DoF ", "dof: "].iter().find_map(|key| {
+            let rest = &message[message.find(key)? + key.len()..];
+            rest.chars().take_while(char::is_ascii_digit).collect::<String>().parse().ok()
+        });
+        return Error::Infeasible {
+            joint: joint.unwrap_or(0),
+            reason: format!(
+                "Ruckig's profile calculation failed; the limits span {} to {}, and limits far \
+                 from 1 (beyond about 1e-6 … 1e9) are outside its numerics: rescale the units",
+                linkwork_geometry::Num(lo),
+                linkwork_geometry::Num(hi)
+            ),
+        };
+    }
     let message = message.split(" input:").next().unwrap_or(&message).trim_end_matches(',');
     let joint = ["DoF ", "dof: "].iter().find_map(|key| {
         let rest = &message[message.find(key)? + key.len()..];
@@ -86,6 +105,8 @@ thread_local! {
 pub struct JerkLimited {
     profiles: Profiles<0>,
     dim: usize,
+    /// The synchronisation achieved (phase sync falls back to time sync where it cannot hold).
+    synchronization: Synchronization,
 }
 
 impl core::fmt::Debug for JerkLimited {
@@ -156,6 +177,7 @@ impl JerkLimited {
         if n == 0 {
             return Err(Error::Dimension { what: "start position".into(), expected: 1, found: 0 });
         }
+        let requested = sync;
         let sync = match sync {
             Synchronization::None => RuckigSync::None,
             Synchronization::Time => RuckigSync::Time,
@@ -186,9 +208,16 @@ impl JerkLimited {
                 input.max_jerk[k] = limits.jerk[k];
             }
             input.synchronization = sync;
-            planner.ruckig.calculate(&planner.input, &mut profiles).map_err(|e| ruckig_failure(&e))
+            planner
+                .ruckig
+                .calculate(&planner.input, &mut profiles)
+                .map_err(|e| ruckig_failure(&e, limits))
         })?;
-        Ok(JerkLimited { profiles, dim: n })
+        let mut motion = JerkLimited { profiles, dim: n, synchronization: requested };
+        if requested == Synchronization::Phase && !motion.in_phase() {
+            motion.synchronization = Synchronization::Time;
+        }
+        representable(motion, "the jerk-limited motion")
     }
 
     /// From rest at `q0` to rest at `q1`: per joint the seven-phase S-curve, synchronised.
@@ -202,6 +231,27 @@ impl JerkLimited {
         sync: Synchronization,
     ) -> Result<Self> {
         Self::new(&State::at_rest(q0), &State::at_rest(q1), limits, sync)
+    }
+
+    /// The synchronisation the motion has: the one asked for, except that
+    /// [`Synchronization::Phase`] becomes [`Synchronization::Time`] when the joints cannot stay
+    /// in phase (states not on one straight line in joint space, as from rest to rest; Ruckig
+    /// then synchronises the arrival time only). Callers that asked for phase sync should say
+    /// so when it did not hold.
+    pub fn synchronization(&self) -> Synchronization {
+        self.synchronization
+    }
+
+    /// Whether every moving joint has the same phase durations (phase synchronised).
+    fn in_phase(&self) -> bool {
+        let Some(profiles) = self.profiles.get_profiles().first() else { return true };
+        let tolerance = 1e-9 * self.duration().max(1.0);
+        let moving: Vec<&[f64; 7]> = profiles
+            .iter()
+            .filter(|p| p.t.iter().any(|&t| t > tolerance) && p.p.first() != p.p.last())
+            .map(|p| &p.t)
+            .collect();
+        moving.windows(2).all(|w| w[0].iter().zip(w[1]).all(|(a, b)| (a - b).abs() <= tolerance))
     }
 
     /// Per joint, the durations (s) of its seven phases, after any braking phase Ruckig adds

@@ -36,9 +36,12 @@ pub use linear::LinearInterpolation;
 pub use pick_place::{PickAndPlace, PickAndPlaceSpec};
 pub use polynomial::{Blend, FormalTime, Polynomial, PolynomialSegment};
 pub use spline::{CubicSpline, WaypointVelocities};
-pub use topp::{TimeOptimal, TimeOptimalOptions, TorqueLimits};
+pub use topp::{
+    MAX_INTERVALS, MIN_INTERVALS_PER_PIECE, TimeOptimal, TimeOptimalOptions, TorqueLimits,
+};
 pub use trajectory::{
-    Continuity, PiecewisePolynomial, PolynomialPiece, Sample, TimeSeries, Trajectory, sample_series,
+    Continuity, MAX_SERIES_VALUES, PiecewisePolynomial, PolynomialPiece, Sample, TimeSeries,
+    Trajectory, ensure_representable, sample_series,
 };
 pub use trapezoid::{Synchronization, Trapezoid, TrapezoidMove};
 pub use via::CartesianViaPath;

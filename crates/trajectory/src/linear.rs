@@ -9,6 +9,7 @@
 //! trapezoid and the polynomials fix.
 
 use crate::error::{Result, ensure_duration, ensure_finite, ensure_len, ensure_positive};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece, taylor_pieces};
 
@@ -60,7 +61,10 @@ impl LinearInterpolation {
                 value: period,
             });
         }
-        Ok(LinearInterpolation { a: a.to_vec(), b: b.to_vec(), period, steps: steps as usize })
+        representable(
+            LinearInterpolation { a: a.to_vec(), b: b.to_vec(), period, steps: steps as usize },
+            "the linear interpolation",
+        )
     }
 
     /// The number of sub-distances.

@@ -14,6 +14,7 @@
 
 use crate::error::Result;
 use crate::jerk::{JerkLimited, JerkLimits, State};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 use crate::trapezoid::{Synchronization, TrapezoidMove};
@@ -104,7 +105,7 @@ impl PickAndPlace {
             let last = *starts.last().unwrap_or(&0.0);
             starts.push(last + leg.duration());
         }
-        Ok(PickAndPlace { legs, starts })
+        representable(PickAndPlace { legs, starts }, "the pick-and-place motion")
     }
 
     /// The legs: lift-off, the transfer legs, set-down.

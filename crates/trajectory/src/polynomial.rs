@@ -3,6 +3,7 @@
 //! and accelerations at both ends, and the formal-time form `P(τ) = A f(τ) + B f(1 − τ)`.
 
 use crate::error::{Result, ensure_duration, ensure_finite, ensure_len};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
@@ -99,7 +100,7 @@ impl PolynomialSegment {
         for (k, p) in polynomials.iter().enumerate() {
             ensure_finite(&format!("coefficients of coordinate {k}"), p.coefficients())?;
         }
-        Ok(PolynomialSegment { polynomials, duration })
+        representable(PolynomialSegment { polynomials, duration }, "the polynomial segment")
     }
 
     /// The notes' cubic between two configurations at rest (eqs. 70–73): `a₀ = θ₀`, `a₁ = 0`,
@@ -121,7 +122,7 @@ impl PolynomialSegment {
         check_boundary(&[("q0", q0), ("qf", qf), ("v0", v0), ("vf", vf)], tf)?;
         let polynomials =
             (0..q0.len()).map(|k| cubic_hermite(q0[k], qf[k], v0[k], vf[k], tf)).collect();
-        Ok(PolynomialSegment { polynomials, duration: tf })
+        representable(PolynomialSegment { polynomials, duration: tf }, "the cubic")
     }
 
     /// The quintic with positions, velocities and accelerations given at both ends (the notes'
@@ -159,7 +160,7 @@ impl PolynomialSegment {
                 ])
             })
             .collect();
-        Ok(PolynomialSegment { polynomials, duration: tf })
+        representable(PolynomialSegment { polynomials, duration: tf }, "the quintic")
     }
 
     /// The polynomial of coordinate `k`.
@@ -262,7 +263,10 @@ impl FormalTime {
     /// Lengths that differ, values that are not finite, a duration not positive.
     pub fn new(a: &[f64], b: &[f64], duration: f64, blend: Blend) -> Result<Self> {
         check_boundary(&[("A", a), ("B", b)], duration)?;
-        Ok(FormalTime { a: a.to_vec(), b: b.to_vec(), duration, blend })
+        representable(
+            FormalTime { a: a.to_vec(), b: b.to_vec(), duration, blend },
+            "the formal-time motion",
+        )
     }
 }
 

@@ -4,6 +4,7 @@
 
 use crate::error::{Error, Result, ensure_finite};
 use crate::polynomial::{Polynomial, cubic_hermite};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 
@@ -159,12 +160,15 @@ impl CubicSpline {
             })
             .collect();
         let t0 = times[0];
-        Ok(CubicSpline {
-            times: times.iter().map(|t| t - t0).collect(),
-            segments,
-            velocities,
-            continuity,
-        })
+        representable(
+            CubicSpline {
+                times: times.iter().map(|t| t - t0).collect(),
+                segments,
+                velocities,
+                continuity,
+            },
+            "the spline",
+        )
     }
 
     /// The velocity (len n) at each waypoint.

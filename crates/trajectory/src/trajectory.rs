@@ -115,21 +115,31 @@ pub struct TimeSeries {
     pub jerk: DMatrix<f64>,
 }
 
+/// The most values per quantity (samples × coordinates) [`sample_series`] gives: 2.5 · 10⁷, 800 MB
+/// for the four matrices.
+pub const MAX_SERIES_VALUES: f64 = 2.5e7;
+
 /// Samples `trajectory` every `dt` seconds from 0, ending with a sample at its duration (which
 /// the grid may not hit exactly).
 ///
 /// # Errors
-/// [`Error::NotPositive`](crate::Error::NotPositive) if `dt` is not positive and finite, or so
-/// small that the series would hold more than 2.5 · 10⁷ values per quantity (samples × joints;
-/// 800 MB for the four matrices).
+/// [`Error::NotPositive`](crate::Error::NotPositive) if `dt` is not positive and finite;
+/// [`Error::TooManySamples`](crate::Error::TooManySamples) if the series would hold more than
+/// [`MAX_SERIES_VALUES`] values per quantity (samples × joints).
 pub fn sample_series(trajectory: &dyn Trajectory, dt: f64) -> Result<TimeSeries> {
     ensure_duration("dt", dt)?;
     let duration = trajectory.duration();
+    let dim = trajectory.dim().max(1) as f64;
     let steps = (duration / dt).floor();
-    if steps * trajectory.dim().max(1) as f64 > 2.5e7 {
-        return Err(crate::Error::NotPositive {
-            what: format!("dt (too small for a duration of {duration} s)"),
-            value: dt,
+    // Written so that a NaN count (an infinite duration) is refused too.
+    let within = (steps + 2.0) * dim <= MAX_SERIES_VALUES;
+    if !within {
+        // The grid steps plus the final sample: `duration / dt + 2` samples at most.
+        return Err(crate::Error::TooManySamples {
+            samples: steps + 2.0,
+            dimension: trajectory.dim(),
+            limit: MAX_SERIES_VALUES,
+            min_dt: duration / (MAX_SERIES_VALUES / dim - 2.0),
         });
     }
     let mut times: Vec<f64> = (0..=steps as usize).map(|i| i as f64 * dt).collect();
@@ -155,6 +165,56 @@ pub fn sample_series(trajectory: &dyn Trajectory, dt: f64) -> Result<TimeSeries>
         series.jerk.row_mut(i).copy_from(&s.jerk.transpose());
     }
     Ok(series)
+}
+
+/// Checks that `trajectory` (named `what` in the error, e.g. `the cubic`) can be evaluated over
+/// its whole duration without overflow: its duration is finite, and on each piece every
+/// coefficient is finite and so is a bound on |position|, |velocity|, |acceleration| and |jerk|
+/// (`Σ_k |c_k| · k!/(k−d)! · h^(k−d)` for derivative d over the piece's length h). The
+/// generators call it before they return, so that no NaN or infinity is ever sampled from one.
+///
+/// # Errors
+/// [`Error::Overflow`](crate::Error::Overflow) naming the joint, the quantity and the piece.
+pub fn ensure_representable(trajectory: &dyn PiecewisePolynomial, what: &str) -> Result<()> {
+    let duration = trajectory.duration();
+    let overflow = |part: String| crate::Error::Overflow {
+        what: format!("{what}: {part}"),
+        reason: "the values or limits are too large, or the duration too short, for f64; \
+                 rescale the units or lengthen the motion"
+            .into(),
+    };
+    if !duration.is_finite() {
+        return Err(overflow(format!("its duration ({duration} s)")));
+    }
+    const QUANTITIES: [&str; 4] = ["position", "velocity", "acceleration", "jerk"];
+    for (i, piece) in trajectory.pieces().iter().enumerate() {
+        let h = (piece.end - piece.start).abs();
+        for (k, p) in piece.polynomials.iter().enumerate() {
+            let c = p.coefficients();
+            for (d, quantity) in QUANTITIES.iter().enumerate() {
+                // Σ_{n ≥ d} |c_n| · n!/(n−d)! · h^(n−d), evaluated from the top degree down.
+                let mut bound = 0.0_f64;
+                for n in (d..c.len()).rev() {
+                    let falling: f64 = ((n - d + 1)..=n).map(|m| m as f64).product();
+                    bound = bound * h + c[n].abs() * falling;
+                }
+                if !bound.is_finite() {
+                    return Err(overflow(format!(
+                        "joint {k}'s {quantity} on piece {i} ([{}, {}] s)",
+                        linkwork_geometry::Num(piece.start),
+                        linkwork_geometry::Num(piece.end)
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `trajectory` if [`ensure_representable`], for the generators' constructors.
+pub(crate) fn representable<T: PiecewisePolynomial>(trajectory: T, what: &str) -> Result<T> {
+    ensure_representable(&trajectory, what)?;
+    Ok(trajectory)
 }
 
 /// Clamps `t` to `[0, duration]` (NaN to 0).

@@ -11,6 +11,7 @@
 //! profiles remove.
 
 use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece, taylor_pieces};
 
@@ -379,7 +380,7 @@ impl TrapezoidMove {
             Synchronization::Phase => phase_profiles(q0, q1, v0, v1, vm, am)?,
         };
         let duration = profiles.iter().map(Trapezoid::duration).fold(0.0, f64::max);
-        Ok(TrapezoidMove { profiles, duration })
+        representable(TrapezoidMove { profiles, duration }, "the trapezoid move")
     }
 
     /// The profile of joint `k`.

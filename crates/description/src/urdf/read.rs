@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::resolve::resolve_mesh;
+use super::resolve::{not_a_file, resolve_mesh};
 use super::schema;
 use super::xml::{self, Element};
 use crate::description::{
@@ -12,6 +12,7 @@ use crate::description::{
     Material, Mesh, Mimic, Origin, RobotDescription, SafetyController, Visual,
 };
 use crate::error::{Error, Problem, Result, Warning, WarningKind};
+use crate::file::{DEFAULT_MAX_FILE_BYTES, read_text_file};
 use crate::model::{Loaded, Model, RootJoint};
 use crate::validate::{self, Findings, Kind, Locate};
 
@@ -29,12 +30,20 @@ pub struct UrdfOptions {
     /// them, each with its line and element. For those who want their own files clean; off by
     /// default, so that what the ecosystem's loaders accept loads.
     pub strict: bool,
+    /// The largest file read (bytes); `None` is [`DEFAULT_MAX_FILE_BYTES`] (256 MiB). Larger
+    /// files, and paths that are not regular files, are refused before they are read.
+    pub max_file_bytes: Option<u64>,
 }
 
 impl UrdfOptions {
     /// Options with a free-flyer root.
     pub fn floating() -> Self {
         UrdfOptions { root: RootJoint::FreeFlyer, ..UrdfOptions::default() }
+    }
+
+    /// The file size limit in force (bytes).
+    pub fn file_limit(&self) -> u64 {
+        self.max_file_bytes.unwrap_or(DEFAULT_MAX_FILE_BYTES)
     }
 }
 
@@ -56,7 +65,7 @@ pub struct Report {
 /// [`Error::Io`], [`Error::Xacro`], [`Error::Xml`] or [`Error::Invalid`] with every problem (in
 /// strict mode, with every warning as well).
 pub fn read_urdf_file(path: &Path, options: &UrdfOptions) -> Result<Loaded> {
-    let text = read_text(path)?;
+    let text = read_text_file(path, options.file_limit())?;
     read_urdf_str_at(&text, &path.display().to_string(), path.parent(), options)
 }
 
@@ -91,7 +100,7 @@ pub fn read_urdf_str_at(
 /// # Errors
 /// [`Error::Io`] if the file cannot be read; everything else is in the report.
 pub fn check_urdf_file(path: &Path, options: &UrdfOptions) -> Result<Report> {
-    let text = read_text(path)?;
+    let text = read_text_file(path, options.file_limit())?;
     Ok(check_urdf_str(&text, &path.display().to_string(), path.parent(), options))
 }
 
@@ -109,16 +118,6 @@ pub fn check_urdf_str(
             Report { problems: found.problems, warnings: found.warnings, model }
         }
     }
-}
-
-fn read_text(path: &Path) -> Result<String> {
-    let io =
-        |e: std::io::Error| Error::Io { path: path.display().to_string(), message: e.to_string() };
-    let bytes = std::fs::read(path).map_err(io)?;
-    String::from_utf8(bytes).map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        message: format!("not UTF-8 text: {e}"),
-    })
 }
 
 /// The located elements of a URDF tree, for messages.
@@ -395,7 +394,12 @@ fn resolve_meshes(
                     WarningKind::MeshNotFound,
                     format!("link \"{}\" <{tag}>", link.name),
                     at.part_line(Kind::Link, i, tag, n),
-                    format!("mesh \"{}\" not found", mesh.filename),
+                    match not_a_file(&mesh.filename, base_dir) {
+                        Some(kind) => {
+                            format!("mesh \"{}\" is {kind}, not a regular file", mesh.filename)
+                        }
+                        None => format!("mesh \"{}\" not found", mesh.filename),
+                    },
                 ));
             }
         }

@@ -35,6 +35,21 @@ pub(crate) fn resolve_mesh(
         .or_else(|| roots.iter().find_map(|r| existing(r.join(path))))
 }
 
+/// What `filename` (absolute, `file://` or relative to `base_dir`) is when it exists but is not
+/// a regular file (a directory, a device, a FIFO), for the message of a mesh that is not used.
+pub(crate) fn not_a_file(filename: &str, base_dir: Option<&Path>) -> Option<&'static str> {
+    if filename.starts_with("package://") {
+        return None;
+    }
+    let path = Path::new(filename.strip_prefix("file://").unwrap_or(filename));
+    let path = match base_dir {
+        Some(b) if path.is_relative() => b.join(path),
+        _ => path.to_path_buf(),
+    };
+    let metadata = std::fs::metadata(path).ok()?;
+    (!metadata.is_file()).then(|| crate::file::file_kind(&metadata))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,7 +10,7 @@ use linkwork_description::dh::{DhConvention, DhJoint, DhLink, DhTable};
 use linkwork_geometry::{EulerSequence, Pose, Rotation3, Vector3, rotation};
 
 use super::{check_target, dh_chain, solve_trig};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, metres};
 
 /// The notes' arm configuration flags (lecture 3), each ±1.
 ///
@@ -222,7 +222,13 @@ impl SphericalWristArm {
             [0.0, PI]
         } else {
             solve_trig(-y, x, lateral * s_a1).ok_or_else(|| Error::Unreachable {
-                reason: format!("the wrist centre ({x:.6}, {y:.6}, {z:.6}) is closer to joint 1's axis than the shoulder offset {:.6} m", lateral.abs()),
+                reason: format!(
+                    "the wrist centre ({}, {}, {}) is closer to joint 1's axis than the shoulder offset {:.6} m",
+                    metres(x),
+                    metres(y),
+                    metres(z),
+                    lateral.abs()
+                ),
             })?
         };
         for (k1, theta1) in shoulder.into_iter().enumerate() {
@@ -302,11 +308,21 @@ impl SphericalWristArm {
         if out.is_empty() {
             return Err(Error::Unreachable {
                 reason: format!(
-                    "the wrist centre ({x:.6}, {y:.6}, {z:.6}) is out of the arm's reach"
+                    "the wrist centre ({}, {}, {}) is out of the arm's reach",
+                    metres(x),
+                    metres(y),
+                    metres(z)
                 ),
             });
         }
-        Ok(out)
+        super::keep_reaching(out, target, self.size(), |q| self.forward(q))
+    }
+
+    /// The arm's size (m): the lengths of its DH rows, base and tool added up (a bound on its
+    /// reach, for the residual check of [`solve`](Self::solve)).
+    fn size(&self) -> f64 {
+        let rows: f64 = self.links.iter().map(|l| l.a.abs() + l.d.abs()).sum();
+        rows + self.base.translation.norm() + self.tool.translation.norm()
     }
 
     /// The solution with the given flags.

@@ -16,7 +16,7 @@ use linkwork_geometry::Pose;
 use super::spherical::{Solutions, WristSolution, a_matrix};
 use super::{check_target, dh_chain, solve_trig};
 use crate::analytic::ArmConfiguration;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, metres};
 
 /// A UR-type arm, solved in closed form. Build it with [`UrArm::from_dh`].
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +26,10 @@ pub struct UrArm {
     tool: Pose,
     limits: [[f64; 2]; 6],
 }
+
+/// A UR wrist is singular when `|sin θ₅|` is below this (axes 4 and 6 within 1e-9 rad of
+/// parallel).
+pub const WRIST_SINGULAR_TOLERANCE: f64 = 1e-9;
 
 impl UrArm {
     /// Checks the UR geometry (classic DH, six revolute joints, `α = (π/2, 0, 0, π/2, −π/2, 0)`,
@@ -65,7 +69,11 @@ impl UrArm {
         dh_chain(&self.base, &self.links, &self.tool, q)
     }
 
-    /// Every solution (up to 8) for the tool pose `target`. `config.arm` is the shoulder branch,
+    /// Every solution (up to 8) for the tool pose `target`. At a singular wrist (`|sin θ₅|` below
+    /// [`WRIST_SINGULAR_TOLERANCE`]: axes 4 and 6 aligned) the solutions form a family in which
+    /// θ₆ and θ₂₃₄ trade off (their sum or difference is fixed, and θ₂, θ₃ follow the wrist
+    /// point); one member is returned per shoulder and elbow branch, flagged `wrist_singular`:
+    /// θ₆ = 0 when that member is reachable, else the first reachable θ₂₃₄ on a 5° grid. `config.arm` is the shoulder branch,
     /// `config.wrist` the sign of `θ₅`, `config.elbow` the sign of `θ₃`.
     ///
     /// # Errors
@@ -79,7 +87,11 @@ impl UrArm {
         let p5 = x06.translation - z6 * l[5].d;
         let lateral = l[1].d + l[2].d + l[3].d;
         let shoulder = solve_trig(-p5.y, p5.x, lateral).ok_or_else(|| Error::Unreachable {
-            reason: format!("the wrist point ({:.6}, {:.6}) is closer to joint 1's axis than the offset {lateral:.6} m", p5.x, p5.y),
+            reason: format!(
+                "the wrist point ({}, {}) is closer to joint 1's axis than the offset {lateral:.6} m",
+                metres(p5.x),
+                metres(p5.y)
+            ),
         })?;
         let mut out = Solutions::empty();
         for (k1, t1) in shoulder.into_iter().enumerate() {
@@ -89,32 +101,50 @@ impl UrArm {
             let x01 = a_matrix(&l[0], t1 - l[0].offset);
             let r16 = x01.rotation.inverse() * x06.rotation;
             let m = r16.matrix();
+            // θ₅ from both its sine (the length of z6's component across z1) and cosine: acos
+            // alone loses half the digits near the singular wrist (θ₅ = 0 or π).
             let c5 = m[(2, 2)].clamp(-1.0, 1.0);
-            let t5_abs = c5.acos();
+            let s5_abs = m[(0, 2)].hypot(m[(1, 2)]);
+            let t5_abs = atan2(s5_abs, c5);
+            let singular = s5_abs < WRIST_SINGULAR_TOLERANCE;
             for sign5 in [1.0, -1.0] {
+                if singular && sign5 < 0.0 {
+                    // Both signs of θ₅ give the same family at the singular wrist.
+                    break;
+                }
                 let t5 = sign5 * t5_abs;
                 let s5 = t5.sin();
-                let singular = s5.abs() < 1e-10;
+                // The planar problem: o₃ = o₅ − d₅·z₄ in frame 1, z₄ set by θ₂₃₄.
+                let p15 = x01.inverse_transform_point(&p5.into()).coords;
+                let (a2, a3) = (l[1].a, l[2].a);
+                let elbow_cosine = |t234: f64| {
+                    let (s234, c234) = sin_cos(t234);
+                    let (px, py) = (p15.x - l[4].d * s234, p15.y + l[4].d * c234);
+                    ((px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3), px, py)
+                };
                 let (t6, t234) = if singular {
-                    // Axes 4 and 6 line up: θ₆ = 0, θ₂₃₄ from the remaining z rotation.
-                    let t234 = if c5 > 0.0 {
+                    // Axes 4 and 6 line up: R₁₆ = Rz(θ₂₃₄)·Ry(−θ₅)·Rz(θ₆) leaves only
+                    // φ = θ₂₃₄ + θ₆ (θ₅ = 0) or θ₂₃₄ − θ₆ (θ₅ = π). The member with θ₆ = 0 is
+                    // taken when its elbow reaches; else the first θ₂₃₄ on a 5° grid whose does
+                    // (θ₂₃₄ moves the wrist point by d₅, so not every member is reachable).
+                    let phi = if c5 > 0.0 {
                         atan2(m[(1, 0)], m[(0, 0)])
                     } else {
                         atan2(-m[(1, 0)], -m[(0, 0)])
                     };
-                    (0.0, t234)
+                    let t234 = (0..72)
+                        .map(|k| phi + f64::from(k) * core::f64::consts::TAU / 72.0)
+                        .find(|&t| elbow_cosine(t).0.abs() <= 1.0)
+                        .unwrap_or(phi);
+                    let t6 = if c5 > 0.0 { phi - t234 } else { t234 - phi };
+                    (super::wrap(t6), t234)
                 } else {
                     (
                         atan2(-m[(2, 1)] / s5, m[(2, 0)] / s5),
                         atan2(-m[(1, 2)] / s5, -m[(0, 2)] / s5),
                     )
                 };
-                // The planar problem: o₃ = o₅ − d₅·z₄ in frame 1.
-                let p15 = x01.inverse_transform_point(&p5.into()).coords;
-                let (s234, c234) = sin_cos(t234);
-                let (px, py) = (p15.x - l[4].d * s234, p15.y + l[4].d * c234);
-                let (a2, a3) = (l[1].a, l[2].a);
-                let c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
+                let (c3, px, py) = elbow_cosine(t234);
                 if !(-1.0 - 1e-12..=1.0 + 1e-12).contains(&c3) {
                     continue;
                 }
@@ -154,7 +184,10 @@ impl UrArm {
                 reason: "the target is out of the arm's reach".into(),
             });
         }
-        Ok(out)
+        let size: f64 = self.links.iter().map(|l| l.a.abs() + l.d.abs()).sum::<f64>()
+            + self.base.translation.norm()
+            + self.tool.translation.norm();
+        super::keep_reaching(out, target, size, |q| self.forward(q))
     }
 
     fn revolute(&self) -> [bool; 6] {

@@ -43,6 +43,7 @@ use linkwork_dynamics::Data;
 
 use crate::error::{Error, Result, ensure_len, ensure_positive};
 use crate::polynomial::Polynomial;
+use crate::trajectory::representable;
 use crate::trajectory::{Continuity, Sample, Trajectory, clamp_time};
 use crate::trajectory::{PiecewisePolynomial, PolynomialPiece};
 use constraints::{Geometry, Node, Scratch};
@@ -53,6 +54,11 @@ use crate::CubicSpline;
 
 /// The most grid intervals [`TimeOptimal`] takes (its stage constraints need a few kB each).
 pub const MAX_INTERVALS: usize = 100_000;
+
+/// The grid is refined to at least this many intervals per piece of the path (up to
+/// [`MAX_INTERVALS`]), whatever [`TimeOptimalOptions::intervals`] asks: a path of many short
+/// pieces on a coarse grid is traversed far slower than it can be.
+pub const MIN_INTERVALS_PER_PIECE: usize = 8;
 
 /// Joint torque limits for [`TimeOptimal`]: the robot whose inverse dynamics gives the torques
 /// (its nq = nv = the path's dimension: revolute and prismatic joints) and the largest `|τ_j|`
@@ -79,7 +85,8 @@ pub struct TimeOptimalOptions<'a> {
     /// `ṡ` at the end (≥ 0).
     pub end_speed: f64,
     /// Grid intervals of uniform length in `s` (the pieces' joins are added to the grid), 1 to
-    /// [`MAX_INTERVALS`].
+    /// [`MAX_INTERVALS`]; raised to [`MIN_INTERVALS_PER_PIECE`] times the path's pieces when that
+    /// is more (see [`TimeOptimal::grid_intervals`] for the grid used).
     pub intervals: usize,
 }
 
@@ -173,6 +180,17 @@ impl TimeOptimal {
         }
         if let Some(torque) = &options.torque {
             let model = torque.model;
+            if let Some(j) = model.joints().iter().find(|j| j.nq() != j.nv()) {
+                return Err(Error::Sequence {
+                    what: "max_torque".into(),
+                    reason: format!(
+                        "the torque model's joint \"{}\" has {} position coordinates for {} velocities (a continuous or floating joint); torque limits need a robot of revolute and prismatic joints, whose path coordinates are its joint values",
+                        j.name,
+                        j.nq(),
+                        j.nv()
+                    ),
+                });
+            }
             if model.nq() != n || model.nv() != n {
                 return Err(Error::Dimension {
                     what: "path (for the torque model)".into(),
@@ -221,7 +239,11 @@ impl TimeOptimal {
         breaks.push(pieces.last().map_or(0.0, |p| p.end));
         let (s_start, s_end) = (breaks[0], breaks[breaks.len() - 1]);
         let length = s_end - s_start;
-        let intervals = options.intervals;
+        // A grid coarser than the path (5 000 waypoints on 1 000 intervals) would leave whole
+        // pieces with one interval and a traversal far slower than the optimum (4 073 s against
+        // 2 624 s): each piece gets MIN_INTERVALS_PER_PIECE on average at least.
+        let intervals =
+            options.intervals.max((MIN_INTERVALS_PER_PIECE * pieces.len()).min(MAX_INTERVALS));
         // The uniform grid merged with the joins (both sorted), near-duplicates dropped.
         let mut grid: Vec<f64> = Vec::with_capacity(intervals + breaks.len());
         let mut joins = breaks.iter().copied().peekable();
@@ -327,12 +349,21 @@ impl TimeOptimal {
             let last = times[i];
             times.push(last + 2.0 * (grid[i + 1] - grid[i]) / sum);
         }
-        Ok(TimeOptimal { pieces, breaks, grid, speed, control, times })
+        representable(
+            TimeOptimal { pieces, breaks, grid, speed, control, times },
+            "the time-optimal motion",
+        )
     }
 
     /// The gridpoints of the path parameter.
     pub fn grid(&self) -> &[f64] {
         &self.grid
+    }
+
+    /// The grid intervals used (the uniform grid, refined per [`MIN_INTERVALS_PER_PIECE`], with
+    /// the pieces' joins).
+    pub fn grid_intervals(&self) -> usize {
+        self.grid.len().saturating_sub(1)
     }
 
     /// `ṡ` at the gridpoints (path parameter per second).

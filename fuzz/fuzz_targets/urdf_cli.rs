@@ -1,0 +1,10 @@
+//! Fuzz target: `linkwork info FILE --json` on any input file (see cli.rs for
+//! what is checked).
+#![no_main]
+
+#[path = "cli.rs"]
+mod cli;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    cli::check(data, "urdf", &["info", "{}", "--json"]);
+});

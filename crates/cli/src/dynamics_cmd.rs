@@ -87,10 +87,7 @@ fn one_case(
     case: &Case,
 ) -> Result<CaseOut> {
     let what = |field: &str| format!("cases[{k}].{field}");
-    let q = order.q(model, &case.q, &what("q"))?;
-    let v = order.v(model, &case.v, &what("v"))?;
-    let a = order.v(model, &case.a, &what("a"))?;
-    let tau_in = case.tau.as_ref().map(|t| order.v(model, t, &what("tau"))).transpose()?;
+    let CaseIn { q, v, a, tau: tau_in } = case_inputs(model, order, k, case)?;
     let tau = order.velocity_values(rnea(model, data, &q, &v, &a).as_slice());
     let ddq = match tau_in {
         Some(t) => Some(
@@ -159,7 +156,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     // Every case is checked before anything is written; the results are then written one at a
     // time (memory of one result).
     for (k, case) in input.cases.iter().enumerate() {
-        check_case(&model, &order, k, case)?;
+        case_inputs(&model, &order, k, case)?;
     }
     let mut data = Data::new(&model);
     if args.json {
@@ -201,14 +198,22 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// The checks of [`one_case`]'s inputs, without the computation.
-fn check_case(model: &Model, order: &JointOrder, k: usize, case: &Case) -> Result<()> {
+/// A case's vectors in the model's order (q len nq; v, a, tau len nv).
+struct CaseIn {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    tau: Option<Vec<f64>>,
+}
+
+/// Case `k`'s vectors, checked (count, finite, base quaternion) and in the model's order; errors
+/// name `cases[k].FIELD`.
+fn case_inputs(model: &Model, order: &JointOrder, k: usize, case: &Case) -> Result<CaseIn> {
     let what = |field: &str| format!("cases[{k}].{field}");
-    order.q(model, &case.q, &what("q"))?;
-    order.v(model, &case.v, &what("v"))?;
-    order.v(model, &case.a, &what("a"))?;
-    if let Some(t) = &case.tau {
-        order.v(model, t, &what("tau"))?;
-    }
-    Ok(())
+    Ok(CaseIn {
+        q: order.q(model, &case.q, &what("q"))?,
+        v: order.v(model, &case.v, &what("v"))?,
+        a: order.v(model, &case.a, &what("a"))?,
+        tau: case.tau.as_ref().map(|t| order.v(model, t, &what("tau"))).transpose()?,
+    })
 }

@@ -61,6 +61,17 @@ pub(crate) fn wrap(x: f64) -> f64 {
 /// dropped (so that no "solution" is ever returned that does not reach the target).
 pub const RESIDUAL_TOLERANCE: f64 = 1e-6;
 
+/// An arm's size (m): the lengths of its DH rows, base and tool added up — a bound on its reach,
+/// the scale of [`keep_reaching`]'s position tolerance.
+pub(crate) fn arm_size(
+    links: &[linkwork_description::dh::DhLink; 6],
+    base: &Pose,
+    tool: &Pose,
+) -> f64 {
+    let rows: f64 = links.iter().map(|l| l.a.abs() + l.d.abs()).sum();
+    rows + base.translation.norm() + tool.translation.norm()
+}
+
 /// Keeps the solutions whose pose by `forward` is within [`RESIDUAL_TOLERANCE`] of `target`
 /// (`size`: the arm's size, m); [`Error::Unreachable`] with the best residual when none is.
 pub(crate) fn keep_reaching(

@@ -58,31 +58,25 @@ pub struct JerkLimits {
 /// degree of freedom (without the input dump it appends), else [`Error::Sequence`].
 fn ruckig_failure(error: &rsruckig::prelude::RuckigError, limits: &JerkLimits) -> Error {
     let message = error.to_string();
-    if message.contains("Calculator error") {
-        // Ruckig's root finding fails on limits far from 1; say which and what to do.
-        let all = limits.velocity.iter().chain(&limits.acceleration).chain(&limits.jerk);
-        let (lo, hi) = all.fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        let joint = ["DoF ", "dof: "].iter().find_map(|key| {
-            let rest = &message[message.find(key)? + key.len()..];
-            rest.chars().take_while(char::is_ascii_digit).collect::<String>().parse().ok()
-        });
-        return Error::Infeasible {
-            joint: joint.unwrap_or(0),
-            reason: format!(
-                "Ruckig's profile calculation failed; the limits span {} to {}, and limits far \
-                 from 1 (beyond about 1e-6 … 1e9) are outside its numerics: rescale the units",
-                linkwork_geometry::Num(lo),
-                linkwork_geometry::Num(hi)
-            ),
-        };
-    }
     let message = message.split(" input:").next().unwrap_or(&message).trim_end_matches(',');
     let joint = ["DoF ", "dof: "].iter().find_map(|key| {
         let rest = &message[message.find(key)? + key.len()..];
         let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
         digits.parse::<usize>().ok()
     });
-    let reason = format!("no jerk-limited motion reaches the target ({message})");
+    let reason = if message.contains("Calculator error") {
+        // Ruckig's root finding fails on limits far from 1; say which and what to do.
+        let all = limits.velocity.iter().chain(&limits.acceleration).chain(&limits.jerk);
+        let (lo, hi) = all.fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        format!(
+            "Ruckig's profile calculation failed; the limits span {} to {}, and limits far \
+             from 1 (beyond about 1e-6 … 1e9) are outside its numerics: rescale the units",
+            linkwork_geometry::Num(lo),
+            linkwork_geometry::Num(hi)
+        )
+    } else {
+        format!("no jerk-limited motion reaches the target ({message})")
+    };
     match joint {
         Some(joint) => Error::Infeasible { joint, reason },
         None => Error::Sequence { what: "jerk-limited motion".into(), reason },

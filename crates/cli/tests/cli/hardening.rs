@@ -1,9 +1,9 @@
 //! Regression tests of issue 14 (hardening): each repro of the issue, named after it, run through
 //! the binary; failures must be one line with exit code 1, successes free of NaN and null.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-use crate::common::{json, linkwork, temp_file};
+use crate::common::{json, linkwork, linkwork_with, temp_file};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -23,11 +23,7 @@ fn fails_with(args: &[&str], needle: &str) {
 fn input_files_above_the_limit_devices_and_directories_are_refused() {
     let file =
         temp_file("limit.json", r#"{"generator": "cubic", "q0": [0], "qf": [1], "duration": 1}"#);
-    let out = Command::new(env!("CARGO_BIN_EXE_linkwork"))
-        .args(["traj", &file])
-        .env("LINKWORK_MAX_INPUT_BYTES", "10")
-        .output()
-        .unwrap();
+    let out = linkwork_with(&["traj", &file], None, &[("LINKWORK_MAX_INPUT_BYTES", "10")]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("exceed the input limit of 10 bytes"), "{err}");
@@ -37,11 +33,7 @@ fn input_files_above_the_limit_devices_and_directories_are_refused() {
     fails_with(&["geometry", "solve", "/dev/zero"], "is a character device, not a regular file");
     fails_with(&["traj", "/dev/urandom"], "not a regular file");
     fails_with(&["fk", "/tmp", "--q", "0"], "is a directory");
-    let out = Command::new(env!("CARGO_BIN_EXE_linkwork"))
-        .args(["traj", &file])
-        .env("LINKWORK_MAX_INPUT_BYTES", "lots")
-        .output()
-        .unwrap();
+    let out = linkwork_with(&["traj", &file], None, &[("LINKWORK_MAX_INPUT_BYTES", "lots")]);
     assert!(stderr(&out).contains("must be a positive whole number of bytes"), "{}", stderr(&out));
 }
 
@@ -87,17 +79,9 @@ fn a_built_in_name_is_not_replaced_by_a_file_of_that_name() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("planar2r"), "<robot name=\"impostor\"><link name=\"a\"/></robot>")
         .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_linkwork"))
-        .current_dir(&dir)
-        .args(["info", "planar2r", "--json"])
-        .output()
-        .unwrap();
+    let out = linkwork_with(&["info", "planar2r", "--json"], Some(&dir), &[]);
     assert_eq!(json(&out)["name"], "planar2r");
-    let out = Command::new(env!("CARGO_BIN_EXE_linkwork"))
-        .current_dir(&dir)
-        .args(["info", "./planar2r", "--json"])
-        .output()
-        .unwrap();
+    let out = linkwork_with(&["info", "./planar2r", "--json"], Some(&dir), &[]);
     assert_eq!(json(&out)["name"], "impostor");
 }
 

@@ -11,6 +11,20 @@ pub(crate) fn linkwork(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
 }
 
+/// Runs the `linkwork` binary with `args` in the directory `dir` (the current one if `None`) with
+/// the environment variables `env` set.
+pub(crate) fn linkwork_with(
+    args: &[&str],
+    dir: Option<&std::path::Path>,
+    env: &[(&str, &str)],
+) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_linkwork"));
+    if let Some(dir) = dir {
+        command.current_dir(dir);
+    }
+    command.args(args).envs(env.iter().copied()).output().unwrap()
+}
+
 /// Writes `text` to `name` in a directory of this test binary and process; returns the path.
 pub(crate) fn temp_file(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!(

@@ -315,14 +315,8 @@ impl SphericalWristArm {
                 ),
             });
         }
-        super::keep_reaching(out, target, self.size(), |q| self.forward(q))
-    }
-
-    /// The arm's size (m): the lengths of its DH rows, base and tool added up (a bound on its
-    /// reach, for the residual check of [`solve`](Self::solve)).
-    fn size(&self) -> f64 {
-        let rows: f64 = self.links.iter().map(|l| l.a.abs() + l.d.abs()).sum();
-        rows + self.base.translation.norm() + self.tool.translation.norm()
+        let size = super::arm_size(&self.links, &self.base, &self.tool);
+        super::keep_reaching(out, target, size, |q| self.forward(q))
     }
 
     /// The solution with the given flags.

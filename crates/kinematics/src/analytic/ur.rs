@@ -73,8 +73,9 @@ impl UrArm {
     /// [`WRIST_SINGULAR_TOLERANCE`]: axes 4 and 6 aligned) the solutions form a family in which
     /// θ₆ and θ₂₃₄ trade off (their sum or difference is fixed, and θ₂, θ₃ follow the wrist
     /// point); one member is returned per shoulder and elbow branch, flagged `wrist_singular`:
-    /// θ₆ = 0 when that member is reachable, else the first reachable θ₂₃₄ on a 5° grid. `config.arm` is the shoulder branch,
-    /// `config.wrist` the sign of `θ₅`, `config.elbow` the sign of `θ₃`.
+    /// θ₆ = 0 when that member is reachable, else the first reachable θ₂₃₄ on a 5° grid.
+    /// `config.arm` is the shoulder branch, `config.wrist` the sign of `θ₅`, `config.elbow` the
+    /// sign of `θ₃`.
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a NaN target, [`Error::Unreachable`] when no branch reaches it.
@@ -107,6 +108,14 @@ impl UrArm {
             let s5_abs = m[(0, 2)].hypot(m[(1, 2)]);
             let t5_abs = atan2(s5_abs, c5);
             let singular = s5_abs < WRIST_SINGULAR_TOLERANCE;
+            // The planar problem: o₃ = o₅ − d₅·z₄ in frame 1, z₄ set by θ₂₃₄.
+            let p15 = x01.inverse_transform_point(&p5.into()).coords;
+            let (a2, a3) = (l[1].a, l[2].a);
+            let elbow_cosine = |t234: f64| {
+                let (s234, c234) = sin_cos(t234);
+                let (px, py) = (p15.x - l[4].d * s234, p15.y + l[4].d * c234);
+                ((px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3), px, py)
+            };
             for sign5 in [1.0, -1.0] {
                 if singular && sign5 < 0.0 {
                     // Both signs of θ₅ give the same family at the singular wrist.
@@ -114,14 +123,6 @@ impl UrArm {
                 }
                 let t5 = sign5 * t5_abs;
                 let s5 = t5.sin();
-                // The planar problem: o₃ = o₅ − d₅·z₄ in frame 1, z₄ set by θ₂₃₄.
-                let p15 = x01.inverse_transform_point(&p5.into()).coords;
-                let (a2, a3) = (l[1].a, l[2].a);
-                let elbow_cosine = |t234: f64| {
-                    let (s234, c234) = sin_cos(t234);
-                    let (px, py) = (p15.x - l[4].d * s234, p15.y + l[4].d * c234);
-                    ((px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3), px, py)
-                };
                 let (t6, t234) = if singular {
                     // Axes 4 and 6 line up: R₁₆ = Rz(θ₂₃₄)·Ry(−θ₅)·Rz(θ₆) leaves only
                     // φ = θ₂₃₄ + θ₆ (θ₅ = 0) or θ₂₃₄ − θ₆ (θ₅ = π). The member with θ₆ = 0 is
@@ -184,9 +185,7 @@ impl UrArm {
                 reason: "the target is out of the arm's reach".into(),
             });
         }
-        let size: f64 = self.links.iter().map(|l| l.a.abs() + l.d.abs()).sum::<f64>()
-            + self.base.translation.norm()
-            + self.tool.translation.norm();
+        let size = super::arm_size(&self.links, &self.base, &self.tool);
         super::keep_reaching(out, target, size, |q| self.forward(q))
     }
 

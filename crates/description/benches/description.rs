@@ -1,6 +1,7 @@
 //! Benchmarks of reading and building models: URDF text → validated Model for the PUMA 560, a
 //! 30-joint random tree and PAL's Talos (example-robot-data's `talos_full_v2.urdf`, 110 kB, 44
-//! moving joints), a DH table → Model, and writing URDF. Run with `cargo xtask bench description`.
+//! moving joints), chains and stars of 10⁴ and 10⁵ links, a DH table → Model, and writing URDF.
+//! Run with `cargo xtask bench description`.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -31,6 +32,20 @@ fn read(c: &mut Criterion) {
     });
     let puma_model = read_urdf_str(puma, "puma560.urdf", &options).unwrap().model;
     g.bench_function("write/puma560", |b| b.iter(|| write_urdf(black_box(&puma_model))));
+    g.finish();
+
+    // Loading scales as O(n) (issue 14: it was quadratic, and recursive): read, validate and
+    // build chains and stars of 10⁴ and 10⁵ links.
+    let mut g = c.benchmark_group("urdf_large");
+    g.sample_size(10);
+    for n in [10_000, 100_000] {
+        for (shape, star) in [("chain", false), ("star", true)] {
+            let text = linkwork_testkit::large_urdf(n, star);
+            g.bench_function(format!("read_validate_build/{shape}_{n}"), |b| {
+                b.iter(|| read_urdf_str(black_box(&text), "large.urdf", &options).unwrap())
+            });
+        }
+    }
     g.finish();
 
     let mut g = c.benchmark_group("model");

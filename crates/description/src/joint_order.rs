@@ -182,7 +182,54 @@ impl JointOrder {
             }
             q[..7].copy_from_slice(&values[..7]);
         }
+        self.check_mimics(model, &q, joints, what)?;
         Ok(q)
+    }
+
+    /// How far (rad or m) a mimic joint's given value may be from `multiplier · leader + offset`.
+    pub const MIMIC_TOLERANCE: f64 = 1e-9;
+
+    /// Each mimic joint's value follows its leader's (within [`MIMIC_TOLERANCE`](Self::MIMIC_TOLERANCE)):
+    /// a caller's vector that contradicts a mimic relation is refused, naming both joints.
+    fn check_mimics(&self, model: &Model, q: &[f64], joints: &[f64], what: &str) -> Result<()> {
+        if model.mimics().is_empty() {
+            return Ok(());
+        }
+        let mut follows = q.to_vec();
+        model.apply_mimics(&mut follows);
+        // The caller's index of a model joint.
+        let caller_index = |joint: usize| {
+            let name = &model.joint(joint).name;
+            let m = self.names.iter().position(|n| n == name)?;
+            self.perm.iter().position(|&p| p == m)
+        };
+        for mimic in model.mimics() {
+            let jm = model.joint(mimic.joint);
+            let r = jm.idx_q..jm.idx_q + jm.nq();
+            let off = q[r.clone()]
+                .iter()
+                .zip(&follows[r])
+                .any(|(a, b)| (a - b).abs() > Self::MIMIC_TOLERANCE * (1.0 + b.abs()));
+            if !off {
+                continue;
+            }
+            let (Some(k), Some(kt)) = (caller_index(mimic.joint), caller_index(mimic.target))
+            else {
+                continue;
+            };
+            let want = mimic.multiplier * joints[kt] + mimic.offset;
+            return Err(invalid(format!(
+                "{what}[{k}] = {} for mimic joint \"{}\" contradicts its leader \"{}\" ({what}[{kt}] = {}): a mimic joint follows its leader, here {want} (= {} · {} + {})",
+                joints[k],
+                jm.name,
+                model.joint(mimic.target).name,
+                joints[kt],
+                mimic.multiplier,
+                joints[kt],
+                mimic.offset
+            )));
+        }
+        Ok(())
     }
 
     /// A velocity-like vector of the model (len nv: velocity, acceleration, effort) from the
@@ -326,6 +373,18 @@ mod tests {
         assert_eq!(order.velocity_values(&order.v(&model, &v, "v").unwrap()), v);
         let err = order.v(&model, &[0.0; 3], "v").unwrap_err();
         assert!(err.to_string().starts_with("v has 3 values; biped needs 18: 6 for its floating base (vx, vy, vz, ωx, ωy, ωz), then 12 joint values"), "{err}");
+    }
+
+    #[test]
+    fn a_mimic_value_that_contradicts_its_leader_is_refused_naming_both() {
+        // Regression (issue 14): `fk quickshot --q 0 0 0 0 0.01 0.5` accepted a mimic value that
+        // contradicts its leader.
+        let model = robots::load("quickshot", &UrdfOptions::default()).unwrap().model;
+        let order = JointOrder::new(&model, None).unwrap();
+        let e = order.q(&model, &[0.0, 0.0, 0.0, 0.0, 0.01, 0.5], "--q").unwrap_err().to_string();
+        assert!(e.contains("--q[5] = 0.5 for mimic joint \"gripper_mimic\" contradicts its leader \"gripper\" (--q[4] = 0.01)"), "{e}");
+        // Positive control: the mimic value that follows.
+        assert!(order.q(&model, &[0.0, 0.0, 0.0, 0.0, 0.01, 0.01], "--q").is_ok());
     }
 
     #[test]

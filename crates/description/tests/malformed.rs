@@ -80,3 +80,22 @@ fn random_mutations_of_valid_files_never_panic() {
         }
     }
 }
+
+#[test]
+fn a_100_000_link_chain_and_star_load_without_deep_recursion() {
+    // Regression (issue 14): `urdf check` on a serial chain of 10 000 links overflowed the stack
+    // (recursive tree walks) and took quadratic time. Every walk is now iterative; this runs on
+    // the test harness's own 2 MB thread stack.
+    for star in [false, true] {
+        let n = 100_000;
+        let text = linkwork_testkit::large_urdf(n, star);
+        let loaded = read_urdf_str(&text, "big.urdf", &UrdfOptions::default()).unwrap();
+        let model = &loaded.model;
+        assert_eq!((model.nq(), model.nv(), model.njoints()), (n, n, n + 1), "star {star}");
+        // The last joint's parent: the one before it (chain) or the root's joint (star).
+        let last = model.joint(n);
+        assert_eq!(last.parent, if star { 0 } else { n - 1 }, "star {star}");
+        let written = linkwork_description::urdf::write_urdf(model);
+        assert!(written.len() > text.len() / 4);
+    }
+}

@@ -398,6 +398,8 @@ impl IkSolver {
                 }
                 self.random_configuration(model);
             }
+            // Mimic joints follow their leaders in every iterate, so in every solution.
+            model.apply_mimics(&mut self.q);
             attempts += 1;
             let attempt = self.descend(model, frame, target);
             iterations += attempt.iterations;
@@ -497,6 +499,7 @@ impl IkSolver {
                 Reference::LocalWorldAligned,
                 &mut self.jacobian,
             );
+            fold_mimic_columns(model, &mut self.jacobian);
             self.secondary_step(model, frame);
             // The secondary step fades with the error, so that moving along the null space (which
             // leaves the task only to first order) does not keep the error from converging.
@@ -526,6 +529,7 @@ impl IkSolver {
             if o.respect_limits {
                 project_into_limits(model, &mut self.q_next);
             }
+            model.apply_mimics(&mut self.q_next);
             core::mem::swap(&mut self.q, &mut self.q_next);
         }
         forward_kinematics(model, &mut self.data, &self.q);
@@ -737,6 +741,24 @@ pub fn task_error(x_wf: &Pose, target: &Pose, mask: &[bool; 6]) -> Vector6<f64> 
         }
     }
     e
+}
+
+/// A mimic joint moves with its leader (`q_m = multiplier · q_t + offset`): its Jacobian column
+/// is added to the leader's, times the multiplier, and cleared, so that a step moves the leader
+/// for both and leaves the mimic coordinate to [`Model::apply_mimics`]. One-degree-of-freedom
+/// pairs only (the mimics a URDF can declare between moving joints).
+fn fold_mimic_columns(model: &Model, jacobian: &mut Matrix6xX<f64>) {
+    for m in model.mimics() {
+        let (jm, jt) = (model.joint(m.joint), model.joint(m.target));
+        if jm.nv() != 1 || jt.nv() != 1 {
+            continue;
+        }
+        let (cm, ct) = (jm.idx_v, jt.idx_v);
+        for r in 0..6 {
+            jacobian[(r, ct)] += m.multiplier * jacobian[(r, cm)];
+            jacobian[(r, cm)] = 0.0;
+        }
+    }
 }
 
 /// Brings the revolute and prismatic coordinates of `q` (len nq) into the limits: a revolute

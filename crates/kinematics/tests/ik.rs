@@ -409,3 +409,37 @@ fn a_solve_does_not_allocate() {
     assert_eq!(converged, targets.len());
     assert_eq!(count, 0, "IkSolver::solve allocated");
 }
+
+#[test]
+fn mimic_joints_follow_their_leaders_in_every_solution() {
+    // Regression (issue 14): IK returned mimic values that did not follow the leader.
+    let text = r#"<robot name="mimicked">
+        <link name="base"/><link name="l1"/><link name="l2"/><link name="tool"/>
+        <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+          <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+        <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/>
+          <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>
+          <mimic joint="j1" multiplier="0.5" offset="0.1"/></joint>
+        <joint name="t" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0.4 0 0"/></joint>
+      </robot>"#;
+    let model =
+        linkwork_description::urdf::read_urdf_str(text, "mimic.urdf", &UrdfOptions::default())
+            .unwrap()
+            .model;
+    let tool = model.link_frame("tool").unwrap();
+    let mut data = Data::new(&model);
+    let mut solver = IkSolver::new(&model, IkOptions::default().position_only()).unwrap();
+    let mut rng = Rng::seed_from_u64(8);
+    let mut solved = 0;
+    for _ in 0..20 {
+        let mut q = model.random_configuration(&mut rng);
+        model.apply_mimics(&mut q);
+        let target = pose_of(&model, &mut data, &q, tool);
+        let report = solver.solve(&model, tool, &target, &model.neutral()).unwrap();
+        let s = solver.solution();
+        assert!((s[1] - (0.5 * s[0] + 0.1)).abs() < 1e-12, "{s:?}");
+        solved += usize::from(report.converged);
+    }
+    // Positive control: the coupled arm still reaches its own poses.
+    assert!(solved >= 18, "{solved} of 20");
+}

@@ -144,6 +144,31 @@ impl<R: Dim, C: Dim, S: RawStorage<f64, R, C>> MaxAbs for Matrix<f64, R, C, S> {
     }
 }
 
+/// A URDF of `n + 1` links and `n` revolute joints with inertias, for tests and benchmarks at
+/// scale: a serial chain (each link the child of the one before, 0.1 m apart) or, with `star`,
+/// every link a child of the root.
+pub fn large_urdf(n: usize, star: bool) -> String {
+    use std::fmt::Write;
+    let mut s = String::with_capacity(400 * (n + 1));
+    s.push_str("<robot name=\"large\">\n");
+    for i in 0..=n {
+        let _ = writeln!(
+            s,
+            "<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+        );
+    }
+    for i in 0..n {
+        let parent = if star { 0 } else { i };
+        let _ = writeln!(
+            s,
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{parent}\"/><child link=\"l{}\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>",
+            i + 1
+        );
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

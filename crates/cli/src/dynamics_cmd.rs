@@ -148,8 +148,19 @@ fn ensure_finite_output(out: &CaseOut, v: &[f64], a: &[f64], k: usize) -> Result
     Ok(())
 }
 
+/// The largest nv `linkwork dynamics` takes: each case prints the nv × nv mass matrix, 10⁶ values
+/// (≈ 20 MB of JSON) at this size; 10⁸ for a 10 000-joint chain would not fit memory.
+const MAX_NV: usize = 1000;
+
 pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     let model = args.robot.load()?;
+    if model.nv() > MAX_NV {
+        let (name, nv) = (model.name(), model.nv());
+        anyhow::bail!(
+            "{name} has nv = {nv}: each case prints the {nv}×{nv} mass matrix, and this command \
+             takes robots up to nv = {MAX_NV}; use the linkwork-dynamics library for larger ones"
+        );
+    }
     let floating = args.robot.floating;
     let input: Input = read_json(&args.input)?;
     let order = JointOrder::new(&model, input.joint_names.as_deref())?;

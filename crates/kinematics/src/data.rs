@@ -39,10 +39,6 @@ pub struct Data {
     pub(crate) frame_is_joint: Vec<bool>,
     /// How each joint's placement rotation is applied in FK (joint-indexed).
     pub(crate) placement_rotation: Vec<crate::joint::PlacementRotation>,
-    /// Columns of the joints in each joint's support, for frame Jacobians (joint `i`'s parent
-    /// chain, in index order), flattened.
-    pub(crate) support_start: Vec<usize>,
-    pub(crate) support: Vec<usize>,
 }
 
 impl Data {
@@ -50,13 +46,6 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         let n = model.njoints();
         let nf = model.frames().len();
-        let mut support_start = Vec::with_capacity(n + 1);
-        let mut support = Vec::new();
-        for j in 0..n {
-            support_start.push(support.len());
-            support.extend(model.support(j));
-        }
-        support_start.push(support.len());
         let frame_is_joint =
             model.frames().iter().map(|f| f.placement == Pose::identity()).collect();
         let placement_rotation = model
@@ -74,13 +63,16 @@ impl Data {
             jacobian: Matrix6xX::zeros_generic(U6, Dyn(model.nv())),
             jacobian_dot: Matrix6xX::zeros_generic(U6, Dyn(model.nv())),
             frame_is_joint,
-            support_start,
-            support,
         }
     }
+}
 
-    /// The joints that move joint `i`'s body, root first (without the universe).
-    pub(crate) fn support_of(&self, i: usize) -> &[usize] {
-        &self.support[self.support_start[i]..self.support_start[i + 1]]
-    }
+/// The joints that move joint `i`'s body, `i` first and up to the root (without the universe),
+/// walked through the parents: no per-joint list is stored, which for a chain of n joints would
+/// hold n²/2 entries (400 MB at 10 000 joints). Callers depend only on the set, not the order.
+pub(crate) fn support_of(model: &Model, i: usize) -> impl Iterator<Item = usize> + Clone + '_ {
+    core::iter::successors((i != 0).then_some(i), move |&j| {
+        let parent = model.joint(j).parent;
+        (parent != 0).then_some(parent)
+    })
 }

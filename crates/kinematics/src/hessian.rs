@@ -45,19 +45,19 @@ pub fn frame_jacobian_hessian(
     let p = (&data.joint_in_world[f.parent_joint] * &f.placement).translation;
     let lin = |c: usize| Vector3::new(j_lwa[(0, c)], j_lwa[(1, c)], j_lwa[(2, c)]);
     let ang = |c: usize| Vector3::new(j_lwa[(3, c)], j_lwa[(4, c)], j_lwa[(5, c)]);
-    let chain = data.support_of(f.parent_joint);
-    for &jk in chain {
+    let chain = crate::data::support_of(model, f.parent_joint);
+    for jk in chain.clone() {
         let joint_k = model.joint(jk);
         for k in joint_k.idx_v..joint_k.idx_v + joint_k.nv() {
             let (lin_k, w_k) = (lin(k), ang(k));
             let v_k = lin_k - w_k.cross(&p);
             let d = &mut out[k];
-            for &ji in chain {
+            for ji in chain.clone() {
                 let joint_i = model.joint(ji);
                 for i in joint_i.idx_v..joint_i.idx_v + joint_i.nv() {
                     let w_i = ang(i);
                     let mut dl = w_i.cross(&lin_k);
-                    // The chain is root first: `jk ≤ ji` means k's joint carries i's.
+                    // Joints are numbered parents first: `jk ≤ ji` means k's joint carries i's.
                     if jk <= ji {
                         let v_i = lin(i) - w_i.cross(&p);
                         let dw = w_k.cross(&w_i);

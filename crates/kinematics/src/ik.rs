@@ -121,7 +121,9 @@ pub struct IkOptions {
     pub method: IkMethod,
     /// Task axes kept, world-aligned `[x, y, z, rx, ry, rz]`; at least one.
     pub mask: [bool; 6],
-    /// Largest error accepted per kept axis (m for the first three, rad for the last three).
+    /// Largest error accepted per kept axis (m for the first three, rad for the last three). The
+    /// position tolerances are per metre of the chain's reach when it reaches farther than 1 m
+    /// (the rounding of a long chain's forward kinematics grows with its length).
     pub tolerance: [f64; 6],
     /// Iterations per attempt (≥ 1).
     pub max_iterations: usize,
@@ -269,6 +271,9 @@ pub struct IkSolver {
     scratch: Vec<f64>,
     bounds: Vec<(f64, f64)>,
     found: Vec<f64>,
+    /// The position tolerances' scale for the current solve: the chain's reach (m) when above
+    /// 1 m, so that a chain 1 000 m long is not asked for 1e-10 m where its rounding is 1e-10.
+    length_scale: f64,
     rng: Rng,
 }
 
@@ -320,6 +325,7 @@ impl IkSolver {
             scratch: vec![0.0; nv],
             bounds: vec![(0.0, 0.0); nv],
             found: Vec::with_capacity(capacity),
+            length_scale: 1.0,
         })
     }
 
@@ -381,7 +387,7 @@ impl IkSolver {
                 ),
             });
         }
-        self.check_reach(model, frame, target)?;
+        self.length_scale = self.check_reach(model, frame, target)?.max(1.0);
         let start = Instant::now();
         self.seed.copy_from_slice(seed);
         self.found.clear();
@@ -431,8 +437,9 @@ impl IkSolver {
 
     /// [`Error::Unreachable`] when the target's position (over the kept axes) is farther from
     /// the chain's first joint than the chain can reach.
-    fn check_reach(&self, model: &Model, frame: usize, target: &Pose) -> Result<()> {
-        let Some(bound) = crate::reachable::reach_bound(model, frame) else { return Ok(()) };
+    /// Returns the reach bound's radius (m; 1 when the chain has no bound).
+    fn check_reach(&self, model: &Model, frame: usize, target: &Pose) -> Result<f64> {
+        let Some(bound) = crate::reachable::reach_bound(model, frame) else { return Ok(1.0) };
         let d = target.translation - bound.centre;
         let kept: f64 = (0..3).filter(|&k| self.options.mask[k]).map(|k| d[k] * d[k]).sum();
         let distance = kept.sqrt();
@@ -447,7 +454,14 @@ impl IkSolver {
                 ),
             });
         }
-        Ok(())
+        Ok(bound.radius)
+    }
+
+    /// Every kept axis within its tolerance: [`IkOptions::tolerance`], the position axes' times
+    /// the chain's length scale (its reach when above 1 m).
+    fn within_tolerance(&self, e: &Vector6<f64>) -> bool {
+        let t = &self.options.tolerance;
+        (0..6).all(|k| e[k].abs() <= if k < 3 { t[k] * self.length_scale } else { t[k] })
     }
 
     /// The configuration of the last [`solve`](Self::solve) (len nq).
@@ -479,7 +493,7 @@ impl IkSolver {
             forward_kinematics(model, &mut self.data, &self.q);
             let e = task_error(&frame_pose(model, &self.data, frame), target, &mask);
             let cost = 0.5 * e.norm_squared();
-            if (0..6).all(|k| e[k].abs() <= o.tolerance[k]) {
+            if self.within_tolerance(&e) {
                 return Attempt { converged: true, iterations: it, cost };
             }
             // Stalled: no halving of the error in many iterations (a local minimum or a limit).
@@ -499,7 +513,7 @@ impl IkSolver {
                 Reference::LocalWorldAligned,
                 &mut self.jacobian,
             );
-            fold_mimic_columns(model, &mut self.jacobian);
+            step::fold_mimic_columns(model, &mut self.jacobian);
             self.secondary_step(model, frame);
             // The secondary step fades with the error, so that moving along the null space (which
             // leaves the task only to first order) does not keep the error from converging.
@@ -534,7 +548,7 @@ impl IkSolver {
         }
         forward_kinematics(model, &mut self.data, &self.q);
         let e = task_error(&frame_pose(model, &self.data, frame), target, &mask);
-        let converged = (0..6).all(|k| e[k].abs() <= o.tolerance[k]);
+        let converged = self.within_tolerance(&e);
         Attempt { converged, iterations: o.max_iterations, cost: 0.5 * e.norm_squared() }
     }
 
@@ -741,24 +755,6 @@ pub fn task_error(x_wf: &Pose, target: &Pose, mask: &[bool; 6]) -> Vector6<f64> 
         }
     }
     e
-}
-
-/// A mimic joint moves with its leader (`q_m = multiplier · q_t + offset`): its Jacobian column
-/// is added to the leader's, times the multiplier, and cleared, so that a step moves the leader
-/// for both and leaves the mimic coordinate to [`Model::apply_mimics`]. One-degree-of-freedom
-/// pairs only (the mimics a URDF can declare between moving joints).
-fn fold_mimic_columns(model: &Model, jacobian: &mut Matrix6xX<f64>) {
-    for m in model.mimics() {
-        let (jm, jt) = (model.joint(m.joint), model.joint(m.target));
-        if jm.nv() != 1 || jt.nv() != 1 {
-            continue;
-        }
-        let (cm, ct) = (jm.idx_v, jt.idx_v);
-        for r in 0..6 {
-            jacobian[(r, ct)] += m.multiplier * jacobian[(r, cm)];
-            jacobian[(r, cm)] = 0.0;
-        }
-    }
 }
 
 /// Brings the revolute and prismatic coordinates of `q` (len nq) into the limits: a revolute

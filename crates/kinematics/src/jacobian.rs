@@ -96,7 +96,7 @@ fn express(
     out.fill(0.0);
     let p = x_wf.translation;
     let rt = x_wf.rotation.inverse();
-    for &k in data.support_of(joint_index) {
+    for k in crate::data::support_of(model, joint_index) {
         let jm = model.joint(k);
         for c in jm.idx_v..jm.idx_v + jm.nv() {
             let w = column(&data.jacobian, c);
@@ -194,7 +194,7 @@ pub fn frame_jacobian_from_placements(
     let rt = x_wf.rotation.inverse();
     out.fill(0.0);
     let at = if reference == Reference::World { Vector3::zeros() } else { p };
-    for &k in data.support_of(parent) {
+    for k in crate::data::support_of(model, parent) {
         let jm = model.joint(k);
         let x = &data.joint_in_world[k];
         for c in 0..jm.nv() {
@@ -250,7 +250,7 @@ pub fn frame_jacobian_time_variation(
     let omega = v_body.angular;
     let r = x_wf.rotation;
     out.fill(0.0);
-    for &k in data.support_of(parent) {
+    for k in crate::data::support_of(model, parent) {
         let jm = model.joint(k);
         for c in jm.idx_v..jm.idx_v + jm.nv() {
             let (w, dw) = (column(&data.jacobian, c), column(&data.jacobian_dot, c));

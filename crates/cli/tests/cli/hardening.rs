@@ -269,3 +269,100 @@ fn a_mesh_on_a_device_is_named_as_such() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("is a character device, not a regular file"), "{text}");
 }
+
+/// Runs `args` and checks the rules of every command: exit 0 or 1, a one-line error on failure,
+/// no NaN, infinity or null in JSON output, never an internal error. `true` on success.
+fn behaves(args: &[&str]) -> bool {
+    let out = linkwork(args);
+    let err = stderr(&out);
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{args:?}: {err}");
+    assert!(!err.contains("internal error"), "{args:?}: {err}");
+    if out.status.success() {
+        if args.contains(&"--json") {
+            let text = String::from_utf8_lossy(&out.stdout);
+            // `info` documents null for what has no value (an unbounded limit, a free flyer's
+            // axis); everywhere else a null would be a number that is not one.
+            let words: &[&str] =
+                if args[0] == "info" { &["NaN", "inf"] } else { &["null", "NaN", "inf"] };
+            for word in words {
+                assert!(!text.contains(word), "{args:?} printed {word}");
+            }
+        }
+        true
+    } else {
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        false
+    }
+}
+
+#[test]
+fn every_command_on_degenerate_robots_gives_a_typed_error_or_a_correct_result() {
+    let fixed = temp_file(
+        "deg_fixed.urdf",
+        r#"<robot name="fixedbot"><link name="base"/><link name="tool"/><joint name="j" type="fixed"><parent link="base"/><child link="tool"/><origin xyz="0 0 1"/></joint></robot>"#,
+    );
+    let slider = temp_file(
+        "deg_slider.urdf",
+        r#"<robot name="slider"><link name="base"/><link name="tool"><inertial><mass value="2"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+        <joint name="s" type="prismatic"><parent link="base"/><child link="tool"/><axis xyz="0 0 1"/><limit lower="0" upper="0.5" effort="10" velocity="1"/></joint></robot>"#,
+    );
+    let floating = temp_file(
+        "deg_floating.urdf",
+        r#"<robot name="flyer"><link name="world"/><link name="tool"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+        <joint name="free" type="floating"><parent link="world"/><child link="tool"/></joint></robot>"#,
+    );
+    let chain = temp_file("deg_chain.urdf", &linkwork_testkit::large_urdf(10_000, false));
+    let cases = |q: usize, v: usize| {
+        temp_file(
+            "deg_cases.json",
+            &format!(
+                r#"{{"cases": [{{"q": {:?}, "v": {:?}, "a": {:?}, "tau": {:?}}}]}}"#,
+                vec![0.0; q],
+                vec![0.0; v],
+                vec![0.0; v],
+                vec![0.0; v]
+            ),
+        )
+    };
+    // (robot, its frame to place, its q count, its v count, a reachable tool pose x y z)
+    let robots: [(&str, &str, usize, usize, [&str; 3]); 4] = [
+        (&fixed, "tool", 0, 0, ["0", "0", "1"]),
+        (&slider, "tool", 1, 1, ["0", "0", "0.25"]),
+        (&floating, "tool", 7, 6, ["0.5", "0", "0"]),
+        (&chain, "l10000", 10_000, 10_000, ["0", "0", "1000"]),
+    ];
+    let mut successes = 0;
+    for (robot, frame, nq, nv, [x, y, z]) in robots {
+        let mut q = vec![0.0; nq];
+        if nq == 7 {
+            q[6] = 1.0;
+        }
+        let configurations =
+            temp_file("deg_configurations.json", &format!(r#"{{"configurations": [{q:?}]}}"#));
+        for args in [
+            vec!["info", robot, "--json"],
+            vec!["urdf", "check", robot],
+            vec![
+                "fk",
+                robot,
+                "--input",
+                &configurations,
+                "--frame",
+                frame,
+                "--jacobian",
+                "world",
+                "--json",
+            ],
+            vec!["ik", robot, "--frame", frame, "--xyz-rpy", x, y, z, "0", "0", "0", "--json"],
+            vec!["ik", robot, "--frame", frame, "--xyz-rpy", "1e300", "0", "0", "0", "0", "0"],
+        ] {
+            successes += usize::from(behaves(&args));
+        }
+        let input = cases(nq, nv);
+        successes += usize::from(behaves(&["dynamics", robot, "--input", &input, "--json"]));
+    }
+    // Positive control: the commands that must work on these robots did (info and check on all
+    // four, fk on the slider, the flyer and the chain, IK at a reachable pose of the slider and
+    // the chain, dynamics on the slider).
+    assert!(successes >= 14, "{successes} successes");
+}

@@ -161,6 +161,27 @@ pub(super) fn limit_step(dq: &mut [f64], max: f64) {
     }
 }
 
+/// A mimic joint moves with its leader (`q_m = multiplier · q_t + offset`): its Jacobian column
+/// is added to the leader's, times the multiplier, and cleared, so that a step moves the leader
+/// for both and leaves the mimic coordinate to [`Model::apply_mimics`](linkwork_description::Model::apply_mimics). One-degree-of-freedom
+/// pairs only (the mimics a URDF can declare between moving joints).
+pub(crate) fn fold_mimic_columns(
+    model: &linkwork_description::Model,
+    jacobian: &mut Matrix6xX<f64>,
+) {
+    for m in model.mimics() {
+        let (jm, jt) = (model.joint(m.joint), model.joint(m.target));
+        if jm.nv() != 1 || jt.nv() != 1 {
+            continue;
+        }
+        let (cm, ct) = (jm.idx_v, jt.idx_v);
+        for r in 0..6 {
+            jacobian[(r, ct)] += m.multiplier * jacobian[(r, cm)];
+            jacobian[(r, cm)] = 0.0;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

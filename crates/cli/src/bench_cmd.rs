@@ -249,36 +249,44 @@ fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     let mut push = |name, (median_ns, samples, calls_per_sample)| {
         rows.push(Row { name, median_ns, samples, calls_per_sample })
     };
+    // The first failure of a kernel on the benchmark's states, reported as it is.
+    let mut failure: Option<String> = None;
     push(
         "rnea",
         time_per_call(|| {
             let [q, v, a, _] = next();
-            black_box(dy::rnea(&model, &mut data, q, v, a));
+            if let Err(e) = black_box(dy::rnea(&model, &mut data, q, v, a)) {
+                failure.get_or_insert_with(|| format!("inverse dynamics (RNEA): {e}"));
+            }
         }),
     );
     push(
         "nle",
         time_per_call(|| {
             let [q, v, _, _] = next();
-            black_box(dy::nonlinear_effects(&model, &mut data, q, v));
+            if let Err(e) = black_box(dy::nonlinear_effects(&model, &mut data, q, v)) {
+                failure.get_or_insert_with(|| format!("the nonlinear effects: {e}"));
+            }
         }),
     );
     push(
         "gravity",
         time_per_call(|| {
             let [q, _, _, _] = next();
-            black_box(dy::gravity(&model, &mut data, q));
+            if let Err(e) = black_box(dy::gravity(&model, &mut data, q)) {
+                failure.get_or_insert_with(|| format!("the gravity torque: {e}"));
+            }
         }),
     );
     push(
         "crba",
         time_per_call(|| {
             let [q, _, _, _] = next();
-            black_box(dy::crba(&model, &mut data, q));
+            if let Err(e) = black_box(dy::crba(&model, &mut data, q)) {
+                failure.get_or_insert_with(|| format!("the mass matrix (CRBA): {e}"));
+            }
         }),
     );
-    // The first failure of ABA or M⁻¹ on the benchmark's states, reported as it is.
-    let mut failure: Option<String> = None;
     push(
         "aba",
         time_per_call(|| {

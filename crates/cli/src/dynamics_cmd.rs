@@ -8,8 +8,8 @@ use anyhow::Result;
 use clap::Args;
 use linkwork::description::{JointOrder, Model, RootJoint};
 use linkwork::dynamics::{
-    Data, aba, center_of_mass, crba, gravity, kinetic_energy, nonlinear_effects, potential_energy,
-    rnea,
+    self, Data, aba, center_of_mass, crba, gravity, kinetic_energy, nonlinear_effects,
+    potential_energy, rnea,
 };
 use serde::{Deserialize, Serialize};
 
@@ -86,66 +86,69 @@ fn one_case(
     k: usize,
     case: &Case,
 ) -> Result<CaseOut> {
-    let what = |field: &str| format!("cases[{k}].{field}");
     let CaseIn { q, v, a, tau: tau_in } = case_inputs(model, order, k, case)?;
-    let tau = order.velocity_values(rnea(model, data, &q, &v, &a).as_slice());
+    let fail = |what: &str, e: dynamics::Error| failure(k, case, what, e);
+    let tau =
+        order.velocity_values(rnea(model, data, &q, &v, &a).map_err(|e| fail("", e))?.as_slice());
     let ddq = match tau_in {
         Some(t) => Some(
             order.velocity_values(
                 aba(model, data, &q, &v, &t)
-                    .map_err(|e| anyhow::anyhow!("{}: forward dynamics failed: {e}", what("tau")))?
+                    .map_err(|e| fail("forward dynamics failed: ", e))?
                     .as_slice(),
             ),
         ),
         None => None,
     };
-    let m = crba(model, data, &q);
+    let m = crba(model, data, &q).map_err(|e| fail("", e))?;
     let idx = order.velocity_indices();
     let mass_matrix = idx.iter().map(|&r| idx.iter().map(|&c| m[(r, c)]).collect()).collect();
-    let g = order.velocity_values(gravity(model, data, &q).as_slice());
-    let nle = order.velocity_values(nonlinear_effects(model, data, &q, &v).as_slice());
-    let c = *center_of_mass(model, data, &q);
-    let out = CaseOut {
+    let g = order.velocity_values(gravity(model, data, &q).map_err(|e| fail("", e))?.as_slice());
+    let nle = order.velocity_values(
+        nonlinear_effects(model, data, &q, &v).map_err(|e| fail("", e))?.as_slice(),
+    );
+    let c = *center_of_mass(model, data, &q).map_err(|e| fail("", e))?;
+    Ok(CaseOut {
         tau,
         ddq,
         mass_matrix,
         g,
         nle,
         com: [c.x, c.y, c.z],
-        kinetic_energy: kinetic_energy(model, data, &q, &v),
-        potential_energy: potential_energy(model, data, &q),
-    };
-    ensure_finite_output(&out, &case.v, &case.a, k)?;
-    Ok(out)
+        kinetic_energy: kinetic_energy(model, data, &q, &v).map_err(|e| fail("", e))?,
+        potential_energy: potential_energy(model, data, &q).map_err(|e| fail("", e))?,
+    })
 }
 
-/// No NaN or infinity is printed as a result: a case whose dynamics overflow f64 is an error
-/// naming the output and the largest velocity or acceleration given.
-fn ensure_finite_output(out: &CaseOut, v: &[f64], a: &[f64], k: usize) -> Result<()> {
-    let vectors: [(&str, &[f64]); 5] = [
-        ("tau", &out.tau),
-        ("ddq", out.ddq.as_deref().unwrap_or(&[])),
-        ("g", &out.g),
-        ("nle", &out.nle),
-        ("com", &out.com),
-    ];
-    let bad = vectors
-        .iter()
-        .find_map(|(name, x)| x.iter().position(|x| !x.is_finite()).map(|i| format!("{name}[{i}]")))
-        .or_else(|| {
-            out.mass_matrix.iter().flatten().any(|x| !x.is_finite()).then(|| "M".to_owned())
-        })
-        .or_else(|| (!out.kinetic_energy.is_finite()).then(|| "kinetic_energy".to_owned()));
-    if let Some(what) = bad {
-        let largest = |x: &[f64]| x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        anyhow::bail!(
-            "cases[{k}]: {what} overflows f64 (the largest |v| is {}, |a| {}): products of \
-             velocities in the equations of motion pass 1e308; give values below about 1e150",
-            linkwork::geometry::Num(largest(v)),
-            linkwork::geometry::Num(largest(a))
-        );
+/// A dynamics error of case `k` as one line. The library names vector entries in the model's
+/// order; an overflow is restated with the largest value as the user gave it
+/// (`cases[k].v[1]`), in the input's own order.
+fn failure(k: usize, case: &Case, context: &str, e: dynamics::Error) -> anyhow::Error {
+    match e {
+        dynamics::Error::Overflow { output, value, .. } => {
+            let quantity = output.split('[').next().unwrap_or(&output);
+            let fields = [
+                ("q", case.q.as_slice()),
+                ("v", &case.v),
+                ("a", &case.a),
+                ("tau", case.tau.as_deref().unwrap_or(&[])),
+            ];
+            let largest = fields
+                .iter()
+                .flat_map(|&(f, x)| x.iter().enumerate().map(move |(i, x)| (f, i, *x)))
+                .max_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+            let (field, i, x) = largest.unwrap_or(("q", 0, 0.0));
+            anyhow::anyhow!(
+                "cases[{k}]: {context}{quantity} overflows f64 (to {}; the largest input is \
+                 cases[{k}].{field}[{i}] = {}): the equations of motion multiply inputs \
+                 together (velocities squared, inertias times accelerations); give values below \
+                 about 1e150",
+                linkwork::geometry::Num(value),
+                linkwork::geometry::Num(x)
+            )
+        }
+        e => anyhow::anyhow!("cases[{k}]: {context}{e}"),
     }
-    Ok(())
 }
 
 /// The largest nv `linkwork dynamics` takes: each case prints the nv × nv mass matrix, 10⁶ values

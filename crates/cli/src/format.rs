@@ -2,11 +2,12 @@
 
 use linkwork::geometry::{Matrix3, Matrix4};
 
-/// `[ a,  b,  c]` with `decimals` digits after the point and signs aligned.
+/// `[ a,  b,  c]` with `decimals` digits after the point and signs aligned; entries of 1e9 or
+/// more in size in scientific notation (see [`number`]).
 pub(crate) fn vector(values: &[f64], decimals: usize) -> String {
     let width = decimals + 3;
     let parts: Vec<String> =
-        values.iter().map(|v| format!("{:>width$.decimals$}", clean(*v, decimals))).collect();
+        values.iter().map(|v| format!("{:>width$}", number(*v, decimals))).collect();
     format!("[{}]", parts.join(", "))
 }
 
@@ -51,5 +52,7 @@ mod tests {
         assert_eq!(vector(&[1.0, -0.5, -0.0], 3), "[ 1.000, -0.500,  0.000]");
         assert_eq!(vector(&[-1e-9], 3), "[ 0.000]");
         assert_eq!(rows(&[vec![1.0], vec![2.0]], 1, 2), "  [ 1.0]\n  [ 2.0]");
+        // Huge entries (a prismatic joint at 1e308 m) are not printed as 300 digits.
+        assert_eq!(vector(&[-1.2246e292, 0.5], 2), "[-1.22e292,  0.50]");
     }
 }

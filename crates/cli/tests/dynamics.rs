@@ -37,23 +37,26 @@ fn dynamics_json_is_the_library_result_in_the_callers_order() {
         got.len() == want.len()
             && got.iter().zip(want).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
     };
-    assert!(close(&floats(&r["tau"]), &rev(rnea(&model, &mut data, &q, &v, &a).as_slice())));
+    assert!(close(
+        &floats(&r["tau"]),
+        &rev(rnea(&model, &mut data, &q, &v, &a).unwrap().as_slice())
+    ));
     assert!(close(
         &floats(&r["ddq"]),
         &rev(aba(&model, &mut data, &q, &v, &tau).unwrap().as_slice())
     ));
-    assert!(close(&floats(&r["g"]), &rev(gravity(&model, &mut data, &q).as_slice())));
+    assert!(close(&floats(&r["g"]), &rev(gravity(&model, &mut data, &q).unwrap().as_slice())));
     assert!(close(
         &floats(&r["nle"]),
-        &rev(nonlinear_effects(&model, &mut data, &q, &v).as_slice())
+        &rev(nonlinear_effects(&model, &mut data, &q, &v).unwrap().as_slice())
     ));
-    let m = crba(&model, &mut data, &q).clone();
+    let m = crba(&model, &mut data, &q).unwrap().clone();
     for (i, row) in r["M"].as_array().unwrap().iter().enumerate() {
         for (j, x) in floats(row).iter().enumerate() {
             assert!((x - m[(5 - i, 5 - j)]).abs() < 1e-12, "M[{i}][{j}]");
         }
     }
-    let t = kinetic_energy(&model, &mut data, &q, &v);
+    let t = kinetic_energy(&model, &mut data, &q, &v).unwrap();
     assert!((r["kinetic_energy"].as_f64().unwrap() - t).abs() < 1e-12);
     assert!(doc["results"][1].get("ddq").is_none(), "no tau, no ddq");
 }
@@ -73,7 +76,7 @@ fn a_floating_base_takes_position_quaternion_and_body_twist_first() {
     let doc = json(&linkwork(&["dynamics", "biped", "--floating", "--input", &file, "--json"]));
     assert_eq!(doc["names"][0], "root_joint.x");
     let mut data = Data::new(&model);
-    let want = rnea(&model, &mut data, &q, &v, &a).clone();
+    let want = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
     let got = floats(&doc["results"][0]["tau"]);
     assert_eq!(got.len(), model.nv());
     assert!(got.iter().zip(want.iter()).all(|(x, y)| (x - y).abs() < 1e-12));

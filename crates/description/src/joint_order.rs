@@ -157,8 +157,9 @@ impl JointOrder {
     ///
     /// # Errors
     /// [`Error::Configuration`] for a wrong number of values, a NaN or infinity (naming
-    /// `what[i]`), or a root quaternion whose norm is not 1 within
-    /// [`QUATERNION_TOLERANCE`](Self::QUATERNION_TOLERANCE).
+    /// `what[i]`), a root quaternion whose norm is not 1 within
+    /// [`QUATERNION_TOLERANCE`](Self::QUATERNION_TOLERANCE), a mimic value that contradicts its
+    /// leader, or translational coordinates beyond [`Model::check_extent`].
     pub fn q(&self, model: &Model, values: &[f64], what: &str) -> Result<Vec<f64>> {
         let joints = self.split(model, values, 7, what)?;
         let mut q = model.neutral();
@@ -183,6 +184,7 @@ impl JointOrder {
             q[..7].copy_from_slice(&values[..7]);
         }
         self.check_mimics(model, &q, joints, what)?;
+        model.check_extent(&q, what)?;
         Ok(q)
     }
 

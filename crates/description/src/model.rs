@@ -452,6 +452,52 @@ impl Model {
         q
     }
 
+    /// The largest extent (m) a configuration may give the model: where the sum of every joint
+    /// placement's length and every translational coordinate of `q` stays below it, every frame
+    /// position, and every difference of two (a Jacobian column, a position error), is finite in
+    /// f64 with room for products with unit vectors and velocities.
+    pub const MAX_EXTENT: f64 = 1e300;
+
+    /// Refuses a configuration whose translational coordinates (prismatic displacements, planar
+    /// and free-flyer positions) would carry frame positions beyond [`MAX_EXTENT`](Self::MAX_EXTENT)
+    /// m — the sum of the placements' lengths and the coordinates' magnitudes, a bound on any
+    /// frame's distance from the world origin. `q`: len [`nq`](Self::nq), finite.
+    ///
+    /// # Errors
+    /// [`Error::Configuration`] naming the joint with the largest translational coordinate.
+    pub fn check_extent(&self, q: &[f64], what: &str) -> Result<()> {
+        let mut extent = 0.0;
+        let mut largest: Option<(&str, usize, f64)> = None;
+        for j in &self.joints {
+            extent += j.placement.translation.norm();
+            let translational: &[usize] = match j.kind {
+                JointKind::Prismatic(_) => &[0],
+                JointKind::Planar { .. } => &[0, 1],
+                JointKind::FreeFlyer => &[0, 1, 2],
+                _ => &[],
+            };
+            for &k in translational {
+                let i = j.idx_q + k;
+                extent += q[i].abs();
+                if largest.is_none_or(|(_, _, x)| q[i].abs() > x.abs()) {
+                    largest = Some((&j.name, i, q[i]));
+                }
+            }
+        }
+        if extent <= Self::MAX_EXTENT {
+            return Ok(());
+        }
+        let named = match largest {
+            Some((name, i, x)) => format!("{what}: joint \"{name}\" at {x:e} m (q[{i}])"),
+            None => what.to_owned(),
+        };
+        Err(Error::Configuration(format!(
+            "{named}: the model's placements and translational coordinates sum to {extent:e} m, \
+             beyond {:e} m, where frame positions would overflow f64",
+            Self::MAX_EXTENT
+        )))
+    }
+
     /// A random configuration within the limits (len [`nq`](Self::nq)), reproducible from the
     /// generator's seed; see [`JointKind::random`] for unbounded joints.
     pub fn random_configuration(&self, rng: &mut Rng) -> Vec<f64> {

@@ -97,25 +97,25 @@ fn dynamics(c: &mut Criterion) {
         g.bench_function(format!("rnea/{name}"), |b| {
             b.iter(|| {
                 let (q, v, a, _) = s.next();
-                black_box(rnea(&model, &mut data, q, v, a));
+                black_box(rnea(&model, &mut data, q, v, a).unwrap());
             })
         });
         g.bench_function(format!("nle/{name}"), |b| {
             b.iter(|| {
                 let (q, v, _, _) = s.next();
-                black_box(nonlinear_effects(&model, &mut data, q, v));
+                black_box(nonlinear_effects(&model, &mut data, q, v).unwrap());
             })
         });
         g.bench_function(format!("gravity/{name}"), |b| {
             b.iter(|| {
                 let (q, _, _, _) = s.next();
-                black_box(gravity(&model, &mut data, q));
+                black_box(gravity(&model, &mut data, q).unwrap());
             })
         });
         g.bench_function(format!("crba/{name}"), |b| {
             b.iter(|| {
                 let (q, _, _, _) = s.next();
-                black_box(crba(&model, &mut data, q));
+                black_box(crba(&model, &mut data, q).unwrap());
             })
         });
         g.bench_function(format!("aba/{name}"), |b| {
@@ -146,13 +146,13 @@ fn dynamics(c: &mut Criterion) {
         g.bench_function(format!("chain/rnea/{n}"), |b| {
             b.iter(|| {
                 let (q, v, a, _) = s.next();
-                black_box(rnea(&model, &mut data, q, v, a));
+                black_box(rnea(&model, &mut data, q, v, a).unwrap());
             })
         });
         g.bench_function(format!("chain/crba/{n}"), |b| {
             b.iter(|| {
                 let (q, _, _, _) = s.next();
-                black_box(crba(&model, &mut data, q));
+                black_box(crba(&model, &mut data, q).unwrap());
             })
         });
         g.bench_function(format!("chain/aba/{n}"), |b| {

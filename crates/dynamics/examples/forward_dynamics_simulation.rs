@@ -18,10 +18,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut q = vec![0.0, 0.3, -0.2, 0.0, 0.4, 0.0];
     let mut v = vec![0.0; n];
     let (dt, steps) = (2e-4, 5000);
-    let energy = |data: &mut Data, q: &[f64], v: &[f64]| {
-        kinetic_energy(&model, data, q, v) + potential_energy(&model, data, q)
+    let energy = |data: &mut Data, q: &[f64], v: &[f64]| -> Result<f64, linkwork_dynamics::Error> {
+        Ok(kinetic_energy(&model, data, q, v)? + potential_energy(&model, data, q)?)
     };
-    let e0 = energy(&mut data, &q, &v);
+    let e0 = energy(&mut data, &q, &v)?;
     // The derivative of (q, v): (v, ABA(q, v, 0)).
     let deriv = |data: &mut Data, q: &[f64], v: &[f64]| -> (Vec<f64>, Vec<f64>) {
         let ddq = aba(&model, data, q, v, &tau).expect("the pendulum's mass matrix is invertible");
@@ -34,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("   t (s)   q1..q3 (rad)                 T + U (J)     drift (J)");
     let mut worst = 0.0f64;
     for step in 0..=steps {
-        let e = energy(&mut data, &q, &v);
+        let e = energy(&mut data, &q, &v)?;
         worst = worst.max([e - e0].max_abs());
         if step % 1000 == 0 {
             println!(

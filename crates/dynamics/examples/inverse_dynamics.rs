@@ -30,10 +30,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let q: Vec<f64> = (0..6).map(|j| q0[j] + (q1[j] - q0[j]) * s).collect();
         let v: Vec<f64> = (0..6).map(|j| (q1[j] - q0[j]) * ds).collect();
         let a: Vec<f64> = (0..6).map(|j| (q1[j] - q0[j]) * dds).collect();
-        let tau = rnea(&model, &mut data, &q, &v, &a).clone();
-        let inertial = crba(&model, &mut data, &q) * DVector::from_column_slice(&a);
-        let g = gravity(&model, &mut data, &q).clone();
-        let coriolis = nonlinear_effects(&model, &mut data, &q, &v) - &g;
+        let tau = rnea(&model, &mut data, &q, &v, &a)?.clone();
+        let inertial = crba(&model, &mut data, &q)? * DVector::from_column_slice(&a);
+        let g = gravity(&model, &mut data, &q)?.clone();
+        let coriolis = nonlinear_effects(&model, &mut data, &q, &v)? - &g;
         worst = worst.max((&tau - (&inertial + &coriolis + &g)).max_abs());
         let three = |x: &DVector<f64>| format!("[{:>7.3}, {:>7.3}, {:>7.3}]", x[0], x[1], x[2]);
         println!(

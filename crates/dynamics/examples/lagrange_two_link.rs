@@ -23,10 +23,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("  D1 = {:.6}, D2 = {:.6}  (N·m)", c.d1, c.d2);
     let mut data = Data::new(&model);
-    let m = crba(&model, &mut data, &theta).clone();
-    let g = gravity(&model, &mut data, &theta).clone();
-    let nle = nonlinear_effects(&model, &mut data, &theta, &theta_dot).clone();
-    let tau = rnea(&model, &mut data, &theta, &theta_dot, &theta_ddot).clone();
+    let m = crba(&model, &mut data, &theta)?.clone();
+    let g = gravity(&model, &mut data, &theta)?.clone();
+    let nle = nonlinear_effects(&model, &mut data, &theta, &theta_dot)?.clone();
+    let tau = rnea(&model, &mut data, &theta, &theta_dot, &theta_ddot)?.clone();
     let closed = arm.torques(theta, theta_dot, theta_ddot);
     let v = c.velocity_terms(theta_dot);
     println!(

@@ -15,7 +15,7 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::{DVector, Matrix6, Vector6};
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{Error, Inputs, Result, check_inputs, check_output, overflow_of};
 use crate::inertia::add_articulated_to_parent;
 use linkwork_geometry::check_len;
 
@@ -25,9 +25,9 @@ use linkwork_geometry::check_len;
 /// # Errors
 /// [`Error::Singular`] naming the joint where the articulated inertia along a joint's motion is
 /// not positive definite: a joint whose subtree has no inertia for its motion (a massless leaf
-/// link), or body inertias that are not physical (the description's warnings name both); and
-/// [`Error::NotFinite`] if an acceleration overflows. No NaN or infinity is returned as a
-/// result.
+/// link), or body inertias that are not physical (the description's warnings name both);
+/// [`Error::NotFinite`] naming the first NaN or infinite input entry; and [`Error::Overflow`]
+/// if an acceleration overflows from finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If a vector has the wrong length (a caller bug).
@@ -58,12 +58,18 @@ pub fn aba_with_external_forces<'a>(
     f_ext: &[Force],
 ) -> Result<&'a DVector<f64>> {
     check_len("f_ext", f_ext.len(), model.njoints());
+    crate::rnea::check_forces("f_ext", f_ext)?;
     aba_impl(model, data, q, v, tau, Some(f_ext))
 }
 
 /// The error of a joint whose articulated inertia `d` (along its motion) is not positive.
 #[cold]
-fn not_positive(model: &Model, joint: usize, d: f64) -> Error {
+fn not_positive(model: &Model, joint: usize, d: f64, inputs: Inputs<'_>) -> Error {
+    if !d.is_finite() {
+        // Finite inputs whose inertias overflow (a prismatic coordinate of 1e160 m).
+        let entry = format!("the articulated inertia along joint \"{}\"", model.joint(joint).name);
+        return overflow_of(entry, d, inputs);
+    }
     Error::Singular {
         what: format!(
             "the articulated inertia along joint \"{}\" (D = {d:e}; no inertia moves with the \
@@ -84,12 +90,12 @@ fn aba_impl<'a>(
     check_len("q", q.len(), model.nq());
     check_len("v", v.len(), model.nv());
     check_len("tau", tau.len(), model.nv());
+    let inputs = [("q", q), ("v", v), ("tau", tau)];
+    check_inputs(&inputs)?;
     velocity_pass(model, data, q, v, f_ext);
-    articulated_pass(model, data, tau)?;
+    articulated_pass(model, data, tau, &inputs)?;
     acceleration_pass(model, data);
-    if let Some(k) = data.ddq.iter().position(|x| !x.is_finite()) {
-        return Err(Error::NotFinite { what: format!("q̈[{k}]"), value: data.ddq[k] });
-    }
+    check_output("q̈", data.ddq.as_slice(), 0, &inputs)?;
     Ok(&data.ddq)
 }
 
@@ -122,7 +128,7 @@ fn velocity_pass(model: &Model, data: &mut Data, q: &[f64], v: &[f64], f_ext: Op
 
 /// Pass 2, leaves to base: each body's articulated inertia and bias force handed to its parent;
 /// fails where the articulated inertia along a joint's motion is not positive definite.
-fn articulated_pass(model: &Model, data: &mut Data, tau: &[f64]) -> Result<()> {
+fn articulated_pass(model: &Model, data: &mut Data, tau: &[f64], inputs: Inputs<'_>) -> Result<()> {
     let joints = model.joints();
     let n = joints.len();
     let armature = model.armature();
@@ -136,7 +142,7 @@ fn articulated_pass(model: &Model, data: &mut Data, tau: &[f64]) -> Result<()> {
             let u = ia.column(k).into_owned();
             let d = u[k] + armature[iv];
             if !(d > 0.0 && d.is_finite()) {
-                return Err(not_positive(model, i, d));
+                return Err(not_positive(model, i, d, inputs));
             }
             let d_inv = 1.0 / d;
             let pa = data.bias[i].to_vector6();
@@ -174,7 +180,7 @@ fn articulated_pass(model: &Model, data: &mut Data, tau: &[f64]) -> Result<()> {
         // D must be positive definite (the identity pads the unused rows and columns).
         let Some(d_inv) = d.cholesky().map(|c| c.inverse()) else {
             let least = (0..nvi).map(|k| d[(k, k)]).fold(f64::INFINITY, f64::min);
-            return Err(not_positive(model, i, least));
+            return Err(not_positive(model, i, least, inputs));
         };
         data.aba_d_inv[i] = d_inv;
         if j.parent == 0 {

@@ -10,6 +10,7 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::Matrix3xX;
 
 use crate::data::Data;
+use crate::error::{Result, check_inputs, check_output};
 use crate::rnea::forward_pass;
 use linkwork_geometry::check_len;
 
@@ -62,17 +63,34 @@ fn divide(moment: Vector3<f64>, mass: f64) -> Vector3<f64> {
 /// The robot's centre of mass in the world (m) for `q` (len nq), into `data.com`; also the
 /// world placements and the subtree masses. A robot without moving mass gives the origin.
 ///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If `q` has the wrong length (a caller bug).
-pub fn center_of_mass<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Vector3<f64> {
+pub fn center_of_mass<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+) -> Result<&'a Vector3<f64>> {
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
     placements(model, data, q);
     let mass = subtrees(model, data);
     data.com = divide(data.subtree_moment[0], mass);
-    &data.com
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    Ok(&data.com)
 }
 
 /// The centre of mass and its velocity `ċ` (m/s, world) for `q` (len nq) and `v` (len nv), into
 /// `data.com` and `data.com_velocity`.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -81,7 +99,9 @@ pub fn center_of_mass_velocity<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> &'a Vector3<f64> {
+) -> Result<&'a Vector3<f64>> {
+    let inputs = [("q", q), ("v", v)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, Some(v), None);
     world_from_local(model, data);
     let mass = subtrees(model, data);
@@ -93,12 +113,19 @@ pub fn center_of_mass_velocity<'a>(
             data.joint_in_world[i].rotation * (vel.linear * b.mass + vel.angular.cross(&b.h));
     }
     data.com_velocity = divide(momentum, mass);
-    &data.com_velocity
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    check_output("ċ", data.com_velocity.as_slice(), 0, &inputs)?;
+    Ok(&data.com_velocity)
 }
 
 /// The centre of mass, its velocity and its acceleration `c̈` (m/s², world, without gravity)
 /// for `q` (len nq), `v` and `a` (len nv), into `data.com`, `data.com_velocity` and
 /// `data.com_acceleration`.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -108,8 +135,10 @@ pub fn center_of_mass_acceleration<'a>(
     q: &[f64],
     v: &[f64],
     a: &[f64],
-) -> &'a Vector3<f64> {
+) -> Result<&'a Vector3<f64>> {
     check_len("a", a.len(), model.nv());
+    let inputs = [("q", q), ("v", v), ("a", a)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, Some(v), Some(a));
     world_from_local(model, data);
     let mass = subtrees(model, data);
@@ -127,12 +156,20 @@ pub fn center_of_mass_acceleration<'a>(
     // The accelerations carry the base acceleration −g, which moves every point by −g.
     data.com_acceleration =
         if mass > 0.0 { rate / mass + model.gravity() } else { Vector3::zeros() };
-    &data.com_acceleration
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    check_output("ċ", data.com_velocity.as_slice(), 0, &inputs)?;
+    check_output("c̈", data.com_acceleration.as_slice(), 0, &inputs)?;
+    Ok(&data.com_acceleration)
 }
 
 /// The centre-of-mass Jacobian `J_com` (3 × nv, world axes, `ċ = J_com · v`) for `q` (len nq),
 /// into `data.com_jacobian`; also `data.com`. Column k is the velocity that a unit `v_k` gives
 /// the centre of mass of the subtree it moves, weighted by that subtree's share of the mass.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If `q` has the wrong length.
@@ -140,7 +177,9 @@ pub fn center_of_mass_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
-) -> &'a Matrix3xX<f64> {
+) -> Result<&'a Matrix3xX<f64>> {
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
     placements(model, data, q);
     let mass = subtrees(model, data);
     data.com = divide(data.subtree_moment[0], mass);
@@ -156,15 +195,24 @@ pub fn center_of_mass_jacobian<'a>(
             data.com_jacobian.set_column(j.idx_v + k, &col);
         }
     }
-    &data.com_jacobian
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    check_output("J_com", data.com_jacobian.as_slice(), 3, &inputs)?;
+    Ok(&data.com_jacobian)
 }
 
 /// Kinetic energy `T = ½ Σ v_iᵀ I_i v_i + ½ Σ armature_k v_k²` (J) for `q` (len nq) and `v`
 /// (len nv), into `data.kinetic_energy`: equal to `½ vᵀ M(q) v`.
 ///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If a vector has the wrong length.
-pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
+pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
+    let inputs = [("q", q), ("v", v)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, Some(v), None);
     let mut t = 0.0;
     for i in 1..model.njoints() {
@@ -175,17 +223,24 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f
         t += arm * vk * vk;
     }
     data.kinetic_energy = 0.5 * t;
-    data.kinetic_energy
+    check_output("T", &[data.kinetic_energy], 0, &inputs)?;
+    Ok(data.kinetic_energy)
 }
 
 /// Potential energy `U = −Σ m_i g · c_i` (J) of the moving bodies in the model's gravity field
 /// for `q` (len nq), into `data.potential_energy`; also `data.com`. Zero at the world origin
 /// height, so `∂U/∂q = g(q)` (see [`gravity`](crate::gravity)).
 ///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If `q` has the wrong length.
-pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
-    center_of_mass(model, data, q);
+pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
+    center_of_mass(model, data, q)?;
     data.potential_energy = -model.gravity().dot(&data.subtree_moment[0]);
-    data.potential_energy
+    check_output("U", &[data.potential_energy], 0, &[("q", q)])?;
+    Ok(data.potential_energy)
 }

@@ -17,6 +17,7 @@ use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
 use crate::com::world_from_local;
 use crate::data::Data;
+use crate::error::{Result, SAFE_MAGNITUDE, check_inputs, check_output, within};
 use crate::inertia::BodyInertia;
 use crate::rnea::forward_pass;
 use linkwork_geometry::check_len;
@@ -57,6 +58,11 @@ fn world_quantities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
 /// (len nv): `C·v = nle − g` and `Ṁ − 2C` is skew-symmetric (the factorisation Pinocchio's
 /// `computeCoriolisMatrix` returns).
 ///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If a vector has the wrong length (a caller bug).
 pub fn coriolis_matrix<'a>(
@@ -64,8 +70,14 @@ pub fn coriolis_matrix<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> &'a DMatrix<f64> {
+) -> Result<&'a DMatrix<f64>> {
     check_len("v", v.len(), model.nv());
+    // Small inputs on a small model cannot overflow C (see `SAFE_MAGNITUDE`).
+    let checked = !(data.small_model && within(q, SAFE_MAGNITUDE) && within(v, SAFE_MAGNITUDE));
+    let inputs = [("q", q), ("v", v)];
+    if checked {
+        check_inputs(&inputs)?;
+    }
     world_quantities(model, data, q, v);
     let joints = model.joints();
     let n = joints.len();
@@ -112,12 +124,20 @@ pub fn coriolis_matrix<'a>(
             }
         }
     }
-    &data.coriolis
+    if checked {
+        check_output("C", data.coriolis.as_slice(), model.nv(), &inputs)?;
+    }
+    Ok(&data.coriolis)
 }
 
 /// The centroidal momentum matrix `A_G(q)` (6 × nv, linear rows first) into
 /// `data.centroidal_matrix`: `h_G = A_G v` is the robot's momentum about its centre of mass in
 /// world axes (`[m ċ; L_G]`, kg·m/s and kg·m²/s). Also leaves `data.com`. `q`: len nq.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If `q` has the wrong length.
@@ -125,7 +145,9 @@ pub fn centroidal_momentum_matrix<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
-) -> &'a Matrix6xX<f64> {
+) -> Result<&'a Matrix6xX<f64>> {
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
     crate::com::placements(model, data, q);
     let joints = model.joints();
     let n = joints.len();
@@ -150,11 +172,18 @@ pub fn centroidal_momentum_matrix<'a>(
             data.centroidal_matrix.set_column(j.idx_v + k, &col);
         }
     }
-    &data.centroidal_matrix
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    check_output("A_G", data.centroidal_matrix.as_slice(), 6, &inputs)?;
+    Ok(&data.centroidal_matrix)
 }
 
 /// The centroidal momentum `h_G = [m ċ; L_G]` (world axes, about the centre of mass) into
 /// `data.centroidal_momentum`, for `q` (len nq) and `v` (len nv); also `data.com`.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the result entry that overflowed from
+/// finite inputs. No NaN or infinity is returned as a result.
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -163,8 +192,10 @@ pub fn centroidal_momentum<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> &'a Force {
+) -> Result<&'a Force> {
     check_len("v", v.len(), model.nv());
+    let inputs = [("q", q), ("v", v)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, Some(v), None);
     world_from_local(model, data);
     let (mut h, mut mass, mut moment) = (Force::zero(), 0.0, Vector3::zeros());
@@ -176,7 +207,9 @@ pub fn centroidal_momentum<'a>(
     }
     data.com = if mass > 0.0 { moment / mass } else { Vector3::zeros() };
     data.centroidal_momentum = Force::from_vector6(&shift_to(&h, &data.com));
-    &data.centroidal_momentum
+    check_output("c", data.com.as_slice(), 0, &inputs)?;
+    check_output("h_G", data.centroidal_momentum.to_vector6().as_slice(), 0, &inputs)?;
+    Ok(&data.centroidal_momentum)
 }
 
 /// A momentum about the world origin moved to the point `c` (world axes), as a 6-vector.

@@ -28,6 +28,7 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::DMatrix;
 
 use crate::data::Data;
+use crate::error::{Result, SAFE_MAGNITUDE, check_inputs, check_output, within};
 use crate::inertia::BodyInertia;
 use crate::joint::{Shape, Subspace};
 use crate::reframe::{FramedJoint, FramedTransform, GENERAL};
@@ -40,9 +41,30 @@ use linkwork_geometry::check_len;
 /// Only the entries of the tree's sparsity pattern are written (rows `i` and columns `j` with
 /// one joint an ancestor of the other); the others are the zeros of [`Data::new`].
 ///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite entry of `q`,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the entry of `M` that overflowed (a
+/// prismatic coordinate beyond f64's range). No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If `q` has the wrong length (a caller bug).
-pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
+    // Small inputs on a small model cannot overflow M (see `SAFE_MAGNITUDE`): one pass over q
+    // instead of one over the nv² entries of M.
+    let checked = !(data.small_model && within(q, SAFE_MAGNITUDE));
+    let inputs = [("q", q)];
+    if checked {
+        check_inputs(&inputs)?;
+    }
+    crba_unchecked(model, data, q);
+    if checked {
+        check_output("M", data.mass_matrix.as_slice(), model.nv(), &inputs)?;
+    }
+    Ok(&data.mass_matrix)
+}
+
+/// [`crba`] without the finiteness checks, for callers that check their own inputs and result.
+pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     check_len("q", q.len(), model.nq());
     let joints = model.joints();
     let framed = &data.crba;
@@ -107,7 +129,6 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     for (k, arm) in model.armature().iter().enumerate() {
         m[k * nv + k] += arm;
     }
-    &data.mass_matrix
 }
 
 /// One joint of the backward pass on the plane-rotation path: rotation about (or translation

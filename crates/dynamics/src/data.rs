@@ -4,6 +4,7 @@ use linkwork_description::Model;
 use linkwork_geometry::{Force, Inertia, Motion, Pose, Rotation3, Vector3};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX};
 
+use crate::error::{SAFE_BODIES, SAFE_MAGNITUDE, within};
 use crate::inertia::BodyInertia;
 use crate::joint::Subspace;
 use crate::reframe::{FramedModel, FramedTransform, frame_model};
@@ -129,6 +130,12 @@ pub struct Data {
     /// The tree-sparse `Lᵀ D L` factor of `M`, rows packed along the ancestor lists (see
     /// `factorization.rs`).
     pub(crate) factor_rows: Vec<f64>,
+    /// Whether `factor_rows` holds the factor of a positive-definite `M` (the last
+    /// factorisation succeeded), for [`solve_mass_matrix`](crate::solve_mass_matrix).
+    pub(crate) factored: bool,
+    /// Whether the model's values are within [`SAFE_MAGNITUDE`](crate::error::SAFE_MAGNITUDE)
+    /// (and its size within `SAFE_BODIES`), so that small inputs cannot overflow `M` or `C`.
+    pub(crate) small_model: bool,
 }
 
 impl Data {
@@ -166,6 +173,7 @@ impl Data {
         let body: Vec<BodyInertia> =
             model.joints().iter().map(|j| BodyInertia::from_inertia(&j.inertia)).collect();
         let crba = frame_model(model, &body, &subtree_v_end);
+        let small_model = small_model(model, &body);
         Data {
             dof_subtree_end: dof_joint.iter().map(|&j| subtree_v_end[j]).collect(),
             dof_ancestors_start,
@@ -213,8 +221,28 @@ impl Data {
             world_columns: vec![Motion::zero(); nv],
             world_columns_dot: vec![Motion::zero(); nv],
             factor_rows: vec![0.0; packed],
+            factored: false,
+            small_model,
         }
     }
+}
+
+/// Whether every value of the model that enters `M` and `C` (masses, first moments, inertias,
+/// placement lengths, armatures, gravity) is within [`SAFE_MAGNITUDE`], for a model of at most
+/// [`SAFE_BODIES`] bodies.
+fn small_model(model: &Model, body: &[BodyInertia]) -> bool {
+    let bodies = body.iter().all(|b| {
+        within(&[b.mass], SAFE_MAGNITUDE)
+            && within(b.h.as_slice(), SAFE_MAGNITUDE)
+            && within(b.rot.as_slice(), SAFE_MAGNITUDE)
+    });
+    let placements =
+        model.joints().iter().all(|j| within(j.placement.translation.as_slice(), SAFE_MAGNITUDE));
+    body.len() <= SAFE_BODIES
+        && bodies
+        && placements
+        && within(model.armature(), SAFE_MAGNITUDE)
+        && within(model.gravity().as_slice(), SAFE_MAGNITUDE)
 }
 
 impl Data {

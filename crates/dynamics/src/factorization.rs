@@ -9,17 +9,18 @@
 use linkwork_description::Model;
 use nalgebra::{DMatrix, DVector};
 
-use crate::crba::crba;
+use crate::crba::crba_unchecked;
 use crate::data::Data;
-use crate::error::{Error, Result};
-use crate::rnea::nonlinear_effects;
+use crate::error::{Error, Inputs, Result, check_inputs, check_output, overflow_of};
+use crate::rnea::nonlinear_effects_unchecked;
 use linkwork_geometry::check_len;
 
 /// Factorises `data.mass_matrix` into `data.factor_rows`: row `k` of `H = L + D` packed along
 /// `k`'s ancestor list (root first, `D_k` last). An ancestor's list is a prefix of its
 /// descendant's, so eliminating `k` from ancestor `i` at place `p` is one contiguous
 /// `H_i[..=p] -= a · H_k[..=p]`.
-fn factor(model: &Model, data: &mut Data) -> Result<()> {
+fn factor(model: &Model, data: &mut Data, inputs: Inputs<'_>) -> Result<()> {
+    data.factored = false;
     let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
     let h = &mut data.factor_rows;
     let m = &data.mass_matrix;
@@ -34,6 +35,10 @@ fn factor(model: &Model, data: &mut Data) -> Result<()> {
         let d = h[e - 1];
         if !(d > 0.0 && d.is_finite()) {
             let joint = model.joint(data.dof_joint[k]);
+            if !d.is_finite() {
+                let entry = format!("the mass matrix's pivot at v[{k}] (joint \"{}\")", joint.name);
+                return Err(overflow_of(entry, d, inputs));
+            }
             return Err(Error::Singular {
                 what: format!(
                     "the mass matrix (pivot {d:e} at v[{k}], joint \"{}\": no inertia moves with it)",
@@ -51,6 +56,7 @@ fn factor(model: &Model, data: &mut Data) -> Result<()> {
             tail[p] = a;
         }
     }
+    data.factored = true;
     Ok(())
 }
 
@@ -82,7 +88,8 @@ fn solve_in_place(data: &Data, x: &mut [f64]) {
 ///
 /// # Errors
 /// [`Error::Singular`] if `M` is not positive definite (a joint that moves no inertia), naming
-/// the joint.
+/// the joint; [`Error::NotFinite`] naming the first NaN or infinite input entry; and
+/// [`Error::Overflow`] if an acceleration overflows from finite inputs.
 ///
 /// # Panics
 /// If a vector has the wrong length (a caller bug).
@@ -94,15 +101,23 @@ pub fn forward_dynamics<'a>(
     tau: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_len("tau", tau.len(), model.nv());
-    nonlinear_effects(model, data, q, v);
-    crba(model, data, q);
-    factor(model, data)?;
+    data.factored = false;
+    let inputs = [("q", q), ("v", v), ("tau", tau)];
+    check_inputs(&inputs)?;
+    nonlinear_effects_unchecked(model, data, q, v);
+    crba_unchecked(model, data, q);
+    factor(model, data, &inputs)?;
     for (d, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(data.nle.iter())) {
         *d = t - n;
     }
     let mut ddq = core::mem::take(&mut data.ddq);
     solve_in_place(data, ddq.as_mut_slice());
     data.ddq = ddq;
+    if let Err(e) = check_output("q̈", data.ddq.as_slice(), 0, &inputs) {
+        // An overflowed M can factor with finite pivots; its factor is not kept.
+        data.factored = false;
+        return Err(e);
+    }
     Ok(&data.ddq)
 }
 
@@ -117,7 +132,8 @@ pub fn forward_dynamics<'a>(
 /// (their common ancestors): O(n·d²) for `N` and O(n²·d) for the entries, d the tree depth.
 ///
 /// # Errors
-/// [`Error::Singular`] if `M` is not positive definite.
+/// [`Error::Singular`] if `M` is not positive definite, [`Error::NotFinite`] naming the first
+/// NaN or infinite entry of `q`, and [`Error::Overflow`] if an entry of `M⁻¹` overflows.
 ///
 /// # Panics
 /// If `q` has the wrong length.
@@ -126,8 +142,11 @@ pub fn inverse_mass_matrix<'a>(
     data: &'a mut Data,
     q: &[f64],
 ) -> Result<&'a DMatrix<f64>> {
-    crba(model, data, q);
-    factor(model, data)?;
+    data.factored = false;
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
+    crba_unchecked(model, data, q);
+    factor(model, data, &inputs)?;
     let n = model.nv();
     let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
     let rows = &mut data.inverse_rows;
@@ -177,17 +196,52 @@ pub fn inverse_mass_matrix<'a>(
             a += 1;
         }
     }
+    if let Err(e) = check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), n, &inputs) {
+        data.factored = false;
+        return Err(e);
+    }
     Ok(&data.mass_matrix_inverse)
 }
 
 /// Solves `M(q) x = b` for the mass matrix of the last [`forward_dynamics`] or
 /// [`inverse_mass_matrix`] call (its factor is kept in `data`); `b` (len nv) is overwritten by `x`.
 ///
+/// # Errors
+/// [`Error::Invalid`] if `data` holds no factor (no [`forward_dynamics`] or
+/// [`inverse_mass_matrix`] call has succeeded on it, or the last one failed),
+/// [`Error::NotFinite`] naming the first NaN or infinite entry of `b`, and [`Error::Overflow`]
+/// naming the entry of `x` that overflowed and the largest entry of `b`.
+///
 /// # Panics
 /// If `b` has the wrong length.
-pub fn solve_mass_matrix(model: &Model, data: &Data, b: &mut [f64]) {
+pub fn solve_mass_matrix(model: &Model, data: &Data, b: &mut [f64]) -> Result<()> {
     check_len("b", b.len(), model.nv());
+    if !data.factored {
+        return Err(Error::Invalid {
+            reason: "no factorised mass matrix in this Data: call forward_dynamics or \
+                     inverse_mass_matrix first (none has succeeded on it, or the last one failed)"
+                .into(),
+        });
+    }
+    check_inputs(&[("b", b)])?;
+    // The largest entry of `b`, kept for the error: the solve overwrites `b`.
+    let (mut k, mut largest) = (0, 0.0_f64);
+    for (i, x) in b.iter().enumerate() {
+        if x.abs() > largest.abs() {
+            (k, largest) = (i, *x);
+        }
+    }
     solve_in_place(data, b);
+    if linkwork_geometry::all_finite(b) {
+        return Ok(());
+    }
+    let i = b.iter().position(|x| !x.is_finite()).unwrap_or(0);
+    Err(Error::Overflow {
+        output: format!("x[{i}]"),
+        value: b[i],
+        input: format!("b[{k}]"),
+        input_value: largest,
+    })
 }
 
 /// `x · y` with four partial sums, so that a long product is not one chain of dependent

@@ -15,6 +15,7 @@ use linkwork_kinematics::joint::transform;
 use nalgebra::DVector;
 
 use crate::data::Data;
+use crate::error::{Error, Result, check_inputs, check_output};
 
 /// `τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q)`: the joint torques (N·m) and forces (N) that give the
 /// robot acceleration `a` at configuration `q` and velocity `v`, into `data.tau` (len nv).
@@ -24,6 +25,11 @@ use crate::data::Data;
 /// [armature](Model::armature) adds `armature_k · a_k`; URDF damping and friction do not enter
 /// (see [`joint_friction`](crate::joint_friction)).
 ///
+/// # Errors
+/// [`Error::NotFinite`] naming the first NaN or infinite input entry (`v[3]`), and
+/// [`Error::Overflow`] naming the torque and the largest input when finite inputs are too large
+/// for `f64` (`v = 1e200`). No NaN or infinity is returned as a result.
+///
 /// # Panics
 /// If a vector has the wrong length (a caller bug).
 pub fn rnea<'a>(
@@ -32,13 +38,16 @@ pub fn rnea<'a>(
     q: &[f64],
     v: &[f64],
     a: &[f64],
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     rnea_impl(model, data, q, v, a, None)
 }
 
 /// [`rnea`] with external forces: `f_ext[i]` (len njoints; entry 0 unused) is the wrench the
 /// environment applies to body `i`, expressed in its joint frame (N, N·m; linear first), as in
 /// Pinocchio. The result is `τ = M q̈ + C q̇ + g − Σ_i J_iᵀ f_ext,i`.
+///
+/// # Errors
+/// As [`rnea`], and [`Error::NotFinite`] naming a non-finite wrench (`f_ext[2]`).
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -49,8 +58,9 @@ pub fn rnea_with_external_forces<'a>(
     v: &[f64],
     a: &[f64],
     f_ext: &[Force],
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     check_len("f_ext", f_ext.len(), model.njoints());
+    check_forces("f_ext", f_ext)?;
     rnea_impl(model, data, q, v, a, Some(f_ext))
 }
 
@@ -62,8 +72,10 @@ fn rnea_impl<'a>(
     v: &[f64],
     a: &[f64],
     f_ext: Option<&[Force]>,
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
     check_len("a", a.len(), model.nv());
+    let inputs = [("q", q), ("v", v), ("a", a)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, Some(v), Some(a));
     if let Some(f_ext) = f_ext {
         for (f, e) in data.force.iter_mut().zip(f_ext).skip(1) {
@@ -74,10 +86,29 @@ fn rnea_impl<'a>(
     for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
         *t += arm * ak;
     }
-    &data.tau
+    check_output("τ", data.tau.as_slice(), 0, &inputs)?;
+    Ok(&data.tau)
+}
+
+/// Every wrench of `forces` finite, else [`Error::NotFinite`] naming it (`f_ext[2]`).
+#[inline(always)]
+pub(crate) fn check_forces(what: &str, forces: &[Force]) -> Result<()> {
+    let finite = |f: &Force| {
+        linkwork_geometry::all_finite(f.linear.as_slice())
+            & linkwork_geometry::all_finite(f.angular.as_slice())
+    };
+    if forces.iter().fold(true, |ok, f| ok & finite(f)) {
+        return Ok(());
+    }
+    let i = forces.iter().position(|f| !finite(f)).unwrap_or(0);
+    let value = forces[i].to_vector6().iter().copied().find(|x| !x.is_finite()).unwrap_or(f64::NAN);
+    Err(Error::NotFinite { what: format!("{what}[{i}]"), value })
 }
 
 /// `C(q, v)·v + g(q)` (len nv) into `data.nle`: [`rnea`] with `q̈ = 0`.
+///
+/// # Errors
+/// As [`rnea`].
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -86,23 +117,38 @@ pub fn nonlinear_effects<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> &'a DVector<f64> {
+) -> Result<&'a DVector<f64>> {
+    let inputs = [("q", q), ("v", v)];
+    check_inputs(&inputs)?;
+    nonlinear_effects_unchecked(model, data, q, v);
+    check_output("C·v + g", data.nle.as_slice(), 0, &inputs)?;
+    Ok(&data.nle)
+}
+
+/// [`nonlinear_effects`] without the finiteness checks, for callers that check their own
+/// inputs and result.
+pub(crate) fn nonlinear_effects_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     forward_pass(model, data, q, Some(v), None);
     backward_pass(model, data);
     data.nle.copy_from(&data.tau);
-    &data.nle
 }
 
 /// The generalised gravity `g(q)` (len nv, N·m or N) into `data.gravity_torque`: the torques
 /// that hold the robot still at `q` (len nq), [`rnea`] with `v = a = 0`.
 ///
+/// # Errors
+/// As [`rnea`].
+///
 /// # Panics
 /// If `q` has the wrong length.
-pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVector<f64> {
+pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DVector<f64>> {
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
     forward_pass(model, data, q, None, None);
     backward_pass(model, data);
     data.gravity_torque.copy_from(&data.tau);
-    &data.gravity_torque
+    check_output("g", data.gravity_torque.as_slice(), 0, &inputs)?;
+    Ok(&data.gravity_torque)
 }
 
 /// The forward pass: placements, velocities (if `v`), accelerations with gravity and body

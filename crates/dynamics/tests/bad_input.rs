@@ -18,7 +18,7 @@ fn puma() -> linkwork_description::Model {
 fn rnea_rejects_a_short_q() {
     let model = puma();
     let mut data = Data::new(&model);
-    rnea(&model, &mut data, &[0.0; 5], &[0.0; 6], &[0.0; 6]);
+    rnea(&model, &mut data, &[0.0; 5], &[0.0; 6], &[0.0; 6]).unwrap();
 }
 
 #[test]
@@ -34,7 +34,7 @@ fn aba_rejects_a_long_tau() {
 fn crba_rejects_an_empty_q() {
     let model = puma();
     let mut data = Data::new(&model);
-    crba(&model, &mut data, &[]);
+    crba(&model, &mut data, &[]).unwrap();
 }
 
 #[test]
@@ -50,8 +50,8 @@ fn a_non_unit_base_quaternion_is_normalised() {
     }
     let v = vec![0.2; model.nv()];
     let a = vec![-0.3; model.nv()];
-    let scaled = rnea(&model, &mut data, &q, &v, &a).clone();
-    let want = rnea(&model, &mut data, &unit, &v, &a).clone();
+    let scaled = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+    let want = rnea(&model, &mut data, &unit, &v, &a).unwrap().clone();
     assert!((scaled - want).max_abs() < 1e-12);
 }
 
@@ -102,8 +102,8 @@ fn an_indefinite_body_inertia_never_gives_nan() {
         bad.warnings.iter().any(|w| w.kind == linkwork_description::WarningKind::IndefiniteInertia)
     );
     let mut data = Data::new(&bad.model);
-    assert!(rnea(&bad.model, &mut data, &q, &v, &[0.0; 2]).iter().all(|x| x.is_finite()));
-    assert!(crba(&bad.model, &mut data, &q).iter().all(|x| x.is_finite()));
+    assert!(rnea(&bad.model, &mut data, &q, &v, &[0.0; 2]).unwrap().iter().all(|x| x.is_finite()));
+    assert!(crba(&bad.model, &mut data, &q).unwrap().iter().all(|x| x.is_finite()));
     for err in [
         aba(&bad.model, &mut data, &q, &v, &tau).unwrap_err(),
         forward_dynamics(&bad.model, &mut data, &q, &v, &tau).unwrap_err(),
@@ -119,4 +119,216 @@ fn an_indefinite_body_inertia_never_gives_nan() {
     let by_crba = forward_dynamics(&fine.model, &mut data, &q, &v, &tau).unwrap().clone();
     assert!(by_aba.iter().all(|x| x.is_finite()));
     assert!((by_aba - by_crba).max_abs() < 1e-9);
+}
+
+/// Issue 14: "dynamics with v = 1e200: τ NaN with exit 0". Every algorithm refuses a NaN or
+/// infinite input naming the entry, returns [`Error::Overflow`] naming the result and the
+/// largest input where finite inputs overflow f64, and never returns a non-finite result — on
+/// a revolute arm (velocities overflow) and on an arm whose prismatic joint makes the
+/// position-only algorithms overflow too (`M ∝ d²`).
+#[test]
+fn dynamics_with_huge_or_non_finite_inputs_is_a_typed_error_never_nan() {
+    use linkwork_dynamics::*;
+    type Outcome = core::result::Result<Vec<f64>, Error>;
+    // Every public algorithm, its result flattened.
+    fn all(
+        model: &linkwork_description::Model,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Vec<(&'static str, Outcome)> {
+        let d = &mut Data::new(model);
+        let f_ext = vec![linkwork_geometry::Force::zero(); model.njoints()];
+        let vec3 = |x: &linkwork_geometry::Vector3<f64>| x.as_slice().to_vec();
+        let mut b = a.to_vec();
+        let mut friction = vec![0.0; model.nv()];
+        vec![
+            ("rnea", rnea(model, d, q, v, a).map(|x| x.as_slice().to_vec())),
+            (
+                "rnea_ext",
+                rnea_with_external_forces(model, d, q, v, a, &f_ext).map(|x| x.as_slice().to_vec()),
+            ),
+            ("nle", nonlinear_effects(model, d, q, v).map(|x| x.as_slice().to_vec())),
+            ("gravity", gravity(model, d, q).map(|x| x.as_slice().to_vec())),
+            ("crba", crba(model, d, q).map(|x| x.as_slice().to_vec())),
+            ("aba", aba(model, d, q, v, a).map(|x| x.as_slice().to_vec())),
+            (
+                "aba_ext",
+                aba_with_external_forces(model, d, q, v, a, &f_ext).map(|x| x.as_slice().to_vec()),
+            ),
+            (
+                "forward_dynamics",
+                forward_dynamics(model, d, q, v, a).map(|x| x.as_slice().to_vec()),
+            ),
+            (
+                "inverse_mass_matrix",
+                inverse_mass_matrix(model, d, q).map(|x| x.as_slice().to_vec()),
+            ),
+            ("solve_mass_matrix", solve_mass_matrix(model, d, &mut b).map(|()| b.clone())),
+            ("com", center_of_mass(model, d, q).map(vec3)),
+            ("com_velocity", center_of_mass_velocity(model, d, q, v).map(vec3)),
+            ("com_acceleration", center_of_mass_acceleration(model, d, q, v, a).map(vec3)),
+            ("com_jacobian", center_of_mass_jacobian(model, d, q).map(|x| x.as_slice().to_vec())),
+            ("kinetic_energy", kinetic_energy(model, d, q, v).map(|x| vec![x])),
+            ("potential_energy", potential_energy(model, d, q).map(|x| vec![x])),
+            ("coriolis", coriolis_matrix(model, d, q, v).map(|x| x.as_slice().to_vec())),
+            (
+                "centroidal_matrix",
+                centroidal_momentum_matrix(model, d, q).map(|x| x.as_slice().to_vec()),
+            ),
+            (
+                "centroidal_momentum",
+                centroidal_momentum(model, d, q, v).map(|x| x.to_vector6().as_slice().to_vec()),
+            ),
+            ("friction", joint_friction(model, v, 0.0, &mut friction).map(|()| friction.clone())),
+        ]
+    }
+    const COUNT: usize = 20;
+    // Solving with a Data that holds no factor is refused, not a division by zero.
+    let model = puma();
+    let e = solve_mass_matrix(&model, &Data::new(&model), &mut [1.0; 6]).unwrap_err();
+    assert!(matches!(e, Error::Invalid { .. }), "{e}");
+    // A revolute–prismatic–revolute arm with mass on every link (the built-in Stanford and SCARA
+    // arms have massless tool links, where ABA is singular for any input).
+    let sphere = || Inertia::solid_sphere(2.0, 0.1).unwrap();
+    let rpr = ModelBuilder::new("rpr")
+        .link("base")
+        .revolute("j1", "base", "l1", Pose::identity(), Vector3::z(), -3.0, 3.0)
+        .inertia("l1", sphere())
+        .prismatic("j2", "l1", "l2", Pose::translation_xyz(0.0, 0.0, 0.3), Vector3::x(), -1.0, 1.0)
+        .inertia("l2", sphere())
+        .revolute("j3", "l2", "l3", Pose::translation_xyz(0.2, 0.0, 0.0), Vector3::y(), -3.0, 3.0)
+        .inertia("l3", sphere())
+        .build(RootJoint::Fixed)
+        .unwrap();
+    for (name, model) in [("puma560", puma()), ("rpr", rpr)] {
+        let n = model.nv();
+        let (q, v, a) = (vec![0.3; n], vec![0.5; n], vec![-0.2; n]);
+        // Positive control: ordinary inputs give finite results from every algorithm.
+        let ok = all(&model, &q, &v, &a);
+        assert_eq!(ok.len(), COUNT);
+        for (what, r) in &ok {
+            let r = r.as_ref().unwrap_or_else(|e| panic!("{name} {what}: {e}"));
+            assert!(!r.is_empty() && r.iter().all(|x| x.is_finite()), "{name} {what}");
+        }
+        // A NaN or an infinity in an input is named.
+        for (field, bad) in [("q", f64::NAN), ("v", f64::INFINITY), ("a", f64::NEG_INFINITY)] {
+            let (mut q, mut v, mut a) = (q.clone(), v.clone(), a.clone());
+            match field {
+                "q" => q[2] = bad,
+                "v" => v[2] = bad,
+                _ => a[2] = bad,
+            }
+            let mut refused = 0;
+            for (what, r) in all(&model, &q, &v, &a) {
+                match r {
+                    Ok(r) => assert!(r.iter().all(|x| x.is_finite()), "{name} {what} {field}"),
+                    Err(Error::NotFinite { what: entry, .. }) => {
+                        assert!(entry.ends_with("[2]"), "{name} {what}: {entry}");
+                        refused += 1;
+                    }
+                    // The factor it solves with was refused with q.
+                    Err(Error::Invalid { .. }) if what == "solve_mass_matrix" && field == "q" => {}
+                    Err(e) => panic!("{name} {what} with {field}[2] = {bad}: {e}"),
+                }
+            }
+            // Each algorithm that reads the field refuses it (q: all but friction).
+            let readers = match field {
+                "q" => COUNT - 2,
+                "v" => 12,
+                _ => 7,
+            };
+            assert_eq!(refused, readers, "{name} {field}");
+        }
+        // Finite but huge: never a non-finite result; the velocity algorithms overflow.
+        for scale in [1e100, 1e160, 1e200, 1e300, f64::MAX] {
+            let big = |x: &Vec<f64>| x.iter().map(|x| x * scale / 0.5).collect::<Vec<_>>();
+            let (qb, vb, ab) = (big(&q), big(&v), big(&a));
+            let mut overflowed = Vec::new();
+            for (what, r) in all(&model, &qb, &vb, &ab) {
+                match r {
+                    Ok(r) => assert!(r.iter().all(|x| x.is_finite()), "{name} {what} at {scale:e}"),
+                    Err(Error::Overflow { output, value, input, input_value }) => {
+                        assert!(!value.is_finite() && input_value.is_finite(), "{output} {input}");
+                        assert!(
+                            input_value.abs() >= 0.3 * scale,
+                            "{name} {what}: {input} = {input_value}"
+                        );
+                        overflowed.push(what);
+                    }
+                    // The factor it solves with overflowed.
+                    Err(Error::Invalid { .. })
+                        if what == "solve_mass_matrix"
+                            && overflowed.contains(&"inverse_mass_matrix") => {}
+                    Err(e) => panic!("{name} {what} at {scale:e}: {e}"),
+                }
+            }
+            if scale >= 1e200 {
+                for what in
+                    ["rnea", "nle", "aba", "forward_dynamics", "kinetic_energy", "com_acceleration"]
+                {
+                    assert!(
+                        overflowed.contains(&what),
+                        "{name} {what} at {scale:e}: {overflowed:?}"
+                    );
+                }
+            }
+            if name == "rpr" && scale >= 1e200 {
+                for what in ["crba", "inverse_mass_matrix", "centroidal_matrix"] {
+                    assert!(
+                        overflowed.contains(&what),
+                        "{name} {what} at {scale:e}: {overflowed:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// CRBA and the Coriolis matrix skip their result check when the model's values and the inputs
+/// are within 1e30 (an entry of `M` is then far below f64's range): at that bound the results
+/// are finite, and a model beyond it (a placement of 1e200 m) takes the checked path, where the
+/// overflow is a typed error.
+#[test]
+fn the_mass_matrix_check_is_skipped_only_where_it_cannot_overflow() {
+    let arm = |length: f64, mass: f64| {
+        let sphere = || Inertia::solid_sphere(mass, 1.0).unwrap();
+        ModelBuilder::new("far")
+            .link("base")
+            .revolute("j1", "base", "l1", Pose::identity(), Vector3::z(), -3.0, 3.0)
+            .inertia("l1", sphere())
+            .prismatic(
+                "j2",
+                "l1",
+                "l2",
+                Pose::translation_xyz(0.0, 0.0, length),
+                Vector3::x(),
+                -1.0,
+                1.0,
+            )
+            .inertia("l2", sphere())
+            .revolute(
+                "j3",
+                "l2",
+                "l3",
+                Pose::translation_xyz(length, 0.0, 0.0),
+                Vector3::y(),
+                -3.0,
+                3.0,
+            )
+            .inertia("l3", sphere())
+            .build(RootJoint::Fixed)
+            .unwrap()
+    };
+    let at_bound = arm(1e30, 1e29);
+    let mut data = Data::new(&at_bound);
+    let q = [1e30, -1e30, 1e30];
+    let m = crba(&at_bound, &mut data, &q).unwrap();
+    assert!(m.iter().all(|x| x.is_finite()) && m[(0, 0)] > 1e80, "{m}");
+    let c = linkwork_dynamics::coriolis_matrix(&at_bound, &mut data, &q, &[1e30; 3]).unwrap();
+    assert!(c.iter().all(|x| x.is_finite()));
+    let far = arm(1e200, 1.0);
+    let mut data = Data::new(&far);
+    let e = crba(&far, &mut data, &[0.1, 0.2, 0.3]).unwrap_err();
+    assert!(matches!(e, Error::Overflow { ref output, .. } if output.starts_with("M[")), "{e}");
 }

@@ -23,27 +23,31 @@ fn lagrange_coefficients_are_crba_nle_and_gravity_of_the_two_link_urdf() {
         let v = [rng.uniform_range(-2.0, 2.0), rng.uniform_range(-2.0, 2.0)];
         let a = [rng.uniform_range(-5.0, 5.0), rng.uniform_range(-5.0, 5.0)];
         let c = arm.coefficients(q);
-        let m = crba(&model, &mut data, &q).clone();
+        let m = crba(&model, &mut data, &q).unwrap().clone();
         let want = c.mass_matrix();
         for r in 0..2 {
             for k in 0..2 {
                 assert!((m[(r, k)] - want[r][k]).abs() < 1e-13, "M[{r}][{k}]");
             }
         }
-        let gq = gravity(&model, &mut data, &q).clone();
-        let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+        let gq = gravity(&model, &mut data, &q).unwrap().clone();
+        let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
         let vt = c.velocity_terms(v);
         for k in 0..2 {
             assert!((gq[k] - c.gravity()[k]).abs() < 1e-12, "D_{}", k + 1);
             assert!((nle[k] - gq[k] - vt[k]).abs() < 1e-12, "V[{k}]");
         }
-        let tau = rnea(&model, &mut data, &q, &v, &a).clone();
+        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
         let closed = arm.torques(q, v, a);
         assert!((tau[0] - closed[0]).abs() < 1e-12 && (tau[1] - closed[1]).abs() < 1e-12);
         assert!(
-            (kinetic_energy(&model, &mut data, &q, &v) - arm.kinetic_energy(q, v)).abs() < 1e-13
+            (kinetic_energy(&model, &mut data, &q, &v).unwrap() - arm.kinetic_energy(q, v)).abs()
+                < 1e-13
         );
-        assert!((potential_energy(&model, &mut data, &q) - arm.potential_energy(q)).abs() < 1e-12);
+        assert!(
+            (potential_energy(&model, &mut data, &q).unwrap() - arm.potential_energy(q)).abs()
+                < 1e-12
+        );
     }
     // The notes' remarks: D₁₂ = D₂₁, and the zero coefficients.
     let c = arm.coefficients([0.3, 1.1]);
@@ -95,7 +99,7 @@ fn newton_euler_rods_agree_with_rnea() {
         let q = [rng.uniform_range(-3.0, 3.0), rng.uniform_range(-3.0, 3.0)];
         let v = [rng.uniform_range(-2.0, 2.0), rng.uniform_range(-2.0, 2.0)];
         let a = [rng.uniform_range(-5.0, 5.0), rng.uniform_range(-5.0, 5.0)];
-        let tau = rnea(&model, &mut data, &q, &v, &a);
+        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap();
         let closed = ne.torques(q, v, a);
         assert!(
             (tau[0] - closed[0]).abs() < 1e-12 && (tau[1] - closed[1]).abs() < 1e-12,

@@ -27,23 +27,23 @@ fn dynamics_algorithms_allocate_nothing() {
         let mut b = vec![1.0; model.nv()];
         let count = allocations_during(|| {
             for _ in 0..10 {
-                rnea(model, &mut data, &q, &v, &a);
-                rnea_with_external_forces(model, &mut data, &q, &v, &a, &f_ext);
-                nonlinear_effects(model, &mut data, &q, &v);
-                gravity(model, &mut data, &q);
-                crba(model, &mut data, &q);
+                rnea(model, &mut data, &q, &v, &a).unwrap();
+                rnea_with_external_forces(model, &mut data, &q, &v, &a, &f_ext).unwrap();
+                nonlinear_effects(model, &mut data, &q, &v).unwrap();
+                gravity(model, &mut data, &q).unwrap();
+                crba(model, &mut data, &q).unwrap();
                 aba(model, &mut data, &q, &v, &a).unwrap();
                 aba_with_external_forces(model, &mut data, &q, &v, &a, &f_ext).unwrap();
                 forward_dynamics(model, &mut data, &q, &v, &a).unwrap();
                 inverse_mass_matrix(model, &mut data, &q).unwrap();
-                solve_mass_matrix(model, &data, &mut b);
-                center_of_mass_acceleration(model, &mut data, &q, &v, &a);
-                center_of_mass_jacobian(model, &mut data, &q);
-                coriolis_matrix(model, &mut data, &q, &v);
-                centroidal_momentum_matrix(model, &mut data, &q);
-                centroidal_momentum(model, &mut data, &q, &v);
-                kinetic_energy(model, &mut data, &q, &v);
-                potential_energy(model, &mut data, &q);
+                solve_mass_matrix(model, &data, &mut b).unwrap();
+                center_of_mass_acceleration(model, &mut data, &q, &v, &a).unwrap();
+                center_of_mass_jacobian(model, &mut data, &q).unwrap();
+                coriolis_matrix(model, &mut data, &q, &v).unwrap();
+                centroidal_momentum_matrix(model, &mut data, &q).unwrap();
+                centroidal_momentum(model, &mut data, &q, &v).unwrap();
+                kinetic_energy(model, &mut data, &q, &v).unwrap();
+                potential_energy(model, &mut data, &q).unwrap();
             }
         });
         assert_eq!(count, 0, "{}", model.name());

@@ -26,7 +26,10 @@ fn ur5_agrees_with_pinocchio() {
         let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
         let tau_in = floats(&s["tau_in"]);
         let d = [
-            max_diff(rnea(&model, &mut data, &q, &v, &a).as_slice(), &floats(&s["tau_rnea"])),
+            max_diff(
+                rnea(&model, &mut data, &q, &v, &a).unwrap().as_slice(),
+                &floats(&s["tau_rnea"]),
+            ),
             max_diff(
                 aba(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
                 &floats(&s["ddq_aba"]),
@@ -35,9 +38,12 @@ fn ur5_agrees_with_pinocchio() {
                 forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap().as_slice(),
                 &floats(&s["ddq_aba"]),
             ),
-            (crba(&model, &mut data, &q) - matrix(&s["M"])).max_abs(),
-            max_diff(gravity(&model, &mut data, &q).as_slice(), &floats(&s["g"])),
-            max_diff(nonlinear_effects(&model, &mut data, &q, &v).as_slice(), &floats(&s["nle"])),
+            (crba(&model, &mut data, &q).unwrap() - matrix(&s["M"])).max_abs(),
+            max_diff(gravity(&model, &mut data, &q).unwrap().as_slice(), &floats(&s["g"])),
+            max_diff(
+                nonlinear_effects(&model, &mut data, &q, &v).unwrap().as_slice(),
+                &floats(&s["nle"]),
+            ),
         ];
         for (w, x) in worst.iter_mut().zip(d) {
             *w = w.max(x);
@@ -94,7 +100,10 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             let tau_in = floats(&s["tau_in"]);
             record(
                 "tau",
-                max_diff(rnea(&model, &mut data, &q, &v, &a).as_slice(), &floats(&s["tau"])),
+                max_diff(
+                    rnea(&model, &mut data, &q, &v, &a).unwrap().as_slice(),
+                    &floats(&s["tau"]),
+                ),
             );
             record(
                 "ddq aba",
@@ -105,37 +114,40 @@ fn every_fixture_robot_agrees_with_pinocchio() {
             );
             let fd = forward_dynamics(&model, &mut data, &q, &v, &tau_in).unwrap();
             record("ddq crba", max_diff(fd.as_slice(), &floats(&s["ddq"])));
-            record("M", (crba(&model, &mut data, &q) - matrix(&s["M"])).max_abs());
+            record("M", (crba(&model, &mut data, &q).unwrap() - matrix(&s["M"])).max_abs());
             let minv = inverse_mass_matrix(&model, &mut data, &q).unwrap();
             // M⁻¹ of an ill-conditioned M (the PUMA's wrist: κ ≈ 1e5 and more) is compared relative to
             // its size; its products with torques (ddq above) are held to 1e-9 absolute.
             let minv_ref = matrix(&s["Minv"]);
             record("Minv (relative)", (minv - &minv_ref).max_abs() / minv_ref.max_abs().max(1.0));
-            record("g", max_diff(gravity(&model, &mut data, &q).as_slice(), &floats(&s["g"])));
+            record(
+                "g",
+                max_diff(gravity(&model, &mut data, &q).unwrap().as_slice(), &floats(&s["g"])),
+            );
             record(
                 "nle",
                 max_diff(
-                    nonlinear_effects(&model, &mut data, &q, &v).as_slice(),
+                    nonlinear_effects(&model, &mut data, &q, &v).unwrap().as_slice(),
                     &floats(&s["nle"]),
                 ),
             );
-            center_of_mass_acceleration(&model, &mut data, &q, &v, &a);
+            center_of_mass_acceleration(&model, &mut data, &q, &v, &a).unwrap();
             record("com", max_diff(data.com.as_slice(), &floats(&s["com"])));
             record("vcom", max_diff(data.com_velocity.as_slice(), &floats(&s["vcom"])));
             record("acom", max_diff(data.com_acceleration.as_slice(), &floats(&s["acom"])));
-            let jcom = center_of_mass_jacobian(&model, &mut data, &q);
+            let jcom = center_of_mass_jacobian(&model, &mut data, &q).unwrap();
             let jcom = nalgebra::DMatrix::from_fn(3, model.nv(), |r, c| jcom[(r, c)]);
             record("Jcom", (jcom - matrix(&s["Jcom"])).max_abs());
-            let c = coriolis_matrix(&model, &mut data, &q, &v);
+            let c = coriolis_matrix(&model, &mut data, &q, &v).unwrap();
             record("C", (c - matrix(&s["C"])).max_abs());
-            let ag = centroidal_momentum_matrix(&model, &mut data, &q);
+            let ag = centroidal_momentum_matrix(&model, &mut data, &q).unwrap();
             let ag = nalgebra::DMatrix::from_fn(6, model.nv(), |r, c| ag[(r, c)]);
             record("Ag", (ag - matrix(&s["Ag"])).max_abs());
-            let hg = centroidal_momentum(&model, &mut data, &q, &v).to_vector6();
+            let hg = centroidal_momentum(&model, &mut data, &q, &v).unwrap().to_vector6();
             record("hg", max_diff(hg.as_slice(), &floats(&s["hg"])));
-            let t = kinetic_energy(&model, &mut data, &q, &v);
+            let t = kinetic_energy(&model, &mut data, &q, &v).unwrap();
             record("kinetic", (t - s["kinetic_energy"].as_f64().unwrap()).abs());
-            let u = potential_energy(&model, &mut data, &q);
+            let u = potential_energy(&model, &mut data, &q).unwrap();
             record("potential", (u - s["potential_energy"].as_f64().unwrap()).abs());
         }
         println!("{name}: {worst:?}");

@@ -33,14 +33,14 @@ fn rnea_is_mass_matrix_times_acceleration_plus_nonlinear_effects() {
         let mut data = Data::new(&model);
         for _ in 0..5 {
             let (q, v, a) = random_state(&model, &mut rng);
-            let tau = rnea(&model, &mut data, &q, &v, &a).clone();
-            let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
-            let m = crba(&model, &mut data, &q).clone();
+            let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+            let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
+            let m = crba(&model, &mut data, &q).unwrap().clone();
             let want = &m * dvec(&a) + &nle;
             assert!(close(&tau, &want, 1e-10), "{}: {tau} vs {want}", model.name());
-            let g = gravity(&model, &mut data, &q).clone();
+            let g = gravity(&model, &mut data, &q).unwrap().clone();
             let zero = vec![0.0; model.nv()];
-            assert!(close(&g, &rnea(&model, &mut data, &q, &zero, &zero).clone(), 1e-12));
+            assert!(close(&g, &rnea(&model, &mut data, &q, &zero, &zero).unwrap().clone(), 1e-12));
         }
     }
 }
@@ -52,7 +52,7 @@ fn mass_matrix_is_the_kinetic_energy_form_and_positive_definite() {
         let mut data = Data::new(&model);
         for _ in 0..3 {
             let (q, v, _) = random_state(&model, &mut rng);
-            let m = crba(&model, &mut data, &q).clone();
+            let m = crba(&model, &mut data, &q).unwrap().clone();
             let oracle = mass_matrix_oracle(&model, &q);
             assert!(
                 (&m - &oracle).max_abs() < 1e-10 * (1.0 + oracle.max_abs()),
@@ -61,7 +61,7 @@ fn mass_matrix_is_the_kinetic_energy_form_and_positive_definite() {
             );
             assert_eq!(m, m.transpose(), "exactly symmetric");
             assert!(m.clone().cholesky().is_some(), "{}: M positive definite", model.name());
-            let t = kinetic_energy(&model, &mut data, &q, &v);
+            let t = kinetic_energy(&model, &mut data, &q, &v).unwrap();
             let vv = dvec(&v);
             let want = 0.5 * vv.dot(&(&m * &vv));
             assert!((t - want).abs() < 1e-10 * (1.0 + want.abs()));
@@ -76,21 +76,21 @@ fn mass_matrix_of_quarter_turn_and_same_axis_placements() {
         let mut data = Data::new(&model);
         for _ in 0..3 {
             let (q, v, a) = random_state(&model, &mut rng);
-            let m = crba(&model, &mut data, &q).clone();
+            let m = crba(&model, &mut data, &q).unwrap().clone();
             let oracle = mass_matrix_oracle(&model, &q);
             assert!(
                 (&m - &oracle).max_abs() < 1e-10 * (1.0 + oracle.max_abs()),
                 "{}: crba vs oracle",
                 model.name()
             );
-            let tau = rnea(&model, &mut data, &q, &v, &a).clone();
-            let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+            let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+            let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
             assert!(close(&(&m * dvec(&a) + &nle), &tau, 1e-10), "{}", model.name());
             // The composite inertias come back in the joint frames: the subtree's bodies moved
             // there by the world placements.
             let composites: Vec<_> =
                 (1..model.njoints()).map(|i| data.composite_inertia(i).matrix()).collect();
-            center_of_mass(&model, &mut data, &q);
+            center_of_mass(&model, &mut data, &q).unwrap();
             for i in 1..model.njoints() {
                 let to_i = data.joint_in_world[i].inverse();
                 let want = model.subtree(i).fold(nalgebra::Matrix6::zeros(), |acc, k| {
@@ -112,7 +112,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
         let mut data = Data::new(&model);
         for _ in 0..5 {
             let (q, v, a) = random_state(&model, &mut rng);
-            let tau = rnea(&model, &mut data, &q, &v, &a).clone();
+            let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
             let ddq = aba(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
             assert!(close(&ddq, &dvec(&a), 1e-9), "{}: aba {ddq} vs {a:?}", model.name());
             let ddq2 = forward_dynamics(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
@@ -133,7 +133,7 @@ fn inverse_mass_matrix_and_solve() {
         assert!((&m * &inv - DMatrix::identity(n, n)).max_abs() < 1e-9, "{}", model.name());
         assert!((&inv - inv.transpose()).max_abs() < 1e-9 * (1.0 + inv.max_abs()));
         let mut x = (&m * dvec(&a)).as_slice().to_vec();
-        solve_mass_matrix(&model, &data, &mut x);
+        solve_mass_matrix(&model, &data, &mut x).unwrap();
         assert!(close(&dvec(&x), &dvec(&a), 1e-9));
     }
 }
@@ -145,8 +145,9 @@ fn external_forces_enter_through_the_body_jacobians() {
         let mut data = Data::new(&model);
         let (q, v, a) = random_state(&model, &mut rng);
         let f_ext: Vec<Force> = (0..model.njoints()).map(|_| rng.force(3.0)).collect();
-        let plain = rnea(&model, &mut data, &q, &v, &a).clone();
-        let with = rnea_with_external_forces(&model, &mut data, &q, &v, &a, &f_ext).clone();
+        let plain = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        let with =
+            rnea_with_external_forces(&model, &mut data, &q, &v, &a, &f_ext).unwrap().clone();
         let mut want = plain.clone();
         for (i, jac) in body_jacobians(&model, &q).iter().enumerate().skip(1) {
             want -= jac.transpose() * f_ext[i].to_vector6();
@@ -177,14 +178,14 @@ fn gravity_is_the_gradient_of_the_potential_energy() {
     for model in vector_space_models() {
         let mut data = Data::new(&model);
         let (q, _, _) = random_state(&model, &mut rng);
-        let g = gravity(&model, &mut data, &q).clone();
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
         let h = 1e-6;
         for k in 0..model.nv() {
             let (mut qp, mut qm) = (q.clone(), q.clone());
             qp[k] += h;
             qm[k] -= h;
-            let d = (potential_energy(&model, &mut data, &qp)
-                - potential_energy(&model, &mut data, &qm))
+            let d = (potential_energy(&model, &mut data, &qp).unwrap()
+                - potential_energy(&model, &mut data, &qm).unwrap())
                 / (2.0 * h);
             assert!(
                 (d - g[k]).abs() < 1e-6 * (1.0 + g[k].abs()),
@@ -209,7 +210,8 @@ fn power_balance_along_a_motion() {
         let energy = |data: &mut Data, s: f64| {
             let qs: Vec<f64> = (0..q.len()).map(|k| q[k] + s * v[k] + 0.5 * s * s * a[k]).collect();
             let vs: Vec<f64> = (0..v.len()).map(|k| v[k] + s * a[k]).collect();
-            kinetic_energy(&model, data, &qs, &vs) + potential_energy(&model, data, &qs)
+            kinetic_energy(&model, data, &qs, &vs).unwrap()
+                + potential_energy(&model, data, &qs).unwrap()
         };
         let h = 1e-5;
         // The second-order terms of v(t) do not cancel in T: use a Richardson pair.
@@ -231,23 +233,23 @@ fn centre_of_mass_velocity_acceleration_and_jacobian_agree() {
     for model in vector_space_models() {
         let mut data = Data::new(&model);
         let (q, v, a) = random_state(&model, &mut rng);
-        let jac = center_of_mass_jacobian(&model, &mut data, &q).clone();
+        let jac = center_of_mass_jacobian(&model, &mut data, &q).unwrap().clone();
         let c0 = data.com;
-        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v);
+        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v).unwrap();
         assert!((jac.clone() * dvec(&v) - vc).norm() < 1e-12 * (1.0 + vc.norm()));
-        let ac = *center_of_mass_acceleration(&model, &mut data, &q, &v, &a);
+        let ac = *center_of_mass_acceleration(&model, &mut data, &q, &v, &a).unwrap();
         assert!((data.com_velocity - vc).norm() < 1e-14 * (1.0 + vc.norm()));
         let h = 1e-6;
         let at = |data: &mut Data, s: f64| -> (Vector3<f64>, Vector3<f64>) {
             let qs: Vec<f64> = (0..q.len()).map(|k| q[k] + s * v[k] + 0.5 * s * s * a[k]).collect();
             let vs: Vec<f64> = (0..v.len()).map(|k| v[k] + s * a[k]).collect();
-            let vc = *center_of_mass_velocity(&model, data, &qs, &vs);
+            let vc = *center_of_mass_velocity(&model, data, &qs, &vs).unwrap();
             (data.com, vc)
         };
         let ((cp, vp), (cm, vm)) = (at(&mut data, h), at(&mut data, -h));
         assert!(((cp - cm) / (2.0 * h) - vc).norm() < 1e-6 * (1.0 + vc.norm()));
         assert!(((vp - vm) / (2.0 * h) - ac).norm() < 1e-5 * (1.0 + ac.norm()), "{}", model.name());
-        assert!((center_of_mass(&model, &mut data, &q) - c0).norm() == 0.0);
+        assert!((center_of_mass(&model, &mut data, &q).unwrap() - c0).norm() == 0.0);
     }
 }
 
@@ -260,12 +262,12 @@ fn armature_adds_reflected_rotor_inertia() {
     let model = base.clone().with_armature(&armature).unwrap();
     let (mut d0, mut d1) = (Data::new(&base), Data::new(&model));
     let (q, v, a) = random_state(&model, &mut rng);
-    let tau0 = rnea(&base, &mut d0, &q, &v, &a).clone();
-    let tau1 = rnea(&model, &mut d1, &q, &v, &a).clone();
+    let tau0 = rnea(&base, &mut d0, &q, &v, &a).unwrap().clone();
+    let tau1 = rnea(&model, &mut d1, &q, &v, &a).unwrap().clone();
     let want = &tau0 + DVector::from_iterator(a.len(), a.iter().zip(&armature).map(|(x, r)| x * r));
     assert!(close(&tau1, &want, 1e-12));
-    let m0 = crba(&base, &mut d0, &q).clone();
-    let m1 = crba(&model, &mut d1, &q).clone();
+    let m0 = crba(&base, &mut d0, &q).unwrap().clone();
+    let m1 = crba(&model, &mut d1, &q).unwrap().clone();
     assert!((m1 - m0 - DMatrix::from_diagonal(&dvec(&armature))).max_abs() < 1e-12);
     let ddq = aba(&model, &mut d1, &q, &v, tau1.as_slice()).unwrap();
     assert!(close(ddq, &dvec(&a), 1e-9));
@@ -277,15 +279,15 @@ fn coriolis_matrix_makes_mdot_minus_2c_skew_and_gives_the_velocity_terms() {
     for model in vector_space_models() {
         let mut data = Data::new(&model);
         let (q, v, _) = random_state(&model, &mut rng);
-        let c = coriolis_matrix(&model, &mut data, &q, &v).clone();
-        let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
-        let g = gravity(&model, &mut data, &q).clone();
+        let c = coriolis_matrix(&model, &mut data, &q, &v).unwrap().clone();
+        let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
         assert!(close(&(&c * dvec(&v)), &(nle - g), 1e-10), "{}", model.name());
         // Ṁ along q̇ = v by central differences.
         let h = 1e-6;
         let shifted = |data: &mut Data, s: f64| {
             let qs: Vec<f64> = q.iter().zip(&v).map(|(x, y)| x + s * y).collect();
-            crba(&model, data, &qs).clone()
+            crba(&model, data, &qs).unwrap().clone()
         };
         let m_dot = (shifted(&mut data, h) - shifted(&mut data, -h)) / (2.0 * h);
         let n = &m_dot - &c * 2.0;
@@ -300,9 +302,9 @@ fn centroidal_momentum_is_the_matrix_times_v_and_its_linear_part_is_m_cdot() {
     for model in random_models() {
         let mut data = Data::new(&model);
         let (q, v, _) = random_state(&model, &mut rng);
-        let ag = centroidal_momentum_matrix(&model, &mut data, &q).clone();
+        let ag = centroidal_momentum_matrix(&model, &mut data, &q).unwrap().clone();
         let com = data.com;
-        let h = centroidal_momentum(&model, &mut data, &q, &v).to_vector6();
+        let h = centroidal_momentum(&model, &mut data, &q, &v).unwrap().to_vector6();
         assert!((data.com - com).norm() < 1e-14);
         let hv = &ag * dvec(&v);
         assert!(
@@ -310,7 +312,7 @@ fn centroidal_momentum_is_the_matrix_times_v_and_its_linear_part_is_m_cdot() {
             "{}",
             model.name()
         );
-        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v);
+        let vc = *center_of_mass_velocity(&model, &mut data, &q, &v).unwrap();
         let mass = data.subtree_mass[0];
         assert!((h.fixed_rows::<3>(0) - vc * mass).norm() < 1e-10 * (1.0 + h.norm()));
     }
@@ -327,7 +329,7 @@ fn energy_balance_along_a_short_integration() {
         let (q0, v0, _) = random_state(&model, &mut rng);
         let tau: Vec<f64> = (0..n).map(|_| rng.uniform_range(-2.0, 2.0)).collect();
         let energy = |data: &mut Data, q: &[f64], v: &[f64]| {
-            kinetic_energy(&model, data, q, v) + potential_energy(&model, data, q)
+            kinetic_energy(&model, data, q, v).unwrap() + potential_energy(&model, data, q).unwrap()
         };
         let e0 = energy(&mut data, &q0, &v0);
         let (mut q, mut v, mut work) = (q0.clone(), v0.clone(), 0.0);

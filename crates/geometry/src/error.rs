@@ -211,6 +211,13 @@ pub(crate) fn ensure_all_finite(what: &str, values: &[f64]) -> Result<()> {
     check_finite(what, values, Error::not_finite)
 }
 
+/// Whether every entry of `values` is finite: one branch-free pass (the comparisons are folded
+/// with `&`, not short-circuited, so the loop vectorises), cheap enough for a hot path's output.
+#[inline]
+pub fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
 /// Checks that every entry of `values` is finite; otherwise the error `not_finite` makes of the
 /// entry's name (`what[i]`) and value. The one check behind every crate's `ensure_finite`, each
 /// with its own error type.
@@ -222,6 +229,9 @@ pub fn check_finite<E>(
     values: &[f64],
     not_finite: impl FnOnce(String, f64) -> E,
 ) -> core::result::Result<(), E> {
+    if all_finite(values) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(not_finite(format!("{what}[{i}]"), values[i])),
         None => Ok(()),

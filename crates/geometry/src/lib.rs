@@ -20,7 +20,7 @@ pub mod trig;
 #[cfg(feature = "serde")]
 mod serde_impls;
 
-pub use error::{Error, Num, Result, check_finite, check_len, ensure_finite};
+pub use error::{Error, Num, Result, all_finite, check_finite, check_len, ensure_finite};
 pub use euler::{Axis, Decomposition, EulerKind, EulerSequence, Rpy};
 pub use frame_graph::{FrameGraph, LoopTolerance, Residual, Solution};
 pub use pose::Pose;

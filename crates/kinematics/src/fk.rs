@@ -8,12 +8,14 @@ use crate::data::Data;
 use crate::joint;
 
 /// Checks a configuration from outside (a file, a command line) before it is used: length
-/// [`Model::nq`], every entry finite. Inside the library a wrong length is a caller bug and
+/// [`Model::nq`], every entry finite, translational coordinates within
+/// [`Model::check_extent`] (so that no frame position overflows f64). Inside the library a wrong length is a caller bug and
 /// asserts; this is the checked boundary.
 ///
 /// # Errors
 /// [`Error::NotFinite`](crate::Error::NotFinite) naming `q[i]`, or
-/// [`Error::Model`](crate::Error::Model) for a wrong length.
+/// [`Error::Model`](crate::Error::Model) for a wrong length or coordinates beyond
+/// [`Model::MAX_EXTENT`].
 pub fn check_configuration(model: &Model, q: &[f64]) -> crate::Result<()> {
     if q.len() != model.nq() {
         return Err(linkwork_description::Error::Configuration(format!(
@@ -24,7 +26,8 @@ pub fn check_configuration(model: &Model, q: &[f64]) -> crate::Result<()> {
         ))
         .into());
     }
-    crate::error::ensure_finite("q", q)
+    crate::error::ensure_finite("q", q)?;
+    Ok(model.check_extent(q, "q")?)
 }
 
 /// The placement pass: `data.joint_in_parent` and `data.joint_in_world` for `q` (len

@@ -58,6 +58,31 @@ fn checked_boundary_names_the_bad_value() {
     assert!(err.to_string().contains("gripper"), "{err}");
 }
 
+/// A prismatic coordinate that would carry frame positions beyond f64 is refused at the
+/// boundary, naming the joint; revolute angles of any size are not (they only turn), and the
+/// forward kinematics of an accepted configuration is finite.
+#[test]
+fn checked_boundary_refuses_positions_beyond_f64() {
+    let scara = linkwork_description::robots::load("scara", &Default::default()).unwrap().model;
+    let k = scara
+        .joints()
+        .iter()
+        .position(|j| matches!(j.kind, linkwork_description::JointKind::Prismatic(_)))
+        .unwrap();
+    let idx = scara.joint(k).idx_q;
+    let mut q = vec![0.0; scara.nq()];
+    q[idx] = 1e301;
+    let err = check_configuration(&scara, &q).unwrap_err();
+    let name = &scara.joint(k).name;
+    assert!(err.to_string().contains(&format!("joint \"{name}\" at 1e301 m")), "{err}");
+    q[idx] = 1e299;
+    q[0] = 1e300;
+    check_configuration(&scara, &q).unwrap();
+    let mut data = Data::new(&scara);
+    linkwork_kinematics::forward_kinematics_frames(&scara, &mut data, &q);
+    assert!(data.frame_in_world.iter().all(|x| x.translation.iter().all(|c| c.is_finite())));
+}
+
 #[test]
 fn singular_configurations_give_finite_results() {
     let model = puma();

@@ -125,6 +125,15 @@ pub enum Error {
         /// The smallest period within the limit (s).
         min_dt: f64,
     },
+    /// The robot's dynamics cannot be evaluated on the trajectory: a torque overflows f64 (or an
+    /// input of the dynamics is not finite) at the named place.
+    #[error("the joint torques at {at}: {source}")]
+    Dynamics {
+        /// Where, e.g. `s = 0.25` or `t = 1.5 s`.
+        at: String,
+        /// The dynamics error, naming the quantity.
+        source: linkwork_dynamics::Error,
+    },
     /// Knots or times that must increase do not, or a sequence is too short.
     #[error("{what}: {reason}")]
     Sequence {

@@ -79,7 +79,8 @@ pub fn torques(
             s.position.as_slice(),
             s.velocity.as_slice(),
             s.acceleration.as_slice(),
-        );
+        )
+        .map_err(|source| Error::Dynamics { at: format!("t = {t} s"), source })?;
         for k in 0..n {
             max[k] = max[k].max(tau[k].abs());
             if first_violation.is_none() && tau[k].abs() > max_torque[k] {

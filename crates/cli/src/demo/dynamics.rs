@@ -31,10 +31,10 @@ pub(super) fn torques(out: &mut dyn Write) -> Result<()> {
         let q: Vec<f64> = (0..6).map(|j| centre[j] + amplitude[j] * s).collect();
         let v: Vec<f64> = (0..6).map(|j| amplitude[j] * omega * c).collect();
         let a: Vec<f64> = (0..6).map(|j| -amplitude[j] * omega * omega * s).collect();
-        let tau = rnea(&model, &mut data, &q, &v, &a).clone();
-        let inertial = crba(&model, &mut data, &q) * DVector::from_column_slice(&a);
-        let g = gravity(&model, &mut data, &q).clone();
-        let coriolis = nonlinear_effects(&model, &mut data, &q, &v) - &g;
+        let tau = rnea(&model, &mut data, &q, &v, &a)?.clone();
+        let inertial = crba(&model, &mut data, &q)? * DVector::from_column_slice(&a);
+        let g = gravity(&model, &mut data, &q)?.clone();
+        let coriolis = nonlinear_effects(&model, &mut data, &q, &v)? - &g;
         worst_sum = worst_sum.max((&tau - (&inertial + &coriolis + &g)).abs().max());
         let back = aba(&model, &mut data, &q, &v, tau.as_slice())?;
         worst_back = worst_back.max((back - DVector::from_column_slice(&a)).abs().max());

@@ -188,7 +188,7 @@ pub(super) fn time_optimal(out: &mut dyn Write) -> Result<()> {
             &row(&series.position),
             &row(&series.velocity),
             &row(&series.acceleration),
-        );
+        )?;
         for k in 0..6 {
             torque[(r, k)] = tau[k];
         }

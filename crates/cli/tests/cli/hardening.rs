@@ -162,6 +162,39 @@ fn dynamics_at_v_1e200_is_an_error_not_nan() {
         r#"{"cases": [{"q": [0, 0, 0, 0, 0, 0], "v": [1e200, 0, 0, 0, 0, 0], "a": [0, 0, 0, 0, 0, 0]}]}"#,
     );
     fails_with(&["dynamics", "puma560", "--input", &input, "--json"], "overflows f64");
+    // The error names the input as the user gave it, and a positive control succeeds.
+    fails_with(&["dynamics", "puma560", "--input", &input], "cases[0].v[0] = 1e200");
+    let fine = temp_file(
+        "fine_v.json",
+        r#"{"cases": [{"q": [0, 0, 0, 0, 0, 0], "v": [1e3, 0, 0, 0, 0, 0], "a": [0, 0, 0, 0, 0, 0], "tau": [0, 0, 0, 0, 0, 0]}]}"#,
+    );
+    let out = linkwork(&["dynamics", "puma560", "--input", &fine, "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("null"));
+    // Torques beyond f64 in forward dynamics: the acceleration overflows.
+    let tau = temp_file(
+        "big_tau.json",
+        r#"{"cases": [{"q": [0, 0, 0, 0, 0, 0], "v": [0, 0, 0, 0, 0, 0], "a": [0, 0, 0, 0, 0, 0], "tau": [0, 1e308, 1e308, 0, 0, 0]}]}"#,
+    );
+    fails_with(&["dynamics", "puma560", "--input", &tau], "forward dynamics failed: q̈ overflows");
+}
+
+/// Two collinear prismatic joints at 1e308 m each: the frame positions would be infinite (the
+/// text printed `inf` with exit 0). Refused, naming the joint; 1e200 m works, in scientific
+/// notation.
+#[test]
+fn fk_with_prismatic_coordinates_beyond_f64_is_refused() {
+    let urdf = temp_file(
+        "pp.urdf",
+        r#"<robot name="pp"><link name="base"/><link name="a"/><link name="b"/>
+<joint name="j1" type="prismatic"><parent link="base"/><child link="a"/><axis xyz="1 0 0"/><limit lower="-1e308" upper="1e308" effort="1" velocity="1"/></joint>
+<joint name="j2" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="-1e308" upper="1e308" effort="1" velocity="1"/></joint>
+</robot>"#,
+    );
+    fails_with(&["fk", &urdf, "--q", "1e308", "1e308"], "joint \"j1\" at 1e308 m");
+    let out = linkwork(&["fk", &urdf, "--q", "1e200", "1e200"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && text.contains("2.0000e200") && !text.contains("inf"), "{text}");
 }
 
 #[test]

@@ -6,6 +6,7 @@ use linkwork_dynamics::{Data, gravity, rnea};
 
 use super::TorqueLimits;
 use crate::bezier::binomial;
+use crate::error::{Error, Result};
 use crate::polynomial::Polynomial;
 use crate::trajectory::PolynomialPiece;
 
@@ -122,7 +123,10 @@ impl<'p> Geometry<'p> {
         for (j, q) in self.pieces[piece].polynomials.iter().enumerate() {
             node.q[j] = q.eval(local);
         }
-        let g = gravity(limits.model, data, &node.q);
+        let g = match gravity(limits.model, data, &node.q) {
+            Ok(g) => g,
+            Err(e) => return Some(format!("the gravity torque there cannot be computed: {e}")),
+        };
         (0..g.len()).find(|&j| g[j].abs() > limits.max_torque[j]).map(|j| {
             format!(
                 "joint {j} needs |τ| = {:.6} to hold still there (gravity), above its limit {}",
@@ -144,7 +148,7 @@ impl<'p> Geometry<'p> {
         data: &mut Data,
         node: &mut Node,
         rows: &mut Vec<Row>,
-    ) {
+    ) -> Result<()> {
         let n = node.q.len();
         let delta = s1 - s0;
         // The nodes in σ = s − s0: both ends, the midpoint, and a quarter point for the
@@ -160,11 +164,12 @@ impl<'p> Geometry<'p> {
                 node.d1[j] = d1;
                 node.d2[j] = d2;
             }
-            node.c.copy_from_slice(gravity(limits.model, data, &node.q).as_slice());
+            let at = |source| Error::Dynamics { at: format!("s = {}", s0 + t), source };
+            node.c.copy_from_slice(gravity(limits.model, data, &node.q).map_err(at)?.as_slice());
             node.a.copy_from_slice(
-                rnea(limits.model, data, &node.q, &node.zero, &node.d1).as_slice(),
+                rnea(limits.model, data, &node.q, &node.zero, &node.d1).map_err(at)?.as_slice(),
             );
-            let b = rnea(limits.model, data, &node.q, &node.d1, &node.d2);
+            let b = rnea(limits.model, data, &node.q, &node.d1, &node.d2).map_err(at)?;
             for j in 0..n {
                 let (aj, bj, cj) = (node.a[j] - node.c[j], b[j] - node.c[j], node.c[j]);
                 // x at the node is x_i + 2σu.
@@ -213,6 +218,7 @@ impl<'p> Geometry<'p> {
                 }
             }
         }
+        Ok(())
     }
 }
 

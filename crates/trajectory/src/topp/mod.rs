@@ -275,7 +275,7 @@ impl TimeOptimal {
                 &mut rows,
             );
             if let Some((limits, data, node)) = torque.as_mut() {
-                geometry.torque_rows(piece, grid[i], grid[i + 1], limits, data, node, &mut rows);
+                geometry.torque_rows(piece, grid[i], grid[i + 1], limits, data, node, &mut rows)?;
             }
             constraints.push(&rows);
         }

@@ -151,11 +151,11 @@ fn torque_limits_bind_and_gravity_beyond_them_is_not_traversable() {
     let mut hold = [0.0f64; 2];
     for i in 0..=200 {
         let q = p.sample(2.0 * i as f64 / 200.0).position;
-        let g = gravity(&model, &mut data, q.as_slice());
+        let g = gravity(&model, &mut data, q.as_slice()).unwrap();
         hold[0] = hold[0].max(g[0].abs());
         hold[1] = hold[1].max(g[1].abs());
     }
-    let g0 = gravity(&model, &mut data, &waypoints[0])[0].abs();
+    let g0 = gravity(&model, &mut data, &waypoints[0]).unwrap()[0].abs();
     assert!(g0 > 1.0, "{g0}");
     // Limits at 80 % of the unconstrained peak (but above gravity along the path).
     let tmax: Vec<f64> = peak.iter().zip(&hold).map(|(p, h)| (0.8 * p).max(1.2 * h)).collect();

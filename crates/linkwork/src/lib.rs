@@ -5,6 +5,9 @@
 /// See [`linkwork_geometry`].
 pub use linkwork_geometry as geometry;
 
+/// Robot control (lecture 9): a ros2_control-shaped hardware interface with its lifecycle and
+/// named interfaces, a mock system and a forward-dynamics plant. See [`linkwork_control`].
+pub use linkwork_control as control;
 /// The robot model: links, joints, inertias, limits; URDF and DH tables in and out; built-in
 /// robots. See [`linkwork_description`].
 pub use linkwork_description as description;

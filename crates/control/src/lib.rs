@@ -1,0 +1,17 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod error;
+pub mod interface;
+mod joints;
+pub mod lifecycle;
+mod mock;
+mod plant;
+mod system;
+
+pub use error::{Error, Result};
+pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
+pub use lifecycle::{LifecycleState, Transition};
+pub use mock::MockSystem;
+pub use plant::{DynamicsSystem, Integrator};
+pub use system::{Hardware, System};

@@ -1,0 +1,40 @@
+//! `read` and `write` allocate nothing, on the mock and on the plant (counting allocator, with a
+//! positive control).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use linkwork_control::*;
+use linkwork_description::{robots, urdf::UrdfOptions};
+use linkwork_geometry::testing::{CountingAllocator, allocations_during};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+fn run<S: System>(hw: &mut Hardware<S>, start: &[&str]) -> usize {
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    hw.switch_command_modes(start, &[]).unwrap();
+    let h = hw.commands().handle(start[0]).unwrap();
+    allocations_during(|| {
+        for tick in 0..100 {
+            let t = tick as f64 * 1e-3;
+            hw.read(t, 1e-3).unwrap();
+            hw.commands_mut().set(h, 0.1);
+            hw.write(t, 1e-3).unwrap();
+        }
+    })
+}
+
+#[test]
+fn read_and_write_allocate_nothing() {
+    let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
+    let mut mock = Hardware::new(MockSystem::for_model(&model).unwrap()).unwrap();
+    assert_eq!(run(&mut mock, &["joint1/position", "joint2/velocity"]), 0);
+    for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+        let plant =
+            DynamicsSystem::new(model.clone()).unwrap().with_integrator(integrator, 3).unwrap();
+        let mut plant = Hardware::new(plant).unwrap();
+        assert_eq!(run(&mut plant, &["joint1/effort", "joint2/effort"]), 0);
+    }
+    // Positive control: the counter sees an allocation.
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
+}

@@ -35,6 +35,44 @@ fn read_and_write_allocate_nothing() {
         let mut plant = Hardware::new(plant).unwrap();
         assert_eq!(run(&mut plant, &["joint1/effort", "joint2/effort"]), 0);
     }
+    // The manager's tick: read, a controller's update, the watchdog, write.
+    let mut hw = Hardware::new(MockSystem::for_model(&model).unwrap()).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    let w = Watchdog { stale_ticks: 3, kp: 10.0, kd: 1.0 };
+    let mut m = ControllerManager::new(hw, 1000.0).unwrap().with_watchdog(w).unwrap();
+    let id = m.load(Box::new(Hold(vec![0.0; 2])), 5).unwrap();
+    m.activate(id).unwrap();
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            m.tick().unwrap();
+        }
+    });
+    assert_eq!(count, 0);
+    assert!(m.ticks() == 100);
     // Positive control: the counter sees an allocation.
     assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
+}
+
+/// Commands its two joints to the positions it read at activation.
+struct Hold(Vec<f64>);
+
+impl Controller for Hold {
+    fn name(&self) -> &str {
+        "hold"
+    }
+    fn command_interfaces(&self) -> Vec<String> {
+        vec!["joint1/position".into(), "joint2/position".into()]
+    }
+    fn state_interfaces(&self) -> Vec<String> {
+        self.command_interfaces()
+    }
+    fn on_activate(&mut self, state: &[f64]) -> Result<()> {
+        self.0.copy_from_slice(state);
+        Ok(())
+    }
+    fn update(&mut self, _: f64, _: f64, _: &[f64], command: &mut [f64]) -> Result<()> {
+        command.copy_from_slice(&self.0);
+        Ok(())
+    }
 }

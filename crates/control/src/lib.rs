@@ -7,6 +7,7 @@ mod joints;
 pub mod lifecycle;
 mod manager;
 mod mock;
+pub mod pid;
 mod plant;
 mod system;
 
@@ -15,5 +16,6 @@ pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, i
 pub use lifecycle::{LifecycleState, Transition};
 pub use manager::{Controller, ControllerId, ControllerManager, TickReport, Watchdog};
 pub use mock::MockSystem;
+pub use pid::{AntiWindup, Pid, PidGains};
 pub use plant::{DynamicsSystem, Integrator};
 pub use system::{Hardware, System};

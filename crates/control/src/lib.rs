@@ -3,6 +3,7 @@
 
 mod error;
 pub mod interface;
+pub mod joint_space;
 mod joints;
 pub mod lifecycle;
 mod manager;
@@ -13,6 +14,7 @@ mod system;
 
 pub use error::{Error, Result};
 pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
+pub use joint_space::{JointController, JointGains, JointLaw};
 pub use lifecycle::{LifecycleState, Transition};
 pub use manager::{Controller, ControllerId, ControllerManager, TickReport, Watchdog};
 pub use mock::MockSystem;

@@ -50,6 +50,38 @@ fn read_and_write_allocate_nothing() {
     });
     assert_eq!(count, 0);
     assert!(m.ticks() == 100);
+    // Every joint-space law in the loop on the plant.
+    let arm2 = robots::load("arm2", &UrdfOptions::default()).unwrap().model;
+    for law in [
+        JointLaw::Pd,
+        JointLaw::PdGravity,
+        JointLaw::PidGravity,
+        JointLaw::ComputedTorque,
+        JointLaw::ComputedTorqueIntegral,
+    ] {
+        let mut hw = Hardware::new(DynamicsSystem::new(arm2.clone()).unwrap()).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+        let reference = linkwork_trajectory::Sinusoid::new(
+            &[0.3, 0.6],
+            &[0.8, 0.6],
+            &[3.0, 6.0],
+            &[0.0; 2],
+            1.0,
+        )
+        .unwrap();
+        let gains = JointGains::natural_with_integral(20.0);
+        let c = JointController::new("c", law, gains, arm2.clone(), Box::new(reference)).unwrap();
+        let id = m.load(Box::new(c), 1).unwrap();
+        m.activate(id).unwrap();
+        let count = allocations_during(|| {
+            for _ in 0..50 {
+                m.tick().unwrap();
+            }
+        });
+        assert_eq!(count, 0, "{law:?}");
+    }
     // Positive control: the counter sees an allocation.
     assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
 }

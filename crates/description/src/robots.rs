@@ -47,6 +47,10 @@ pub const ROBOTS: &[Robot] = &[
     robot!("planar3r", "planar 3R arm, links of 1 m (Robotics Toolbox's planar3)", dh),
     robot!("two_link", "the two-link arm of the dynamics lecture: point masses on massless links"),
     robot!(
+        "arm2",
+        "the control benchmark arm: two uniform rods of 2 kg and 0.5 m in a vertical plane"
+    ),
+    robot!(
         "quickshot",
         "the notes' 80s toy robot: 4-DoF arm with a 1-DoF gripper (mimic finger)",
         dh

@@ -15,6 +15,7 @@ pub mod linear;
 pub mod measures;
 pub mod pick_place;
 pub mod polynomial;
+pub mod sinusoid;
 pub mod spline;
 pub mod topp;
 pub mod torque;
@@ -35,6 +36,7 @@ pub use jerk::{JerkLimited, JerkLimits, State};
 pub use linear::LinearInterpolation;
 pub use pick_place::{PickAndPlace, PickAndPlaceSpec};
 pub use polynomial::{Blend, FormalTime, Polynomial, PolynomialSegment};
+pub use sinusoid::Sinusoid;
 pub use spline::{CubicSpline, WaypointVelocities};
 pub use topp::{
     MAX_INTERVALS, MIN_INTERVALS_PER_PIECE, TimeOptimal, TimeOptimalOptions, TorqueLimits,

@@ -1,0 +1,112 @@
+//! Issue 15's acceptance runs of the joint-space laws on `arm2` at 1 kHz, ω_n = 20 rad/s, ζ = 1,
+//! following q1 = 0.3 + 0.8 sin πt, q2 = 0.6 + 0.6 sin 2πt for 6 s on the forward-dynamics
+//! plant (RK4), with the nominal model and with every plant mass 20 % heavier.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use core::f64::consts::PI;
+
+use linkwork_control::*;
+use linkwork_description::urdf::{UrdfOptions, read_urdf_str};
+use linkwork_description::{Model, robots};
+use linkwork_trajectory::{Sinusoid, Trajectory};
+
+fn reference() -> Sinusoid {
+    Sinusoid::new(&[0.3, 0.6], &[0.8, 0.6], &[PI, 2.0 * PI], &[0.0, 0.0], 6.0).unwrap()
+}
+
+/// arm2 with every link's mass and inertia scaled by `factor` (the plant of a model error).
+fn arm2(factor: f64) -> Model {
+    let text = robots::robot("arm2").unwrap().urdf;
+    let scaled = text
+        .replace(r#"<mass value="2"/>"#, &format!(r#"<mass value="{}"/>"#, 2.0 * factor))
+        .replace(
+            r#"ixx="0.0004" ixy="0" ixz="0" iyy="0.0418667" iyz="0" izz="0.0418667""#,
+            &format!(
+                r#"ixx="{}" ixy="0" ixz="0" iyy="{}" iyz="0" izz="{}""#,
+                0.0004 * factor,
+                0.0418667 * factor,
+                0.0418667 * factor
+            ),
+        );
+    assert_eq!(scaled.matches("<mass").count(), 2);
+    read_urdf_str(&scaled, "arm2.urdf", &UrdfOptions::default()).unwrap().model
+}
+
+/// RMS and maximum tracking error per joint (rad) of `law` on a plant of masses × `factor`.
+fn track(law: JointLaw, gains: JointGains, factor: f64) -> ([f64; 2], [f64; 2]) {
+    let nominal = arm2(1.0);
+    let r = reference();
+    let start = r.sample(0.0);
+    let mut plant = DynamicsSystem::new(arm2(factor)).unwrap();
+    plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
+    let mut hw = Hardware::new(plant).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+    let c = JointController::new("c", law, gains, nominal, Box::new(reference())).unwrap();
+    let id = m.load(Box::new(c), 1).unwrap();
+    m.activate(id).unwrap();
+    let handles =
+        ["joint1/position", "joint2/position"].map(|n| m.hardware().states().handle(n).unwrap());
+    let (mut sum, mut max, mut count) = ([0.0; 2], [0.0f64; 2], 0);
+    for k in 0..6000 {
+        m.tick().unwrap();
+        let want = r.sample(k as f64 * 1e-3);
+        for j in 0..2 {
+            let e = want.position[j] - m.hardware().states().get(handles[j]);
+            sum[j] += e * e;
+            max[j] = max[j].max(e.abs());
+        }
+        count += 1;
+    }
+    assert_eq!(count, 6000);
+    ([(sum[0] / 6000.0).sqrt(), (sum[1] / 6000.0).sqrt()], max)
+}
+
+#[test]
+fn computed_torque_tracks_within_a_milliradian_and_beats_pd_with_gravity() {
+    let g = JointGains::natural(20.0, 1.0);
+    let (pd, _) = track(JointLaw::Pd, g, 1.0);
+    let (pdg, _) = track(JointLaw::PdGravity, g, 1.0);
+    let (ctc, ctc_max) = track(JointLaw::ComputedTorque, g, 1.0);
+    eprintln!("RMS (rad): PD {pd:?}, PD+G {pdg:?}, CTC {ctc:?} (max {ctc_max:?})");
+    for j in 0..2 {
+        assert!(ctc[j] < 1e-3, "CTC joint {j}: {}", ctc[j]);
+        assert!(ctc[j] <= 0.1 * pdg[j], "CTC {} vs PD+G {} (joint {j})", ctc[j], pdg[j]);
+        assert!(pdg[j] <= 0.6 * pd[j], "PD+G {} vs PD {} (joint {j})", pdg[j], pd[j]);
+    }
+}
+
+#[test]
+fn an_integral_term_recovers_most_of_a_twenty_percent_mass_error() {
+    let g = JointGains::natural(20.0, 1.0);
+    let (ctc, _) = track(JointLaw::ComputedTorque, g, 1.2);
+    let (ctci, _) =
+        track(JointLaw::ComputedTorqueIntegral, JointGains::natural_with_integral(20.0), 1.2);
+    // The same K_p and K_v without the integral: what the integral itself adds.
+    let stiff = JointGains { ki: 0.0, ..JointGains::natural_with_integral(20.0) };
+    let (ctc_stiff, _) = track(JointLaw::ComputedTorque, stiff, 1.2);
+    eprintln!(
+        "RMS (rad) with +20 % mass: CTC {ctc:?}, CTC + I {ctci:?}, CTC with its K_p, K_v {ctc_stiff:?}"
+    );
+    for j in 0..2 {
+        assert!(ctci[j] <= 0.25 * ctc[j], "CTC+I {} vs CTC {} (joint {j})", ctci[j], ctc[j]);
+        assert!(ctci[j] <= 0.7 * ctc_stiff[j], "CTC+I {} vs {} (joint {j})", ctci[j], ctc_stiff[j]);
+    }
+}
+
+#[test]
+fn bad_references_and_gains_are_named() {
+    let one = Sinusoid::new(&[0.0], &[1.0], &[1.0], &[0.0], 1.0).unwrap();
+    let e = JointController::new(
+        "c",
+        JointLaw::Pd,
+        JointGains::natural(1.0, 1.0),
+        arm2(1.0),
+        Box::new(one),
+    );
+    assert_eq!(e.err().unwrap().to_string(), "the reference has 1 values, expected 2");
+    let bad = JointGains { kp: f64::NAN, kv: 1.0, ki: 0.0 };
+    let e = JointController::new("c", JointLaw::Pd, bad, arm2(1.0), Box::new(reference()));
+    assert!(e.err().unwrap().to_string().contains("gain kp"));
+}

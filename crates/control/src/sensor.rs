@@ -1,0 +1,213 @@
+//! Position sensors of lecture 9 and what a controller makes of them: an incremental encoder
+//! (lines, 4× quadrature decoding, a gear between joint and encoder, a counter of finite width
+//! that wraps, unwrapped by the decoder), an absolute encoder of `bits` bits, and the velocity
+//! estimate by differencing with an optional first-order low-pass.
+
+use core::f64::consts::TAU;
+
+use crate::error::{Error, Result};
+
+/// An incremental encoder and its decoder: `counts_per_turn = lines · 4` (quadrature) or
+/// `lines`, on the motor side of a gear `η`, read through a `counter_bits`-bit counter.
+#[derive(Debug, Clone)]
+pub struct IncrementalEncoder {
+    counts_per_joint_radian: f64,
+    modulus: i64,
+    last_counter: Option<i64>,
+    total: i64,
+}
+
+impl IncrementalEncoder {
+    /// `lines` per motor turn, decoded 4× when `quadrature`, behind a gear `gear_ratio` (motor
+    /// turns per joint turn), with a counter of `counter_bits` bits (2 … 62).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for zero lines, a gear that is not positive and finite, or a counter
+    /// width outside 2 … 62.
+    pub fn new(lines: u32, quadrature: bool, gear_ratio: f64, counter_bits: u32) -> Result<Self> {
+        let invalid = |what: &str, reason: String| Error::Invalid { what: what.into(), reason };
+        if lines == 0 {
+            return Err(invalid("encoder lines", "must be at least 1".into()));
+        }
+        if !(gear_ratio.is_finite() && gear_ratio > 0.0) {
+            return Err(invalid(
+                "encoder gear_ratio",
+                format!("must be positive, got {gear_ratio}"),
+            ));
+        }
+        if !(2..=62).contains(&counter_bits) {
+            return Err(invalid(
+                "encoder counter_bits",
+                format!("must be 2 … 62, got {counter_bits}"),
+            ));
+        }
+        let per_turn = f64::from(lines) * if quadrature { 4.0 } else { 1.0 };
+        Ok(IncrementalEncoder {
+            counts_per_joint_radian: per_turn * gear_ratio / TAU,
+            modulus: 1 << counter_bits,
+            last_counter: None,
+            total: 0,
+        })
+    }
+
+    /// The joint angle of one count (rad).
+    pub fn resolution(&self) -> f64 {
+        1.0 / self.counts_per_joint_radian
+    }
+
+    /// What the hardware counter shows at joint angle `angle` (rad, from the power-up
+    /// position): the whole counts, modulo the counter's width.
+    pub fn counter(&self, angle: f64) -> i64 {
+        let counts = (angle * self.counts_per_joint_radian).floor();
+        let counts = if counts.is_finite() { counts.clamp(-9e18, 9e18) as i64 } else { 0 };
+        counts.rem_euclid(self.modulus)
+    }
+
+    /// Decodes a counter reading into the joint angle (rad), unwrapping the counter's overflow
+    /// (readings must come often enough that the counter moves less than half its range between
+    /// them).
+    pub fn decode(&mut self, counter: i64) -> f64 {
+        let counter = counter.rem_euclid(self.modulus);
+        if let Some(last) = self.last_counter {
+            let mut delta = (counter - last).rem_euclid(self.modulus);
+            if delta >= self.modulus / 2 {
+                delta -= self.modulus;
+            }
+            self.total += delta;
+        } else {
+            self.total = counter;
+        }
+        self.last_counter = Some(counter);
+        self.total as f64 / self.counts_per_joint_radian
+    }
+}
+
+/// An absolute encoder: the angle modulo one turn in `2^bits` steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AbsoluteEncoder {
+    steps: f64,
+}
+
+impl AbsoluteEncoder {
+    /// An encoder of `bits` bits (1 … 52).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] outside 1 … 52.
+    pub fn new(bits: u32) -> Result<Self> {
+        if !(1..=52).contains(&bits) {
+            return Err(Error::Invalid {
+                what: "absolute encoder bits".into(),
+                reason: format!("must be 1 … 52, got {bits}"),
+            });
+        }
+        Ok(AbsoluteEncoder { steps: (1u64 << bits) as f64 })
+    }
+
+    /// The reading (rad, in `[0, 2π)`) at `angle` (rad).
+    pub fn read(&self, angle: f64) -> f64 {
+        let turn = angle.rem_euclid(TAU) / TAU;
+        ((turn * self.steps).floor() / self.steps * TAU).rem_euclid(TAU)
+    }
+}
+
+/// Velocity from successive positions, `(x_k − x_{k−1})/dt`, through the low-pass
+/// `v ← v + α (raw − v)` with `α = dt/(T + dt)` (`T` = 0: no filter).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VelocityEstimator {
+    time_constant: f64,
+    last: Option<f64>,
+    velocity: f64,
+}
+
+impl VelocityEstimator {
+    /// An estimator with low-pass time constant `time_constant` (s, 0 for none).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a negative or non-finite time constant.
+    pub fn new(time_constant: f64) -> Result<Self> {
+        if !(time_constant.is_finite() && time_constant >= 0.0) {
+            return Err(Error::Invalid {
+                what: "velocity filter time constant".into(),
+                reason: format!("must be ≥ 0 s and finite, got {time_constant}"),
+            });
+        }
+        Ok(VelocityEstimator { time_constant, last: None, velocity: 0.0 })
+    }
+
+    /// Takes position `x` after `dt` (s) and returns the estimate (0 at the first sample; a
+    /// non-finite input or `dt ≤ 0` leaves it unchanged).
+    pub fn update(&mut self, x: f64, dt: f64) -> f64 {
+        if !(x.is_finite() && dt.is_finite() && dt > 0.0) {
+            return self.velocity;
+        }
+        if let Some(last) = self.last {
+            let raw = (x - last) / dt;
+            self.velocity += dt / (self.time_constant + dt) * (raw - self.velocity);
+        }
+        self.last = Some(x);
+        self.velocity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 15: position error at most one count through counter overflows, and the
+    /// differenced velocity unbiased at constant speed.
+    #[test]
+    fn an_encoder_is_within_one_count_across_overflows_and_its_velocity_is_unbiased() {
+        // 500 lines, 4×, gear 50, a 12-bit counter that wraps every 4096 counts (0.13 rad).
+        let mut enc = IncrementalEncoder::new(500, true, 50.0, 12).unwrap();
+        let resolution = enc.resolution();
+        assert!((resolution - TAU / (2000.0 * 50.0)).abs() < 1e-18);
+        let mut velocity = VelocityEstimator::new(0.0).unwrap();
+        let (speed, dt, n) = (1.7, 1e-3, 5000);
+        let (mut worst, mut sum) = (0.0f64, 0.0);
+        for k in 0..n {
+            let angle = 0.123 + speed * k as f64 * dt;
+            let measured = enc.decode(enc.counter(angle));
+            worst = worst.max((measured - (angle - 0.0)).abs());
+            let v = velocity.update(measured, dt);
+            if k > 0 {
+                sum += v;
+            }
+        }
+        assert!(worst <= resolution, "{worst} vs {resolution}");
+        let mean = sum / (n - 1) as f64;
+        // The differences telescope: the mean is off by at most one count over the window.
+        assert!((mean - speed).abs() <= resolution / ((n - 1) as f64 * dt), "{mean}");
+        // Backwards through zero too.
+        let mut enc = IncrementalEncoder::new(100, false, 1.0, 8).unwrap();
+        for k in 0..2000 {
+            let angle = -0.01 * k as f64;
+            let measured = enc.decode(enc.counter(angle));
+            assert!((measured - angle).abs() <= enc.resolution(), "{k}");
+        }
+        assert!(IncrementalEncoder::new(0, true, 1.0, 16).is_err());
+        assert!(IncrementalEncoder::new(10, true, 1.0, 63).is_err());
+    }
+
+    #[test]
+    fn an_absolute_encoder_quantises_one_turn() {
+        let enc = AbsoluteEncoder::new(12).unwrap();
+        let step = TAU / 4096.0;
+        for k in 0..1000 {
+            let angle = -7.0 + 0.0137 * k as f64;
+            let r = enc.read(angle);
+            let err = (angle.rem_euclid(TAU) - r).rem_euclid(TAU);
+            assert!((0.0..step + 1e-12).contains(&err) || (TAU - err) < 1e-9, "{angle}: {err}");
+        }
+        assert!(AbsoluteEncoder::new(0).is_err());
+    }
+
+    #[test]
+    fn the_low_pass_smooths_and_bad_samples_change_nothing() {
+        let mut v = VelocityEstimator::new(0.01).unwrap();
+        v.update(0.0, 1e-3);
+        let first = v.update(1e-3, 1e-3); // raw 1 rad/s, α = 1/11
+        assert!((first - 1.0 / 11.0).abs() < 1e-12);
+        assert_eq!(v.update(f64::NAN, 1e-3), first);
+        assert!(VelocityEstimator::new(-1.0).is_err());
+    }
+}

@@ -94,6 +94,25 @@ pub enum Error {
         /// What is wrong and what would be valid.
         reason: String,
     },
+    /// A joint left its path tolerance, or missed its goal tolerance.
+    #[error(
+        "{controller}: joint \"{joint}\" is {error:e} from its reference at t = {time} s, beyond \
+         its {phase} tolerance {tolerance}"
+    )]
+    Tolerance {
+        /// The controller that aborted.
+        controller: String,
+        /// `path` or `goal`.
+        phase: &'static str,
+        /// The joint.
+        joint: String,
+        /// Time since the trajectory's start (s).
+        time: f64,
+        /// The error (rad or m).
+        error: f64,
+        /// The tolerance exceeded.
+        tolerance: f64,
+    },
     /// A model the plant cannot simulate (a floating base, a planar joint).
     #[error("unsupported model: {reason}")]
     Unsupported {

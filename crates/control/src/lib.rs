@@ -13,6 +13,7 @@ pub mod pid;
 mod plant;
 pub mod sensor;
 mod system;
+mod trajectory_controller;
 
 pub use error::{Error, Result};
 pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
@@ -25,3 +26,4 @@ pub use pid::{AntiWindup, Pid, PidGains};
 pub use plant::{DynamicsSystem, Integrator};
 pub use sensor::{AbsoluteEncoder, IncrementalEncoder, VelocityEstimator};
 pub use system::{Hardware, System};
+pub use trajectory_controller::{Tolerances, TrajectoryController};

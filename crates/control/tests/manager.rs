@@ -152,3 +152,51 @@ fn overruns_count_the_periods_the_callers_clock_is_behind() {
     assert_eq!(m.overruns(), 2);
     assert!(m.tick_at(f64::NAN).is_err());
 }
+
+/// The joint trajectory controller on the mock: follows a quintic with position and velocity
+/// commands; an offset beyond the path tolerance aborts during the motion, one beyond the goal
+/// tolerance after `goal_time`, naming the joint, the time and the error.
+#[test]
+fn the_trajectory_controller_follows_and_aborts_with_a_typed_reason() {
+    use linkwork_trajectory::PolynomialSegment;
+    let run = |offset: f64, tolerances: Tolerances| {
+        let hw = MockSystem::new("mock", &["a", "b"]).unwrap().with_position_offset(offset);
+        let mut hw = Hardware::new(hw).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 100.0).unwrap();
+        let z = [0.0, 0.0];
+        let quintic =
+            PolynomialSegment::quintic((&z, &z, &z), (&[1.0, -0.5], &z, &z), 1.0).unwrap();
+        let c =
+            TrajectoryController::new("jtc", &["a", "b"], Box::new(quintic), tolerances).unwrap();
+        let id = m.load(Box::new(c), 1).unwrap();
+        m.activate(id).unwrap();
+        let mut result = Ok(());
+        for _ in 0..150 {
+            if let Err(e) = m.tick() {
+                result = Err(e);
+                break;
+            }
+        }
+        let s = m.hardware().states();
+        (result, [s.get(s.handle("a/position").unwrap()), s.get(s.handle("b/position").unwrap())])
+    };
+    let (ok, end) =
+        run(0.0, Tolerances { path: vec![1e-9; 2], goal: vec![1e-9; 2], goal_time: 0.1 });
+    ok.unwrap();
+    assert!((end[0] - 1.0).abs() < 1e-12 && (end[1] + 0.5).abs() < 1e-12, "{end:?}");
+    let (path, _) = run(0.01, Tolerances { path: vec![0.005; 2], ..Tolerances::none(2) });
+    let e = path.unwrap_err();
+    assert!(matches!(e, Error::Tolerance { phase: "path", ref joint, .. } if joint == "a"), "{e}");
+    let text = e.to_string();
+    assert!(text.starts_with("jtc: joint \"a\" is"), "{text}");
+    let goal = Tolerances { goal: vec![0.005; 2], goal_time: 0.2, ..Tolerances::none(2) };
+    let (late, _) = run(0.01, goal);
+    match late.unwrap_err() {
+        Error::Tolerance { phase: "goal", time, .. } => assert!(time >= 1.2 - 1e-9, "{time}"),
+        e => panic!("{e}"),
+    }
+    assert!(Tolerances { path: vec![-1.0; 2], ..Tolerances::none(2) }.check(2).is_err());
+    assert!(Tolerances::none(3).check(2).is_err());
+}

@@ -19,6 +19,7 @@ use crate::error::{Error, Result};
 use crate::interface::{EFFORT, POSITION, VELOCITY, interface_name};
 use crate::joints::{PlantJoint, plant_joints};
 use crate::manager::Controller;
+use crate::trajectory_controller::Tolerances;
 
 /// Which joint-space law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,6 +82,7 @@ pub struct JointController {
     q: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
+    tolerances: Option<Tolerances>,
 }
 
 impl JointController {
@@ -125,10 +127,23 @@ impl JointController {
             q: model.neutral(),
             v: vec![0.0; nv],
             a: vec![0.0; nv],
+            tolerances: None,
             joints,
             reference,
             model,
         })
+    }
+
+    /// Aborts (the update returns [`Error::Tolerance`]) when a joint leaves its path tolerance
+    /// while the reference runs, or is outside its goal tolerance `goal_time` after its end;
+    /// times are those of the manager's clock, the reference starting at 0.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] or [`Error::Invalid`] for tolerances that do not fit the joints.
+    pub fn with_tolerances(mut self, tolerances: Tolerances) -> Result<Self> {
+        tolerances.check(self.joints.len())?;
+        self.tolerances = Some(tolerances);
+        Ok(self)
     }
 
     fn load_state(&mut self, state: &[f64]) {
@@ -182,6 +197,12 @@ impl Controller for JointController {
             if j.continuous {
                 e = (e + core::f64::consts::PI).rem_euclid(core::f64::consts::TAU)
                     - core::f64::consts::PI;
+            }
+            if let Some(tol) = &self.tolerances {
+                let duration = self.reference.duration();
+                if let Some(v) = tol.violation(&self.name, &j.name, k, t, duration, e) {
+                    return Err(v);
+                }
             }
             let de = self.sample.velocity[k] - self.v[i];
             if integral {

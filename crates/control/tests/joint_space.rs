@@ -95,6 +95,36 @@ fn an_integral_term_recovers_most_of_a_twenty_percent_mass_error() {
     }
 }
 
+/// Path tolerances on the effort-commanding controller: CTC on the nominal plant stays within
+/// 1 mrad for the whole run; on the heavier plant it leaves 5 mrad and aborts, naming the joint.
+#[test]
+fn computed_torque_aborts_when_a_joint_leaves_its_path_tolerance() {
+    let run = |factor: f64, tolerance: f64| {
+        let r = reference();
+        let start = r.sample(0.0);
+        let mut plant = DynamicsSystem::new(arm2(factor)).unwrap();
+        plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
+        let mut hw = Hardware::new(plant).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+        let tolerances = Tolerances { path: vec![tolerance; 2], ..Tolerances::none(2) };
+        let gains = JointGains::natural(20.0, 1.0);
+        let c =
+            JointController::new("ctc", JointLaw::ComputedTorque, gains, arm2(1.0), Box::new(r))
+                .unwrap()
+                .with_tolerances(tolerances)
+                .unwrap();
+        let id = m.load(Box::new(c), 1).unwrap();
+        m.activate(id).unwrap();
+        (0..6000).try_for_each(|_| m.tick().map(|_| ()))
+    };
+    run(1.0, 1e-3).unwrap();
+    let e = run(1.2, 5e-3).unwrap_err();
+    assert!(matches!(e, Error::Tolerance { phase: "path", .. }), "{e}");
+    assert!(e.to_string().starts_with("ctc: joint \"joint"), "{e}");
+}
+
 #[test]
 fn bad_references_and_gains_are_named() {
     let one = Sinusoid::new(&[0.0], &[1.0], &[1.0], &[0.0], 1.0).unwrap();

@@ -24,6 +24,6 @@ pub use mock::MockSystem;
 pub use motor::DcMotor;
 pub use pid::{AntiWindup, Pid, PidGains};
 pub use plant::{DynamicsSystem, Integrator};
-pub use sensor::{AbsoluteEncoder, IncrementalEncoder, VelocityEstimator};
+pub use sensor::{AbsoluteEncoder, IncrementalEncoder, SensorChain, VelocityEstimator};
 pub use system::{Hardware, System};
 pub use trajectory_controller::{Tolerances, TrajectoryController};

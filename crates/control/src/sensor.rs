@@ -5,6 +5,8 @@
 
 use core::f64::consts::TAU;
 
+use linkwork_geometry::random::Rng;
+
 use crate::error::{Error, Result};
 
 /// An incremental encoder and its decoder: `counts_per_turn = lines · 4` (quadrature) or
@@ -149,6 +151,86 @@ impl VelocityEstimator {
     }
 }
 
+/// A joint sensor as the controller sees it: truth → delay (whole ticks) → quantisation (a
+/// resolution step) → seeded Gaussian noise → velocity estimate. The same seed gives the same
+/// readings on every run and platform (`linkwork_geometry::random::Rng`). Allocation-free after
+/// construction.
+#[derive(Debug, Clone)]
+pub struct SensorChain {
+    ring: Vec<f64>,
+    head: usize,
+    filled: bool,
+    resolution: f64,
+    noise: f64,
+    rng: Rng,
+    velocity: VelocityEstimator,
+}
+
+impl SensorChain {
+    /// `delay` ticks of delay, quantisation to multiples of `resolution` (rad or m; 0 for
+    /// none), noise of standard deviation `noise` (0 for none) from `seed`, and a velocity
+    /// estimate filtered with time constant `velocity_filter` (s).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a negative or non-finite resolution, noise or time constant.
+    pub fn new(
+        delay: usize,
+        resolution: f64,
+        noise: f64,
+        seed: u64,
+        velocity_filter: f64,
+    ) -> Result<Self> {
+        for (what, x) in [("resolution", resolution), ("noise", noise)] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(Error::Invalid {
+                    what: format!("sensor {what}"),
+                    reason: format!("must be ≥ 0 and finite, got {x}"),
+                });
+            }
+        }
+        Ok(SensorChain {
+            ring: vec![0.0; delay + 1],
+            head: 0,
+            filled: false,
+            resolution,
+            noise,
+            rng: Rng::seed_from_u64(seed),
+            velocity: VelocityEstimator::new(velocity_filter)?,
+        })
+    }
+
+    /// Takes the true value `truth` of this tick (`dt` s after the last) and returns the
+    /// measured position and the velocity estimate. Before `delay` ticks have passed the delayed
+    /// value is the first one. A non-finite `truth` is held as the last value.
+    pub fn measure(&mut self, truth: f64, dt: f64) -> (f64, f64) {
+        let n = self.ring.len();
+        let last = self.ring[(self.head + n - 1) % n];
+        let truth = if truth.is_finite() {
+            truth
+        } else if self.filled {
+            last
+        } else {
+            0.0
+        };
+        if !self.filled {
+            self.ring.fill(truth);
+            self.filled = true;
+        }
+        self.ring[self.head] = truth;
+        self.head = (self.head + 1) % n;
+        // The oldest entry is the one `delay` ticks ago.
+        let delayed = self.ring[self.head % n];
+        let quantised = if self.resolution > 0.0 {
+            (delayed / self.resolution).floor() * self.resolution
+        } else {
+            delayed
+        };
+        let measured =
+            quantised + if self.noise > 0.0 { self.noise * self.rng.normal() } else { 0.0 };
+        (measured, self.velocity.update(measured, dt))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +281,33 @@ mod tests {
             assert!((0.0..step + 1e-12).contains(&err) || (TAU - err) < 1e-9, "{angle}: {err}");
         }
         assert!(AbsoluteEncoder::new(0).is_err());
+    }
+
+    #[test]
+    fn a_sensor_chain_delays_quantises_and_adds_reproducible_noise() {
+        // Delay only: the reading is the truth three ticks before (the first value until then).
+        let mut chain = SensorChain::new(3, 0.0, 0.0, 1, 0.0).unwrap();
+        let readings: Vec<f64> = (0..8).map(|k| chain.measure(k as f64, 1.0).0).collect();
+        assert_eq!(readings, [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 4.0]);
+        // Quantisation: within one step, below the truth.
+        let mut chain = SensorChain::new(0, 0.01, 0.0, 1, 0.0).unwrap();
+        for k in 0..1000 {
+            let x = -3.0 + 0.00731 * k as f64;
+            let (m, _) = chain.measure(x, 1e-3);
+            assert!((0.0..0.01 + 1e-12).contains(&(x - m)), "{x} {m}");
+        }
+        // Noise: the standard deviation asked for, the same stream for the same seed.
+        let noisy = |seed| {
+            let mut chain = SensorChain::new(0, 0.0, 0.02, seed, 0.0).unwrap();
+            (0..20_000).map(|_| chain.measure(1.0, 1e-3).0 - 1.0).collect::<Vec<f64>>()
+        };
+        let (a, b, c) = (noisy(7), noisy(7), noisy(8));
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        let std = (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt();
+        assert!((std - 0.02).abs() < 0.001, "{std}");
+        assert!(SensorChain::new(0, -1.0, 0.0, 1, 0.0).is_err());
+        assert!(SensorChain::new(0, 0.0, f64::NAN, 1, 0.0).is_err());
     }
 
     #[test]

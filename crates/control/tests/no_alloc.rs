@@ -82,6 +82,17 @@ fn read_and_write_allocate_nothing() {
         });
         assert_eq!(count, 0, "{law:?}");
     }
+    // The sensor models.
+    let mut chain = SensorChain::new(5, 1e-3, 1e-3, 3, 0.01).unwrap();
+    let mut encoder = IncrementalEncoder::new(1000, true, 10.0, 16).unwrap();
+    let count = allocations_during(|| {
+        for k in 0..100 {
+            let x = 0.01 * k as f64;
+            std::hint::black_box(chain.measure(x, 1e-3));
+            std::hint::black_box(encoder.decode(encoder.counter(x)));
+        }
+    });
+    assert_eq!(count, 0);
     // Positive control: the counter sees an allocation.
     assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
 }

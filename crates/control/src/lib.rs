@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod actuator;
 mod error;
 pub mod interface;
 pub mod joint_space;
@@ -15,6 +16,7 @@ pub mod sensor;
 mod system;
 mod trajectory_controller;
 
+pub use actuator::{ActuatorChain, Drive};
 pub use error::{Error, Result};
 pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
 pub use joint_space::{JointController, JointGains, JointLaw};

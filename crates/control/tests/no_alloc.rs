@@ -82,14 +82,17 @@ fn read_and_write_allocate_nothing() {
         });
         assert_eq!(count, 0, "{law:?}");
     }
-    // The sensor models.
+    // The sensor and actuator models.
     let mut chain = SensorChain::new(5, 1e-3, 1e-3, 3, 0.01).unwrap();
     let mut encoder = IncrementalEncoder::new(1000, true, 10.0, 16).unwrap();
+    let servo = Drive::PdServo { kp: 100.0, kd: 10.0 };
+    let mut actuator = ActuatorChain::new(4, servo, 50.0, 0.1, 0.2).unwrap();
     let count = allocations_during(|| {
         for k in 0..100 {
             let x = 0.01 * k as f64;
             std::hint::black_box(chain.measure(x, 1e-3));
             std::hint::black_box(encoder.decode(encoder.counter(x)));
+            std::hint::black_box(actuator.torque(0.3, x, 0.1, 1e-3));
         }
     });
     assert_eq!(count, 0);

@@ -35,6 +35,18 @@ pub(crate) enum BenchCommand {
     /// motions, synchronised trapezoids, a cubic spline, a B-spline, a time-optimal traversal of
     /// a spline path — and of sampling one.
     Trajectory(TrajectoryArgs),
+    /// Medians (ns per call) of the joint-space controllers' updates (PD, PD + gravity, computed
+    /// torque) and of a controller-manager tick on the forward-dynamics plant.
+    Control(ControlArgs),
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct ControlArgs {
+    /// A URDF file, a DH table (.json) or a built-in robot name (with inertias, fixed base).
+    robot: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -104,7 +116,75 @@ pub(crate) fn run(command: &BenchCommand, out: &mut dyn Write) -> Result<()> {
         BenchCommand::Kinematics(args) => kinematics(args, out),
         BenchCommand::Dynamics(args) => dynamics(args, out),
         BenchCommand::Trajectory(args) => trajectory(args, out),
+        BenchCommand::Control(args) => control(args, out),
     }
+}
+
+fn control(args: &ControlArgs, out: &mut dyn Write) -> Result<()> {
+    use linkwork::control::{
+        Controller, ControllerManager, DynamicsSystem, Hardware, JointController, JointGains,
+        JointLaw,
+    };
+    use linkwork::trajectory::Sinusoid;
+    let model =
+        crate::description_cmd::load_robot(&args.robot, linkwork::description::RootJoint::Fixed)?
+            .model;
+    let n = model.nv();
+    let reference = || -> Result<Box<Sinusoid>> {
+        let c: Vec<f64> = (0..n).map(|k| 0.1 * k as f64).collect();
+        let w: Vec<f64> = (0..n).map(|k| 1.0 + 0.3 * k as f64).collect();
+        Ok(Box::new(Sinusoid::new(&c, &vec![0.3; n], &w, &vec![0.0; n], 1e6)?))
+    };
+    let gains = JointGains::natural(20.0, 1.0);
+    let state: Vec<f64> = (0..2 * n).map(|k| 0.05 * k as f64).collect();
+    let mut command = vec![0.0; n];
+    let mut rows = Vec::new();
+    let mut failure: Option<String> = None;
+    for (name, law) in [
+        ("pd_update", JointLaw::Pd),
+        ("pd_gravity_update", JointLaw::PdGravity),
+        ("computed_torque_update", JointLaw::ComputedTorque),
+    ] {
+        let mut c = JointController::new("c", law, gains, model.clone(), reference()?)?;
+        c.on_activate(&state)?;
+        let mut t = 0.0;
+        let (median_ns, samples, calls_per_sample) = time_per_call(|| {
+            t += 1e-3;
+            if let Err(e) = black_box(c.update(t, 1e-3, &state, &mut command)) {
+                failure.get_or_insert_with(|| format!("{name}: {e}"));
+            }
+        });
+        rows.push(Row { name, median_ns, samples, calls_per_sample });
+    }
+    let mut hw = Hardware::new(DynamicsSystem::new(model.clone())?)?;
+    hw.configure()?;
+    hw.activate()?;
+    let mut m = ControllerManager::new(hw, 1000.0)?;
+    let c =
+        JointController::new("ctc", JointLaw::ComputedTorque, gains, model.clone(), reference()?)?;
+    let id = m.load(Box::new(c), 1)?;
+    m.activate(id)?;
+    let (median_ns, samples, calls_per_sample) = time_per_call(|| {
+        if let Err(e) = black_box(m.tick()) {
+            failure.get_or_insert_with(|| format!("tick: {e}"));
+        }
+    });
+    rows.push(Row { name: "manager_tick_rk4", median_ns, samples, calls_per_sample });
+    if let Some(why) = failure {
+        anyhow::bail!("{}: on the benchmark's states, {why}", model.name());
+    }
+    if args.json {
+        let doc = serde_json::json!({
+            "robot": model.name(), "nv": n, "unit": "ns per call (median)", "results": rows
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        return Ok(());
+    }
+    writeln!(out, "{} (nv = {n}), control, median ns per call on this machine:", model.name())?;
+    for r in &rows {
+        writeln!(out, "  {:<24} {:>12.1}", r.name, r.median_ns)?;
+    }
+    Ok(())
 }
 
 fn trajectory(args: &TrajectoryArgs, out: &mut dyn Write) -> Result<()> {

@@ -117,3 +117,22 @@ fn bench_dynamics_reports_every_call() {
     );
     assert_eq!(doc["nv"], 18);
 }
+
+#[test]
+fn bench_control_reports_every_update_and_names_a_robot_it_cannot_drive() {
+    let doc = json(&linkwork(&["bench", "control", "arm2", "--json"]));
+    let names: Vec<&str> =
+        doc["results"].as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["pd_update", "pd_gravity_update", "computed_torque_update", "manager_tick_rk4"]
+    );
+    assert!(
+        doc["results"].as_array().unwrap().iter().all(|r| r["median_ns"].as_f64().unwrap() > 0.0)
+    );
+    assert_eq!(doc["nv"], 2);
+    // The built-in Panda has no inertias: its last joint moves none.
+    let out = linkwork(&["bench", "control", "panda"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("joint7"));
+}

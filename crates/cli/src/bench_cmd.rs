@@ -130,6 +130,17 @@ fn control(args: &ControlArgs, out: &mut dyn Write) -> Result<()> {
         crate::description_cmd::load_robot(&args.robot, linkwork::description::RootJoint::Fixed)?
             .model;
     let n = model.nv();
+    // The size first (the dynamics buffers of the plant grow with nv²), then the plant, which
+    // names what it cannot drive (no moving joints, a floating base).
+    if n > crate::dynamics_cmd::MAX_NV {
+        anyhow::bail!(
+            "{} has nv = {n}: this benchmark takes robots up to nv = {} (the dynamics buffers \
+             grow with nv²); use the linkwork-control library for larger ones",
+            model.name(),
+            crate::dynamics_cmd::MAX_NV
+        );
+    }
+    let plant = DynamicsSystem::new(model.clone())?;
     let reference = || -> Result<Box<Sinusoid>> {
         let c: Vec<f64> = (0..n).map(|k| 0.1 * k as f64).collect();
         let w: Vec<f64> = (0..n).map(|k| 1.0 + 0.3 * k as f64).collect();
@@ -156,7 +167,7 @@ fn control(args: &ControlArgs, out: &mut dyn Write) -> Result<()> {
         });
         rows.push(Row { name, median_ns, samples, calls_per_sample });
     }
-    let mut hw = Hardware::new(DynamicsSystem::new(model.clone())?)?;
+    let mut hw = Hardware::new(plant)?;
     hw.configure()?;
     hw.activate()?;
     let mut m = ControllerManager::new(hw, 1000.0)?;

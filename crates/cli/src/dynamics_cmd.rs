@@ -153,7 +153,7 @@ fn failure(k: usize, case: &Case, context: &str, e: dynamics::Error) -> anyhow::
 
 /// The largest nv `linkwork dynamics` takes: each case prints the nv × nv mass matrix, 10⁶ values
 /// (≈ 20 MB of JSON) at this size; 10⁸ for a 10 000-joint chain would not fit memory.
-const MAX_NV: usize = 1000;
+pub(crate) const MAX_NV: usize = 1000;
 
 pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
     let model = args.robot.load()?;

@@ -135,4 +135,12 @@ fn bench_control_reports_every_update_and_names_a_robot_it_cannot_drive() {
     let out = linkwork(&["bench", "control", "panda"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("joint7"));
+    // No moving joints: the plant says so (not a reference of zero joints).
+    let urdf = temp_file(
+        "fixed_only.urdf",
+        r#"<robot name="f"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#,
+    );
+    let out = linkwork(&["bench", "control", &urdf]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has no moving joints"));
 }

@@ -32,20 +32,26 @@ fn arm2(factor: f64) -> Model {
     read_urdf_str(&scaled, "arm2.urdf", &UrdfOptions::default()).unwrap().model
 }
 
-/// RMS and maximum tracking error per joint (rad) of `law` on a plant of masses × `factor`.
-fn track(law: JointLaw, gains: JointGains, factor: f64) -> ([f64; 2], [f64; 2]) {
-    let nominal = arm2(1.0);
-    let r = reference();
-    let start = r.sample(0.0);
+/// The manager running `controller` at 1 kHz on arm2 with masses × `factor`, started on the
+/// reference's initial state.
+fn manager(controller: JointController, factor: f64) -> ControllerManager<DynamicsSystem> {
+    let start = reference().sample(0.0);
     let mut plant = DynamicsSystem::new(arm2(factor)).unwrap();
     plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
     let mut hw = Hardware::new(plant).unwrap();
     hw.configure().unwrap();
     hw.activate().unwrap();
     let mut m = ControllerManager::new(hw, 1000.0).unwrap();
-    let c = JointController::new("c", law, gains, nominal, Box::new(reference())).unwrap();
-    let id = m.load(Box::new(c), 1).unwrap();
+    let id = m.load(Box::new(controller), 1).unwrap();
     m.activate(id).unwrap();
+    m
+}
+
+/// RMS and maximum tracking error per joint (rad) of `law` on a plant of masses × `factor`.
+fn track(law: JointLaw, gains: JointGains, factor: f64) -> ([f64; 2], [f64; 2]) {
+    let r = reference();
+    let c = JointController::new("c", law, gains, arm2(1.0), Box::new(reference())).unwrap();
+    let mut m = manager(c, factor);
     let handles =
         ["joint1/position", "joint2/position"].map(|n| m.hardware().states().handle(n).unwrap());
     let (mut sum, mut max, mut count) = ([0.0; 2], [0.0f64; 2], 0);
@@ -100,23 +106,14 @@ fn an_integral_term_recovers_most_of_a_twenty_percent_mass_error() {
 #[test]
 fn computed_torque_aborts_when_a_joint_leaves_its_path_tolerance() {
     let run = |factor: f64, tolerance: f64| {
-        let r = reference();
-        let start = r.sample(0.0);
-        let mut plant = DynamicsSystem::new(arm2(factor)).unwrap();
-        plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
-        let mut hw = Hardware::new(plant).unwrap();
-        hw.configure().unwrap();
-        hw.activate().unwrap();
-        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
         let tolerances = Tolerances { path: vec![tolerance; 2], ..Tolerances::none(2) };
         let gains = JointGains::natural(20.0, 1.0);
-        let c =
-            JointController::new("ctc", JointLaw::ComputedTorque, gains, arm2(1.0), Box::new(r))
-                .unwrap()
-                .with_tolerances(tolerances)
-                .unwrap();
-        let id = m.load(Box::new(c), 1).unwrap();
-        m.activate(id).unwrap();
+        let r = Box::new(reference());
+        let c = JointController::new("ctc", JointLaw::ComputedTorque, gains, arm2(1.0), r)
+            .unwrap()
+            .with_tolerances(tolerances)
+            .unwrap();
+        let mut m = manager(c, factor);
         (0..6000).try_for_each(|_| m.tick().map(|_| ()))
     };
     run(1.0, 1e-3).unwrap();

@@ -7,6 +7,7 @@
 //! | `control/update/<law>/panda` | one `JointController::update` (reference sample, law, dynamics) |
 //! | `control/pid` | one scalar `Pid::update` |
 //! | `control/tick/ctc/panda` | one `ControllerManager::tick`: read, CTC update, write with an RK4 step |
+//! | `control/cartesian/<method>/panda` | one `CartesianController::update` of the hand's TCP along an arc |
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -15,7 +16,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linkwork_control::*;
 use linkwork_description::Model;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
-use linkwork_trajectory::Sinusoid;
+use linkwork_trajectory::{CartesianArc, CartesianLimits, Sinusoid};
 
 /// The Panda arm with Franka's inertial parameters (the dynamics benchmarks' file).
 fn panda() -> Model {
@@ -62,6 +63,60 @@ fn benches(c: &mut Criterion) {
             black_box(pid.update(black_box(1.0), y, 0.0, 1e-3))
         })
     });
+    // The Cartesian methods: the TCP along a 1 rad arc of a 5 cm circle (the hand turning with
+    // it), over and over.
+    // (A configuration inside the Panda's limits: joint 4 stays below −0.07 rad.)
+    let q = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
+    let state: Vec<f64> = q.iter().flat_map(|q| [*q, 0.0]).collect();
+    let tcp = model.frame_index("panda_hand_tcp").unwrap();
+    let start = model.frame_pose_at(&q, tcp);
+    let centre = start.translation + linkwork_geometry::Vector3::new(0.05, 0.0, 0.0);
+    let limits = CartesianLimits {
+        linear_velocity: 0.2,
+        linear_acceleration: 1.0,
+        angular_velocity: 1.0,
+        angular_acceleration: 4.0,
+        jerk: None,
+    };
+    let effort = JointOutput::Effort(JointGains::natural(20.0, 1.0));
+    for (name, method) in [
+        ("ik", CartesianMethod::InverseKinematics),
+        (
+            "resolved_rate",
+            CartesianMethod::ResolvedRate { gain: 10.0, damping: Damping::default() },
+        ),
+        (
+            "jacobian_transpose",
+            CartesianMethod::JacobianTranspose {
+                stiffness: [1000.0, 1000.0, 1000.0, 10.0, 10.0, 10.0],
+                damping: [50.0, 50.0, 50.0, 0.5, 0.5, 0.5],
+                joint_damping: 0.1,
+            },
+        ),
+        ("operational_space", CartesianMethod::operational_space(20.0, 1.0, 0.5)),
+    ] {
+        let z = linkwork_geometry::Vector3::z();
+        let arc = CartesianArc::new(&start, &centre, &z, 1.0, &limits).unwrap();
+        let duration = arc.duration();
+        let mut ctl = CartesianController::new(
+            "c",
+            model.clone(),
+            "panda_hand_tcp",
+            method,
+            effort,
+            Box::new(arc),
+        )
+        .unwrap();
+        ctl.on_activate(&state).unwrap();
+        let mut t = 0.0;
+        c.bench_function(&format!("control/cartesian/{name}/panda"), |b| {
+            b.iter(|| {
+                t = (t + 1e-3) % duration;
+                ctl.update(black_box(t), 1e-3, black_box(&state), &mut command).unwrap();
+                black_box(&command);
+            })
+        });
+    }
     let mut hw = Hardware::new(DynamicsSystem::new(model.clone()).unwrap()).unwrap();
     hw.configure().unwrap();
     hw.activate().unwrap();

@@ -113,6 +113,17 @@ pub enum Error {
         /// The tolerance exceeded.
         tolerance: f64,
     },
+    /// A Cartesian reference the controller cannot turn into joint motion (its inverse
+    /// kinematics did not converge: out of reach, or beyond a joint limit).
+    #[error("{controller}: the reference at t = {time} s is unreachable: {reason}")]
+    Unreachable {
+        /// The controller.
+        controller: String,
+        /// Time of the update (s).
+        time: f64,
+        /// What the inverse kinematics reported.
+        reason: String,
+    },
     /// A model the plant cannot simulate (a floating base, a planar joint).
     #[error("unsupported model: {reason}")]
     Unsupported {

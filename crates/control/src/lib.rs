@@ -2,7 +2,9 @@
 #![warn(missing_docs)]
 
 pub mod actuator;
+pub mod cartesian;
 mod error;
+pub mod hybrid;
 pub mod interface;
 pub mod joint_space;
 mod joints;
@@ -17,7 +19,9 @@ mod system;
 mod trajectory_controller;
 
 pub use actuator::{ActuatorChain, Drive};
+pub use cartesian::{CartesianController, CartesianMethod, Damping, JointOutput};
 pub use error::{Error, Result};
+pub use hybrid::{HybridController, HybridGains, WRENCH_INTERFACES};
 pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
 pub use joint_space::{JointController, JointGains, JointLaw};
 pub use lifecycle::{LifecycleState, Transition};
@@ -25,7 +29,7 @@ pub use manager::{Controller, ControllerId, ControllerManager, TickReport, Watch
 pub use mock::MockSystem;
 pub use motor::DcMotor;
 pub use pid::{AntiWindup, Pid, PidGains};
-pub use plant::{DynamicsSystem, Integrator};
+pub use plant::{ContactPlane, DynamicsSystem, Integrator};
 pub use sensor::{AbsoluteEncoder, IncrementalEncoder, SensorChain, VelocityEstimator};
 pub use system::{Hardware, System};
 pub use trajectory_controller::{Tolerances, TrajectoryController};

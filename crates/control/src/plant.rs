@@ -3,7 +3,11 @@
 
 use linkwork_description::Model;
 use linkwork_dynamics::{Data, aba, joint_friction};
-use linkwork_kinematics::integrate;
+use linkwork_geometry::nalgebra::Matrix6xX;
+use linkwork_geometry::{Unit, Vector3};
+use linkwork_kinematics::{
+    Data as KinematicsData, Reference, compute_frame_jacobian, frame_pose, integrate,
+};
 
 use crate::error::{Error, Result};
 use crate::joints::{PlantJoint, joint_interfaces, plant_joints};
@@ -18,18 +22,94 @@ pub enum Integrator {
     SemiImplicitEuler,
 }
 
-/// A fixed-base robot without contacts: per joint, state interfaces `position`, `velocity`,
+/// A unilateral contact of one frame's origin with a plane (a tool tip on a table): a
+/// spring–damper along the normal that only pushes, and regularised Coulomb friction along the
+/// plane.
+///
+/// With the depth `δ = (p₀ − p)·n` of the frame origin `p` below the plane through `p₀` with
+/// unit normal `n` (pointing to the free side), the force on the robot is
+/// `f_n = max(0, k δ − c ṗ·n)` along `n` and `f_t = −μ f_n v_t / max(|v_t|, v_ε)` along the
+/// plane (`v_t` the sliding velocity: full Coulomb friction above `v_ε`, linear below it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactPlane {
+    /// The touching frame (a frame name of the model); its origin is the contact point.
+    pub frame: String,
+    /// A point of the plane (m, world).
+    pub point: Vector3<f64>,
+    /// The plane's normal, towards the free side (world; need not be unit).
+    pub normal: Vector3<f64>,
+    /// `k` (N/m, > 0).
+    pub stiffness: f64,
+    /// `c` (N·s/m, ≥ 0).
+    pub damping: f64,
+    /// `μ` (≥ 0).
+    pub friction: f64,
+    /// `v_ε` (m/s, > 0).
+    pub slip_velocity: f64,
+}
+
+/// A [`ContactPlane`] with its frame found and its buffers.
+struct Contact {
+    plane: ContactPlane,
+    frame: usize,
+    normal: Unit<Vector3<f64>>,
+    kinematics: KinematicsData,
+    jacobian: Matrix6xX<f64>,
+    /// The force on the robot at the last evaluation (N, world).
+    force: Vector3<f64>,
+}
+
+impl Contact {
+    /// The contact force on the robot at `(q, v)` (world), and its joint torques added to `tau`.
+    fn apply(&mut self, model: &Model, q: &[f64], v: &[f64], tau: &mut [f64]) {
+        compute_frame_jacobian(
+            model,
+            &mut self.kinematics,
+            q,
+            self.frame,
+            Reference::LocalWorldAligned,
+            &mut self.jacobian,
+        );
+        let p = frame_pose(model, &self.kinematics, self.frame).translation;
+        let mut pdot = Vector3::zeros();
+        for (c, x) in v.iter().enumerate() {
+            pdot += self.jacobian.fixed_view::<3, 1>(0, c) * *x;
+        }
+        let n = self.normal.into_inner();
+        let depth = (self.plane.point - p).dot(&n);
+        let normal_speed = pdot.dot(&n);
+        let f_n = if depth > 0.0 {
+            (self.plane.stiffness * depth - self.plane.damping * normal_speed).max(0.0)
+        } else {
+            0.0
+        };
+        let slide = pdot - n * normal_speed;
+        let f_t = -slide * (self.plane.friction * f_n / slide.norm().max(self.plane.slip_velocity));
+        self.force = n * f_n + f_t;
+        for (c, t) in tau.iter_mut().enumerate() {
+            *t += self.jacobian.fixed_view::<3, 1>(0, c).dot(&self.force);
+        }
+    }
+}
+
+/// A fixed-base robot without contacts (or with one [`ContactPlane`]): per joint, state interfaces `position`, `velocity`,
 /// `effort` (the commanded effort applied) and the command interface `effort` (N·m or N).
 /// Each `write` advances the robot by the period in `substeps` steps of the [`Integrator`],
 /// with `τ − τ_friction(q̇)` (the model's URDF damping and Coulomb friction, smoothed over
 /// `|q̇| < friction_epsilon`) and the model's armature through ABA. Joints whose effort command
 /// is not active get zero effort.
+///
+/// With a contact ([`DynamicsSystem::with_contact`]) it also exports the six state interfaces
+/// of a force–torque sensor at the touching frame, `<frame>/force.x`, … `<frame>/torque.z`:
+/// the contact wrench on the robot at the frame's origin in the frame's axes (N, N·m; the
+/// torques of a point contact at the origin are zero).
 pub struct DynamicsSystem {
     name: String,
     model: Model,
     data: Data,
     joints: Vec<PlantJoint>,
     integrator: Integrator,
+    contact: Option<Contact>,
     substeps: usize,
     friction_epsilon: f64,
     q: Vec<f64>,
@@ -60,6 +140,7 @@ impl DynamicsSystem {
             data: Data::new(&model),
             joints,
             integrator: Integrator::Rk4,
+            contact: None,
             substeps: 1,
             friction_epsilon: 1e-3,
             q: model.neutral(),
@@ -108,6 +189,58 @@ impl DynamicsSystem {
         Ok(self)
     }
 
+    /// Adds a contact of a frame with a plane (one per plant).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for an unknown frame, a zero or non-finite normal or point, or
+    /// parameters out of their ranges (named).
+    pub fn with_contact(mut self, plane: ContactPlane) -> Result<Self> {
+        let frame = self
+            .model
+            .frame_index(&plane.frame)
+            .map_err(|e| Error::Invalid { what: "contact frame".into(), reason: e.to_string() })?;
+        let bad = |what: &str, reason: String| Err(Error::Invalid { what: what.into(), reason });
+        if !plane.point.iter().all(|x| x.is_finite()) {
+            return bad("contact point", format!("must be finite, got {:?}", plane.point));
+        }
+        let Some(normal) =
+            Unit::try_new(plane.normal, 1e-12).filter(|n| n.iter().all(|x| x.is_finite()))
+        else {
+            return bad(
+                "contact normal",
+                format!("must be finite and non-zero, got {:?}", plane.normal),
+            );
+        };
+        for (what, x, positive) in [
+            ("contact stiffness", plane.stiffness, true),
+            ("contact damping", plane.damping, false),
+            ("contact friction", plane.friction, false),
+            ("contact slip_velocity", plane.slip_velocity, true),
+        ] {
+            if !(x.is_finite() && (x > 0.0 || (!positive && x == 0.0))) {
+                let range = if positive { "> 0" } else { "≥ 0" };
+                return bad(what, format!("must be {range} and finite, got {x}"));
+            }
+        }
+        self.contact = Some(Contact {
+            frame,
+            normal,
+            kinematics: KinematicsData::new(&self.model),
+            jacobian: Matrix6xX::zeros(self.model.nv()),
+            force: Vector3::zeros(),
+            plane,
+        });
+        Ok(self)
+    }
+
+    /// The contact force on the robot at the current state (N, world), if it has a contact.
+    pub fn contact_force(&mut self) -> Option<Vector3<f64>> {
+        let contact = self.contact.as_mut()?;
+        self.net.fill(0.0);
+        contact.apply(&self.model, &self.q, &self.v, &mut self.net);
+        Some(contact.force)
+    }
+
     /// The model simulated.
     pub fn model(&self) -> &Model {
         &self.model
@@ -150,6 +283,9 @@ impl DynamicsSystem {
         joint_friction(&self.model, &self.vs, self.friction_epsilon, &mut self.friction)?;
         for ((n, t), f) in self.net.iter_mut().zip(&self.tau).zip(&self.friction) {
             *n = t - f;
+        }
+        if let Some(contact) = &mut self.contact {
+            contact.apply(&self.model, &self.qs, &self.vs, &mut self.net);
         }
         let a = aba(&self.model, &mut self.data, &self.qs, &self.vs, &self.net)?;
         self.acc[stage].copy_from_slice(a.as_slice());
@@ -208,7 +344,15 @@ impl System for DynamicsSystem {
     }
 
     fn state_interface_names(&self) -> Vec<String> {
-        joint_interfaces(self.joints.iter().map(|j| j.name.as_str()))
+        let mut names = joint_interfaces(self.joints.iter().map(|j| j.name.as_str()));
+        if let Some(c) = &self.contact {
+            names.extend(
+                crate::hybrid::WRENCH_INTERFACES
+                    .iter()
+                    .map(|w| crate::interface::interface_name(&c.plane.frame, w)),
+            );
+        }
+        names
     }
 
     fn command_interface_names(&self) -> Vec<String> {
@@ -227,6 +371,15 @@ impl System for DynamicsSystem {
             };
             state[3 * k + 1] = self.v[j.idx_v];
             state[3 * k + 2] = self.tau[j.idx_v];
+        }
+        if let Some(contact) = &mut self.contact {
+            self.net.fill(0.0);
+            contact.apply(&self.model, &self.q, &self.v, &mut self.net);
+            let r = frame_pose(&self.model, &contact.kinematics, contact.frame).rotation;
+            let f = r.inverse() * contact.force;
+            let n = 3 * self.joints.len();
+            state[n..n + 3].copy_from_slice(f.as_slice());
+            state[n + 3..n + 6].fill(0.0);
         }
         Ok(())
     }

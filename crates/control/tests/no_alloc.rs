@@ -82,6 +82,124 @@ fn read_and_write_allocate_nothing() {
         });
         assert_eq!(count, 0, "{law:?}");
     }
+    // Every Cartesian method on the PUMA plant, following a line.
+    let puma = model;
+    let tool = puma.frame_index("tool").unwrap();
+    let start = [0.1, 0.2, -0.4, 0.4, 0.6, -0.3];
+    let from = puma.frame_pose_at(&start, tool);
+    let to = linkwork_geometry::Pose::new(
+        from.rotation,
+        from.translation + linkwork_geometry::Vector3::new(-0.1, 0.12, -0.05),
+    );
+    let limits = linkwork_trajectory::CartesianLimits {
+        linear_velocity: 0.5,
+        linear_acceleration: 2.0,
+        angular_velocity: 1.0,
+        angular_acceleration: 4.0,
+        jerk: None,
+    };
+    let effort = JointOutput::Effort(JointGains::natural(20.0, 1.0));
+    for (method, output) in [
+        (CartesianMethod::InverseKinematics, effort),
+        (CartesianMethod::ResolvedRate { gain: 10.0, damping: Damping::default() }, effort),
+        (
+            CartesianMethod::JacobianTranspose {
+                stiffness: [4000.0, 4000.0, 4000.0, 2.0, 2.0, 2.0],
+                damping: [400.0, 400.0, 400.0, 0.018, 0.018, 0.018],
+                joint_damping: 0.005,
+            },
+            effort,
+        ),
+        (CartesianMethod::operational_space(20.0, 1.0, 0.1), effort),
+    ] {
+        let mut plant = DynamicsSystem::new(puma.clone()).unwrap();
+        plant.set_state(&start, &[0.0; 6]).unwrap();
+        let mut hw = Hardware::new(plant).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+        let line = linkwork_trajectory::CartesianLine::new(&from, &to, &limits).unwrap();
+        let c = CartesianController::new("c", puma.clone(), "tool", method, output, Box::new(line))
+            .unwrap();
+        let id = m.load(Box::new(c), 1).unwrap();
+        m.activate(id).unwrap();
+        let count = allocations_during(|| {
+            for _ in 0..50 {
+                m.tick().unwrap();
+            }
+        });
+        assert_eq!(count, 0, "{method:?} → {output:?}");
+    }
+    // Hybrid force/position control on the plant with a contact.
+    let plane = ContactPlane {
+        frame: "tool".into(),
+        point: from.translation - linkwork_geometry::Vector3::new(0.0, 0.0, 0.001),
+        normal: linkwork_geometry::Vector3::z(),
+        stiffness: 2e4,
+        damping: 100.0,
+        friction: 0.3,
+        slip_velocity: 1e-3,
+    };
+    let mut plant = DynamicsSystem::new(puma.clone()).unwrap().with_contact(plane).unwrap();
+    plant.set_state(&start, &[0.0; 6]).unwrap();
+    let mut hw = Hardware::new(plant).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+    let gains = HybridGains {
+        stiffness: [4000.0, 4000.0, 0.0, 2.0, 2.0, 2.0],
+        damping: [400.0, 400.0, 0.0, 0.018, 0.018, 0.018],
+        force_p: 0.5,
+        force_i: 20.0,
+        force_damping: [0.0, 0.0, 200.0, 0.0, 0.0, 0.0],
+        joint_damping: 0.005,
+    };
+    let line = linkwork_trajectory::CartesianLine::new(&from, &to, &limits).unwrap();
+    let c = HybridController::new(
+        "hybrid",
+        puma.clone(),
+        "tool",
+        "tool",
+        linkwork_geometry::Rotation3::identity(),
+        [true, true, false, true, true, true],
+        gains,
+        [0.0, 0.0, -20.0, 0.0, 0.0, 0.0],
+        Box::new(line),
+    )
+    .unwrap();
+    let id = m.load(Box::new(c), 1).unwrap();
+    m.activate(id).unwrap();
+    let fz = m.hardware().states().handle("tool/force.z").unwrap();
+    let count = allocations_during(|| {
+        for _ in 0..200 {
+            m.tick().unwrap();
+        }
+    });
+    assert_eq!(count, 0, "hybrid");
+    assert!(m.hardware().states().get(fz) != 0.0, "the tool never touched the plane");
+    // Position and velocity outputs on the mock.
+    for output in [JointOutput::Position, JointOutput::Velocity { gain: 5.0 }] {
+        let mut mock = MockSystem::for_model(&puma).unwrap();
+        for (k, q) in start.iter().enumerate() {
+            mock.set_joint(k, *q, 0.0).unwrap();
+        }
+        let mut hw = Hardware::new(mock).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+        let line = linkwork_trajectory::CartesianLine::new(&from, &to, &limits).unwrap();
+        let method = CartesianMethod::ResolvedRate { gain: 10.0, damping: Damping::default() };
+        let c = CartesianController::new("c", puma.clone(), "tool", method, output, Box::new(line))
+            .unwrap();
+        let id = m.load(Box::new(c), 1).unwrap();
+        m.activate(id).unwrap();
+        let count = allocations_during(|| {
+            for _ in 0..50 {
+                m.tick().unwrap();
+            }
+        });
+        assert_eq!(count, 0, "{output:?}");
+    }
     // The sensor and actuator models.
     let mut chain = SensorChain::new(5, 1e-3, 1e-3, 3, 0.01).unwrap();
     let mut encoder = IncrementalEncoder::new(1000, true, 10.0, 16).unwrap();

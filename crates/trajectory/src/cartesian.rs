@@ -19,6 +19,70 @@ use crate::jerk::{JerkLimited, JerkLimits};
 use crate::trajectory::{Sample, Trajectory};
 use crate::trapezoid::{Synchronization, Trapezoid};
 
+/// A timed motion of a tool pose: what a Cartesian controller follows (lines, arcs, via paths,
+/// a held pose).
+pub trait CartesianTrajectory {
+    /// Duration (s); after it the pose is held.
+    fn duration(&self) -> f64;
+    /// The pose `X_W,tool` at time `t` (s, clamped to `[0, duration]`) and the tool's spatial
+    /// velocity `[v; ω]` (m/s, rad/s; world axes, linear first: the velocity of the tool point).
+    fn pose_at(&self, t: f64) -> (Pose, Motion);
+}
+
+/// A pose held forever (duration 0, zero velocity): a set point for a Cartesian controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HoldPose {
+    pose: Pose,
+}
+
+impl HoldPose {
+    /// Holds `pose` (`X_W,tool`).
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`] for a NaN or infinite entry.
+    pub fn new(pose: &Pose) -> Result<Self> {
+        ensure_finite("pose translation", pose.translation.as_slice())?;
+        ensure_finite("pose rotation", pose.rotation.matrix().as_slice())?;
+        Ok(HoldPose { pose: *pose })
+    }
+}
+
+impl CartesianTrajectory for HoldPose {
+    fn duration(&self) -> f64 {
+        0.0
+    }
+    fn pose_at(&self, _t: f64) -> (Pose, Motion) {
+        (self.pose, Motion::zero())
+    }
+}
+
+impl CartesianTrajectory for CartesianLine {
+    fn duration(&self) -> f64 {
+        CartesianLine::duration(self)
+    }
+    fn pose_at(&self, t: f64) -> (Pose, Motion) {
+        CartesianLine::pose_at(self, t)
+    }
+}
+
+impl CartesianTrajectory for CartesianArc {
+    fn duration(&self) -> f64 {
+        CartesianArc::duration(self)
+    }
+    fn pose_at(&self, t: f64) -> (Pose, Motion) {
+        CartesianArc::pose_at(self, t)
+    }
+}
+
+impl CartesianTrajectory for crate::via::CartesianViaPath {
+    fn duration(&self) -> f64 {
+        crate::via::CartesianViaPath::duration(self)
+    }
+    fn pose_at(&self, t: f64) -> (Pose, Motion) {
+        crate::via::CartesianViaPath::pose_at(self, t)
+    }
+}
+
 /// Limits of a Cartesian motion: the tool's linear speed (m/s) and acceleration (m/s²), its
 /// angular speed (rad/s) and acceleration (rad/s²), and optionally the jerks (per s³) for a
 /// jerk-limited timing.

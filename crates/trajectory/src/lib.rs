@@ -26,8 +26,8 @@ pub mod via;
 pub use bezier::{Bezier, bernstein};
 pub use bspline::{BSpline, BSplineBasis, Knots};
 pub use cartesian::{
-    BoundedDeviation, CartesianArc, CartesianLimits, CartesianLine, DeviationOptions,
-    bounded_deviation,
+    BoundedDeviation, CartesianArc, CartesianLimits, CartesianLine, CartesianTrajectory,
+    DeviationOptions, HoldPose, bounded_deviation,
 };
 pub use concatenation::Concatenation;
 pub use error::{Error, Result, ensure_finite};

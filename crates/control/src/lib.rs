@@ -3,7 +3,9 @@
 
 pub mod actuator;
 pub mod cartesian;
+pub mod cmac;
 mod error;
+pub mod fuzzy;
 pub mod hybrid;
 pub mod interface;
 pub mod joint_space;
@@ -14,7 +16,9 @@ mod mock;
 pub mod motor;
 pub mod pid;
 mod plant;
+pub mod rcs;
 pub mod sensor;
+pub mod subsumption;
 mod system;
 mod trajectory_controller;
 

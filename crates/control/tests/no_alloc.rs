@@ -214,6 +214,87 @@ fn read_and_write_allocate_nothing() {
         }
     });
     assert_eq!(count, 0);
+    // The architectures of the notes' last part: CMAC and B-spline network (train, predict),
+    // a fuzzy rule base, a subsumption step.
+    use linkwork_control::cmac::{BSplineNetwork, Cmac, CmacMemory};
+    use linkwork_control::fuzzy::{Membership, RuleBase, Variable};
+    use linkwork_control::subsumption::{Behaviour, Link, Subsumption};
+    let mut dense = Cmac::new(&[0.0, 0.0], &[1.0, 1.0], 32, 4, 2, CmacMemory::Dense, 0.5).unwrap();
+    let mut hashed =
+        Cmac::new(&[0.0, 0.0], &[1.0, 1.0], 32, 4, 2, CmacMemory::Hashed(512), 0.5).unwrap();
+    let mut net = BSplineNetwork::new(&[0.0, 0.0], &[1.0, 1.0], &[8, 8], 3, 2, 0.5).unwrap();
+    let near = Variable::new("Front", 0.0, 2.0)
+        .unwrap()
+        .term("NEAR", Membership::Trapezoid(0.0, 0.0, 0.3, 0.8))
+        .unwrap();
+    let speed = Variable::new("Speed", 0.0, 1.0)
+        .unwrap()
+        .term("LOW", Membership::Triangle(0.0, 0.0, 0.5))
+        .unwrap()
+        .term("HIGH", Membership::Triangle(0.5, 1.0, 1.0))
+        .unwrap();
+    let mut rules = RuleBase::new("r", vec![near], vec![speed])
+        .unwrap()
+        .rule("IF Front IS NEAR THEN Speed IS LOW")
+        .unwrap()
+        .rule("IF Front IS NOT NEAR THEN Speed IS HIGH")
+        .unwrap();
+    struct Always(f64);
+    impl Behaviour<f64, f64> for Always {
+        fn name(&self) -> &str {
+            "always"
+        }
+        fn act(&mut self, _: f64, x: &f64) -> Option<f64> {
+            (*x > self.0).then_some(*x)
+        }
+    }
+    let mut layers = Subsumption::new(0.0)
+        .layer(Box::new(Always(-1.0)), Link::Suppress, 0.0)
+        .unwrap()
+        .layer(Box::new(Always(0.5)), Link::Suppress, 0.1)
+        .unwrap();
+    let (mut y, mut speed) = ([0.0; 2], [0.0]);
+    let count = allocations_during(|| {
+        for k in 0..100 {
+            let x = [0.01 * k as f64, 0.5];
+            for c in [&mut dense, &mut hashed] {
+                c.train(&x, &[1.0, 2.0]).unwrap();
+                c.predict(&x, &mut y).unwrap();
+            }
+            net.train(&x, &[1.0, 2.0]).unwrap();
+            net.predict(&x, &mut y).unwrap();
+            rules.evaluate(&[x[0] * 2.0], &mut speed).unwrap();
+            std::hint::black_box(layers.step(x[0], &x[0]));
+        }
+    });
+    assert_eq!(count, 0, "the architectures");
+    struct Halve;
+    impl linkwork_control::rcs::Level<f64> for Halve {
+        fn name(&self) -> &str {
+            "halve"
+        }
+        fn sense(&mut self, t: f64, world: &mut f64) {
+            *world = t;
+        }
+        fn plan(&mut self, _: f64, _: f64, goal: &[f64], w: &f64, sub: &mut [f64]) -> Result<()> {
+            sub[0] = 0.5 * goal[0] + w;
+            Ok(())
+        }
+    }
+    let mut rcs = linkwork_control::rcs::Hierarchy::new(0.0, 1e-3, 1)
+        .unwrap()
+        .level(Box::new(Halve), 10, 1)
+        .unwrap()
+        .level(Box::new(Halve), 1, 1)
+        .unwrap();
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            std::hint::black_box(rcs.step(&[1.0]).unwrap());
+        }
+    });
+    assert_eq!(count, 0, "the RCS hierarchy");
+    assert_eq!(rcs.runs(0), Some(10));
+    assert!(y[0] != 0.0 && speed[0] != 0.0);
     // Positive control: the counter sees an allocation.
     assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
 }

@@ -7,6 +7,7 @@ use std::io::Write;
 use clap::{Parser, Subcommand};
 
 mod bench_cmd;
+mod control_cmd;
 mod demo;
 mod description_cmd;
 mod dynamics_cmd;
@@ -67,6 +68,10 @@ enum Command {
     /// A trajectory from a JSON spec (trapezoid, jerk-limited, polynomials, splines, …): its
     /// duration, maxima and sampled series, optionally plotted as SVG.
     Traj(traj_cmd::TrajArgs),
+    /// A joint-space controller (PD, PD + gravity, PID, computed torque) following a trajectory
+    /// spec on the robot's forward-dynamics plant, with optional model error, payload, encoders
+    /// and delay: tracking errors and torques per joint.
+    Control(control_cmd::ControlArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -102,6 +107,7 @@ where
         },
         Command::Dynamics(args) => dynamics_cmd::dynamics(args, out),
         Command::Traj(args) => traj_cmd::traj(args, out),
+        Command::Control(args) => control_cmd::control(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

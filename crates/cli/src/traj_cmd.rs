@@ -13,8 +13,8 @@ use linkwork::trajectory::PiecewisePolynomial;
 use linkwork::trajectory::limits::max_abs_derivative;
 use linkwork::trajectory::{
     BSpline, Blend, CubicSpline, FormalTime, JerkLimited, JerkLimits, LinearInterpolation,
-    PolynomialSegment, State, Synchronization, TimeOptimal, TimeOptimalOptions, TimeSeries,
-    TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
+    PolynomialSegment, Sinusoid, State, Synchronization, TimeOptimal, TimeOptimalOptions,
+    TimeSeries, TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
 };
 use serde::{Deserialize, Serialize};
 
@@ -152,6 +152,84 @@ enum Spec {
         end_speed: Option<f64>,
         intervals: Option<usize>,
     },
+    Sinusoid {
+        center: Vec<f64>,
+        amplitude: Vec<f64>,
+        frequency: Vec<f64>,
+        phase: Option<Vec<f64>>,
+        duration: f64,
+    },
+}
+
+/// A built generator: polynomial pieces (exact maxima by their roots) or sinusoids (maxima in
+/// closed form).
+enum Built {
+    Pieces(Box<dyn PiecewisePolynomial>),
+    Sinusoid { motion: Sinusoid, amplitude: Vec<f64>, frequency: Vec<f64>, phase: Vec<f64> },
+}
+
+impl Built {
+    fn trajectory(&self) -> &dyn Trajectory {
+        match self {
+            Built::Pieces(p) => p.as_ref(),
+            Built::Sinusoid { motion, .. } => motion,
+        }
+    }
+
+    /// The trajectory, owned.
+    fn into_trajectory(self) -> Box<dyn Trajectory> {
+        match self {
+            Built::Pieces(p) => p,
+            Built::Sinusoid { motion, .. } => Box::new(motion),
+        }
+    }
+
+    /// Per coordinate, the largest |d^order q/dt^order| over the duration and when it occurs.
+    fn maxima(&self, order: usize) -> Vec<Maximum> {
+        match self {
+            Built::Pieces(p) => max_abs_derivative(p.as_ref(), order)
+                .into_iter()
+                .map(|e| Maximum { value: e.value.abs(), time: e.time })
+                .collect(),
+            Built::Sinusoid { motion, amplitude, frequency, phase } => {
+                let duration = motion.duration();
+                (0..amplitude.len())
+                    .map(|k| {
+                        sinusoid_maximum(amplitude[k], frequency[k], phase[k], order, duration)
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+/// The trajectory of the spec file `path`, for commands that follow one (`linkwork control`).
+pub(crate) fn load_reference(path: &std::path::Path) -> Result<Box<dyn Trajectory>> {
+    let spec: Spec = read_json(path)?;
+    Ok(build(&spec).with_context(|| format!("{}", path.display()))?.0.into_trajectory())
+}
+
+/// The largest |d^order/dt^order (A sin(ωt + φ))| on `[0, duration]`: `|A| |ω|^order` at the
+/// first peak of `sin(ωt + φ + order·π/2)` when it falls within the duration, else the larger
+/// end.
+fn sinusoid_maximum(a: f64, w: f64, phi: f64, order: usize, duration: f64) -> Maximum {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let scale = a.abs() * w.abs().powi(order as i32);
+    let theta = phi + order as f64 * FRAC_PI_2;
+    if w != 0.0 && scale > 0.0 {
+        // (+ 0.0 turns a −0 into 0.)
+        let t = ((FRAC_PI_2 - theta) * w.signum()).rem_euclid(PI) / w.abs() + 0.0;
+        if t <= duration {
+            return Maximum { value: scale, time: t };
+        }
+    }
+    let at = |t: f64| scale * (w * t + theta).sin().abs();
+    let (start, end) = (at(0.0), at(duration));
+    if end > start {
+        Maximum { value: end, time: duration }
+    } else {
+        Maximum { value: start, time: 0.0 }
+    }
 }
 
 fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
@@ -160,9 +238,21 @@ fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
 
 /// The generator of `spec`, and notes on what it did differently from what was asked (phase
 /// synchronisation that could not hold, a refined grid).
-fn build(spec: &Spec) -> Result<(Box<dyn PiecewisePolynomial>, Vec<String>)> {
+fn build(spec: &Spec) -> Result<(Built, Vec<String>)> {
     let mut notes = Vec::new();
+    if let Spec::Sinusoid { center, amplitude, frequency, phase, duration } = spec {
+        let phase = phase.clone().unwrap_or_else(|| vec![0.0; center.len()]);
+        let motion = Sinusoid::new(center, amplitude, frequency, &phase, *duration)?;
+        let built = Built::Sinusoid {
+            motion,
+            amplitude: amplitude.clone(),
+            frequency: frequency.clone(),
+            phase,
+        };
+        return Ok((built, notes));
+    }
     let built: Box<dyn PiecewisePolynomial> = match spec {
+        Spec::Sinusoid { .. } => unreachable!("built above"),
         Spec::Linear { a, b, max_velocity, period } => {
             Box::new(LinearInterpolation::new(a, b, max_velocity, *period)?)
         }
@@ -281,7 +371,7 @@ fn build(spec: &Spec) -> Result<(Box<dyn PiecewisePolynomial>, Vec<String>)> {
             Box::new(motion)
         }
     };
-    Ok((built, notes))
+    Ok((Built::Pieces(built), notes))
 }
 
 #[derive(Serialize)]
@@ -338,16 +428,10 @@ pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
     }
     let spec: Spec = read_json(&args.spec)?;
     let (built, notes) = build(&spec).with_context(|| format!("{}", args.spec.display()))?;
-    let t: &dyn Trajectory = built.as_ref();
+    let t: &dyn Trajectory = built.trajectory();
     let series: TimeSeries = sample_series(t, args.dt)?;
-    // Exact for every generator: each is made of polynomial pieces.
-    let exact = |order| {
-        max_abs_derivative(built.as_ref(), order)
-            .into_iter()
-            .map(|e| Maximum { value: e.value.abs(), time: e.time })
-            .collect::<Vec<_>>()
-    };
-    let (method, maxima) = ("exact", [exact(1), exact(2), exact(3)]);
+    // Exact for every generator: polynomial pieces by their roots, sinusoids in closed form.
+    let (method, maxima) = ("exact", [built.maxima(1), built.maxima(2), built.maxima(3)]);
     let [max_velocity, max_acceleration, max_jerk] = maxima;
     let output = Output {
         duration: t.duration(),

@@ -144,3 +144,76 @@ fn bench_control_reports_every_update_and_names_a_robot_it_cannot_drive() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("has no moving joints"));
 }
+
+/// `linkwork control`: the library's arm2 figures through the binary (1 s of the issue's
+/// reference), the model error, encoders and delay, the SVG, and bad input.
+#[test]
+fn control_runs_the_joint_laws_on_the_plant_and_refuses_bad_input() {
+    let sine = temp_file(
+        "sine.json",
+        r#"{"generator": "sinusoid", "center": [0.3, 0.6], "amplitude": [0.8, 0.6],
+            "frequency": [3.141592653589793, 6.283185307179586], "duration": 1}"#,
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec!["control", "arm2", "--reference", sine.as_str(), "--json"];
+        args.extend_from_slice(extra);
+        json(&linkwork(&args))
+    };
+    let rms = |doc: &serde_json::Value| -> Vec<f64> {
+        doc["rms_error"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    let (pd, pdg, ctc) = (
+        run(&["--controller", "pd"]),
+        run(&["--controller", "pdg"]),
+        run(&["--controller", "ctc"]),
+    );
+    assert_eq!(ctc["ticks"], 1000);
+    assert_eq!(ctc["joints"], serde_json::json!(["joint1", "joint2"]));
+    let (pd, pdg, ctc) = (rms(&pd), rms(&pdg), rms(&ctc));
+    for j in 0..2 {
+        assert!(ctc[j] < 1e-3 && ctc[j] < 0.1 * pdg[j] && pdg[j] < pd[j], "{pd:?} {pdg:?} {ctc:?}");
+    }
+    // A plant 20 % heavier: computed torque loses accuracy, the integral wins some back.
+    let heavy = rms(&run(&["--controller", "ctc", "--mass-error", "0.2"]));
+    let heavy_i = rms(&run(&["--controller", "ctc-i", "--mass-error", "0.2"]));
+    assert!(heavy[0] > 10.0 * ctc[0] && heavy_i[0] < heavy[0], "{heavy:?} {heavy_i:?}");
+    // Encoders of 12 bits (1.5 mrad) and 2 ticks of delay: worse than ideal, still tracking.
+    let sensed = rms(&run(&["--controller", "ctc", "--encoder-bits", "12", "--delay", "2"]));
+    assert!(sensed[0] > ctc[0] && sensed[0] < 0.05, "{sensed:?}");
+    // 2 kg the controller does not know at the end of the arm.
+    let payload = rms(&run(&["--controller", "ctc", "--payload", "2"]));
+    assert!(payload[0] > 100.0 * ctc[0], "{payload:?}");
+    // Text and the plot.
+    let plot = std::env::temp_dir().join(format!("linkwork_control_{}.svg", std::process::id()));
+    let plot = plot.to_str().unwrap();
+    let out =
+        linkwork(&["control", "arm2", "--reference", &sine, "--svg", plot, "--duration", "0.2"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("ctc on arm2 at 1000 Hz") && text.contains("joint2"), "{text}");
+    let svg = std::fs::read_to_string(plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("torque") && !svg.contains("NaN"));
+    let _ = std::fs::remove_file(plot);
+    // Bad input, each named.
+    let fails = |extra: &[&str], what: &str| {
+        let mut args = vec!["control", "arm2", "--reference", sine.as_str()];
+        args.extend_from_slice(extra);
+        let out = linkwork(&args);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(e.contains(what), "{extra:?}: {e}");
+    };
+    fails(&["--mass-error", "-2"], "--mass-error");
+    fails(&["--encoder-bits", "0"], "--encoder-bits");
+    fails(&["--rate", "0"], "--rate");
+    fails(&["--duration", "1e300"], "exceed the limit");
+    let three = temp_file(
+        "three.json",
+        r#"{"generator": "sinusoid", "center": [0, 0, 0], "amplitude": [1, 1, 1],
+            "frequency": [1, 1, 1], "duration": 1}"#,
+    );
+    let out = linkwork(&["control", "arm2", "--reference", &three]);
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("3 coordinates") && e.contains("joint1, joint2"), "{e}");
+}

@@ -177,3 +177,35 @@ fn bench_trajectory_reports_every_generator() {
         assert!(r["median_ns"].as_f64().unwrap() > 0.0);
     }
 }
+
+#[test]
+fn sinusoid_maxima_are_exact() {
+    // q = 0.1 + 0.8 sin(πt + 0.3) for 1.2 s: |v| peaks at 0.8π where πt + 0.3 = π (t ≈ 0.9045),
+    // |a| at 0.8π² where πt + 0.3 = π/2 (t ≈ 0.4045), |j| at 0.8π³ where πt + 0.3 = π.
+    let spec = temp_file(
+        "sine.json",
+        r#"{"generator": "sinusoid", "center": [0.1], "amplitude": [0.8],
+            "frequency": [3.141592653589793], "phase": [0.3], "duration": 1.2}"#,
+    );
+    let doc = json(&linkwork(&["traj", &spec, "--json"]));
+    assert_eq!(doc["maxima_method"], "exact");
+    let pi = std::f64::consts::PI;
+    for (field, value, time) in [
+        ("max_velocity", 0.8 * pi, (pi - 0.3) / pi),
+        ("max_acceleration", 0.8 * pi * pi, (pi / 2.0 - 0.3) / pi),
+        ("max_jerk", 0.8 * pi.powi(3), (pi - 0.3) / pi),
+    ] {
+        let m = &doc[field][0];
+        assert!((m["value"].as_f64().unwrap() - value).abs() < 1e-12, "{field}: {m}");
+        assert!((m["time"].as_f64().unwrap() - time).abs() < 1e-12, "{field}: {m}");
+    }
+    // A duration too short for the velocity's peak: the larger end.
+    let short = temp_file(
+        "short.json",
+        r#"{"generator": "sinusoid", "center": [0], "amplitude": [1], "frequency": [1],
+            "duration": 0.5}"#,
+    );
+    let doc = json(&linkwork(&["traj", &short, "--json"]));
+    assert_eq!(doc["max_velocity"][0]["time"].as_f64(), Some(0.0));
+    assert_eq!(doc["max_velocity"][0]["value"].as_f64(), Some(1.0));
+}

@@ -52,7 +52,7 @@ use linkwork_trajectory::CartesianTrajectory;
 use crate::error::{Error, Result};
 use crate::interface::{EFFORT, POSITION, VELOCITY, interface_name};
 use crate::joint_space::JointGains;
-use crate::joints::{PlantJoint, plant_joints};
+use crate::joints::{PlantJoint, load_joint_state, plant_joints, position_velocity_interfaces};
 use crate::manager::Controller;
 
 /// Which Cartesian control law (see the [module docs](self)).
@@ -289,20 +289,24 @@ impl CartesianController {
     }
 
     fn load_state(&mut self, state: &[f64]) {
-        for (k, j) in self.joints.iter().enumerate() {
-            let (p, w) = (state[2 * k], state[2 * k + 1]);
-            if j.continuous {
-                self.q[j.idx_q] = p.cos();
-                self.q[j.idx_q + 1] = p.sin();
-            } else {
-                self.q[j.idx_q] = p;
-            }
-            self.v[j.idx_v] = w;
-        }
+        load_joint_state(&self.joints, state, &mut self.q, &mut self.v);
     }
 
     fn masked(&self, e: &Vector6<f64>) -> Vector6<f64> {
         Vector6::from_fn(|k, _| if self.mask[k] { e[k] } else { 0.0 })
+    }
+
+    /// The placements and the masked Jacobian at the joint reference `q_r`.
+    fn masked_jacobian_at_reference(&mut self) {
+        compute_frame_jacobian(
+            &self.model,
+            &mut self.kinematics,
+            &self.q_ref,
+            self.frame,
+            Reference::LocalWorldAligned,
+            &mut self.jacobian,
+        );
+        self.mask_jacobian();
     }
 
     fn mask_jacobian(&mut self) {
@@ -349,15 +353,7 @@ impl CartesianController {
             });
         }
         self.q_ref.copy_from_slice(ik.solution());
-        compute_frame_jacobian(
-            &self.model,
-            &mut self.kinematics,
-            &self.q_ref,
-            self.frame,
-            Reference::LocalWorldAligned,
-            &mut self.jacobian,
-        );
-        self.mask_jacobian();
+        self.masked_jacobian_at_reference();
         let mut v_ref = core::mem::take(&mut self.v_ref);
         self.damped_solve(&self.masked(twist), Damping::default(), &mut v_ref);
         self.v_ref = v_ref;
@@ -373,15 +369,7 @@ impl CartesianController {
         gain: f64,
         damping: Damping,
     ) {
-        compute_frame_jacobian(
-            &self.model,
-            &mut self.kinematics,
-            &self.q_ref,
-            self.frame,
-            Reference::LocalWorldAligned,
-            &mut self.jacobian,
-        );
-        self.mask_jacobian();
+        self.masked_jacobian_at_reference();
         let x = frame_pose(&self.model, &self.kinematics, self.frame);
         let e = task_error(&x, target, &self.mask);
         let mut v_ref = core::mem::take(&mut self.v_ref);
@@ -686,10 +674,7 @@ impl Controller for CartesianController {
     }
 
     fn state_interfaces(&self) -> Vec<String> {
-        self.joints
-            .iter()
-            .flat_map(|j| [interface_name(&j.name, POSITION), interface_name(&j.name, VELOCITY)])
-            .collect()
+        position_velocity_interfaces(&self.joints)
     }
 
     fn on_activate(&mut self, state: &[f64]) -> Result<()> {

@@ -31,8 +31,8 @@ use linkwork_kinematics::{Data as KinematicsData, Reference, compute_frame_jacob
 use linkwork_trajectory::CartesianTrajectory;
 
 use crate::error::{Error, Result};
-use crate::interface::{EFFORT, POSITION, VELOCITY, interface_name};
-use crate::joints::{PlantJoint, plant_joints};
+use crate::interface::{EFFORT, interface_name};
+use crate::joints::{PlantJoint, load_joint_state, plant_joints, position_velocity_interfaces};
 use crate::manager::Controller;
 
 /// The six wrench interfaces of a force–torque sensor, in order.
@@ -181,16 +181,7 @@ impl HybridController {
     }
 
     fn load_state(&mut self, state: &[f64]) {
-        for (k, j) in self.joints.iter().enumerate() {
-            let (p, w) = (state[2 * k], state[2 * k + 1]);
-            if j.continuous {
-                self.q[j.idx_q] = p.cos();
-                self.q[j.idx_q + 1] = p.sin();
-            } else {
-                self.q[j.idx_q] = p;
-            }
-            self.v[j.idx_v] = w;
-        }
+        load_joint_state(&self.joints, state, &mut self.q, &mut self.v);
     }
 
     /// A world 6-vector `[linear; angular]` in compliance axes.
@@ -211,11 +202,7 @@ impl Controller for HybridController {
     }
 
     fn state_interfaces(&self) -> Vec<String> {
-        let mut names: Vec<String> = self
-            .joints
-            .iter()
-            .flat_map(|j| [interface_name(&j.name, POSITION), interface_name(&j.name, VELOCITY)])
-            .collect();
+        let mut names = position_velocity_interfaces(&self.joints);
         names.extend(WRENCH_INTERFACES.iter().map(|w| interface_name(&self.sensor, w)));
         names
     }

@@ -16,8 +16,8 @@ use linkwork_dynamics::{Data, crba, gravity, rnea};
 use linkwork_trajectory::{Sample, Trajectory};
 
 use crate::error::{Error, Result};
-use crate::interface::{EFFORT, POSITION, VELOCITY, interface_name};
-use crate::joints::{PlantJoint, plant_joints};
+use crate::interface::{EFFORT, interface_name};
+use crate::joints::{PlantJoint, load_joint_state, plant_joints, position_velocity_interfaces};
 use crate::manager::Controller;
 use crate::trajectory_controller::Tolerances;
 
@@ -147,16 +147,7 @@ impl JointController {
     }
 
     fn load_state(&mut self, state: &[f64]) {
-        for (k, j) in self.joints.iter().enumerate() {
-            let (p, w) = (state[2 * k], state[2 * k + 1]);
-            if j.continuous {
-                self.q[j.idx_q] = p.cos();
-                self.q[j.idx_q + 1] = p.sin();
-            } else {
-                self.q[j.idx_q] = p;
-            }
-            self.v[j.idx_v] = w;
-        }
+        load_joint_state(&self.joints, state, &mut self.q, &mut self.v);
     }
 }
 
@@ -170,10 +161,7 @@ impl Controller for JointController {
     }
 
     fn state_interfaces(&self) -> Vec<String> {
-        self.joints
-            .iter()
-            .flat_map(|j| [interface_name(&j.name, POSITION), interface_name(&j.name, VELOCITY)])
-            .collect()
+        position_velocity_interfaces(&self.joints)
     }
 
     fn on_activate(&mut self, state: &[f64]) -> Result<()> {

@@ -57,3 +57,27 @@ pub(crate) fn plant_joints(model: &Model) -> Result<Vec<PlantJoint>> {
 pub(crate) fn joint_interfaces<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
     names.flat_map(|n| [POSITION, VELOCITY, EFFORT].map(|q| interface_name(n, q))).collect()
 }
+
+/// Loads the `[position, velocity]` pairs of `state` (one pair per joint, a continuous joint's
+/// position as an angle) into the model's `q` (as `(cos θ, sin θ)` for continuous joints) and
+/// `v`.
+pub(crate) fn load_joint_state(joints: &[PlantJoint], state: &[f64], q: &mut [f64], v: &mut [f64]) {
+    for (k, j) in joints.iter().enumerate() {
+        let (p, w) = (state[2 * k], state[2 * k + 1]);
+        if j.continuous {
+            q[j.idx_q] = p.cos();
+            q[j.idx_q + 1] = p.sin();
+        } else {
+            q[j.idx_q] = p;
+        }
+        v[j.idx_v] = w;
+    }
+}
+
+/// `name/position`, `name/velocity` per joint: the state interfaces of a joint controller.
+pub(crate) fn position_velocity_interfaces(joints: &[PlantJoint]) -> Vec<String> {
+    joints
+        .iter()
+        .flat_map(|j| [interface_name(&j.name, POSITION), interface_name(&j.name, VELOCITY)])
+        .collect()
+}

@@ -214,3 +214,54 @@ fn the_plant_refuses_what_it_cannot_simulate() {
     let e = hw.write(0.0, 1e-3).unwrap_err();
     assert!(matches!(e, Error::Dynamics(_)), "{e}");
 }
+
+/// `Instrumented`: positions quantised by the sensor chain (velocity by its estimate), torque
+/// commands delayed by the actuator chain, the true state kept; unknown joints named.
+#[test]
+fn instrumented_systems_measure_through_sensors_and_act_through_actuators() {
+    let model = robots::load("arm2", &UrdfOptions::default()).unwrap().model;
+    let mut plant = DynamicsSystem::new(model).unwrap();
+    plant.set_state(&[0.123_456, 0.5], &[0.0, 0.0]).unwrap();
+    let system = Instrumented::new(plant)
+        .with_sensor("joint1", SensorChain::new(0, 0.01, 0.0, 1, 0.0).unwrap())
+        .unwrap()
+        .with_actuator(
+            "joint2",
+            ActuatorChain::new(3, Drive::Torque, f64::INFINITY, 0.0, 0.0).unwrap(),
+        )
+        .unwrap();
+    let mut hw = Hardware::new(system).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    hw.switch_command_modes(&["joint1/effort", "joint2/effort"], &[]).unwrap();
+    let (p1, e2) = (
+        hw.states().handle("joint1/position").unwrap(),
+        hw.states().handle("joint2/effort").unwrap(),
+    );
+    let c2 = hw.commands().handle("joint2/effort").unwrap();
+    let mut delivered = Vec::new();
+    for tick in 0..6 {
+        let t = tick as f64 * 1e-3;
+        hw.read(t, 1e-3).unwrap();
+        let q1 = hw.states().get(p1);
+        assert!((q1 / 0.01 - (q1 / 0.01).round()).abs() < 1e-9, "{q1} is not a multiple of 0.01");
+        delivered.push(hw.states().get(e2));
+        hw.commands_mut().set(c2, 5.0);
+        hw.write(t, 1e-3).unwrap();
+    }
+    // The true position is not quantised; the measured one is within half a step of it.
+    let truth = hw.system().true_state()[0];
+    assert!((truth - 0.123_456).abs() < 1e-3 && truth != hw.states().get(p1));
+    assert!((truth - hw.states().get(p1)).abs() <= 0.005 + 1e-12);
+    // The 5 N·m command of tick 0 reaches the plant 3 ticks later (read after tick 3's write).
+    assert_eq!(delivered[..4], [0.0, 0.0, 0.0, 0.0], "{delivered:?}");
+    assert_eq!(delivered[4], 5.0, "{delivered:?}");
+    let plant =
+        DynamicsSystem::new(robots::load("arm2", &UrdfOptions::default()).unwrap().model).unwrap();
+    let e = Instrumented::new(plant)
+        .with_sensor("elbow", SensorChain::new(0, 0.0, 0.0, 1, 0.0).unwrap())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("elbow/position"), "{e}");
+}

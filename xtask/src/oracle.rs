@@ -17,7 +17,8 @@ const ORACLES: &[(&str, &[&str])] = &[
     // Pinocchio's models of the robots/ files; the example-robot-data sweep (every URDF of the
     // wheel, copied into the fixtures); Pinocchio's verdict on each case of the URDF catalogue.
     ("description", &["description.py", "erd_sweep.py", "urdf_catalogue.py"]),
-    ("dynamics", &["dynamics.py"]),
+    // Pinocchio's dynamics, then its joint-torque regressor (identification, adaptive control).
+    ("dynamics", &["dynamics.py", "regressor.py"]),
     // Ruckig's jerk-limited durations, then TOPP-RA's time-optimal ones.
     ("trajectory", &["trajectory.py", "topp.py"]),
 ];

@@ -2,11 +2,13 @@
 #![warn(missing_docs)]
 
 pub mod actuator;
+pub mod adaptive;
 pub mod cartesian;
 pub mod cmac;
 mod error;
 pub mod fuzzy;
 pub mod hybrid;
+pub mod identification;
 mod instrumented;
 pub mod interface;
 pub mod joint_space;
@@ -24,9 +26,11 @@ mod system;
 mod trajectory_controller;
 
 pub use actuator::{ActuatorChain, Drive};
+pub use adaptive::{Adaptation, AdaptiveController};
 pub use cartesian::{CartesianController, CartesianMethod, Damping, JointOutput};
 pub use error::{Error, Result};
 pub use hybrid::{HybridController, HybridGains, WRENCH_INTERFACES};
+pub use identification::{BaseParameters, Identification, Identified, JointTerms};
 pub use instrumented::Instrumented;
 pub use interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY, interface_name};
 pub use joint_space::{JointController, JointGains, JointLaw};

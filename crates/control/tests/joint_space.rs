@@ -137,3 +137,119 @@ fn bad_references_and_gains_are_named() {
     let e = JointController::new("c", JointLaw::Pd, bad, arm2(1.0), Box::new(reference()));
     assert!(e.err().unwrap().to_string().contains("gain kp"));
 }
+
+/// The self-tuning controller on arm2 carrying 1 kg at its tip that its model does not know:
+/// plain computed torque stays off, the adaptive one converges; its estimate then predicts the
+/// plant's torques.
+#[test]
+fn adaptive_control_learns_an_unknown_payload() {
+    let payload = robots::robot("arm2").unwrap().urdf.replace(
+        "</robot>",
+        r#"<link name="payload"><inertial><origin xyz="0 0 0"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+           <joint name="payload_joint" type="fixed"><parent link="tool"/><child link="payload"/></joint></robot>"#,
+    );
+    let plant_model =
+        read_urdf_str(&payload, "arm2_payload.urdf", &UrdfOptions::default()).unwrap().model;
+    let nominal = arm2(1.0);
+    let run = |controller: Box<dyn Controller>| -> [f64; 2] {
+        let start = reference().sample(0.0);
+        let mut plant = DynamicsSystem::new(plant_model.clone()).unwrap();
+        plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
+        let mut hw = Hardware::new(plant).unwrap();
+        hw.configure().unwrap();
+        hw.activate().unwrap();
+        let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+        let id = m.load(controller, 1).unwrap();
+        m.activate(id).unwrap();
+        let handles = ["joint1/position", "joint2/position"]
+            .map(|n| m.hardware().states().handle(n).unwrap());
+        let (mut sum, mut count) = ([0.0; 2], 0);
+        for k in 0..6000 {
+            m.tick().unwrap();
+            // The last 2 s.
+            if k >= 4000 {
+                let want = reference().sample(k as f64 * 1e-3);
+                for j in 0..2 {
+                    sum[j] += (want.position[j] - m.hardware().states().get(handles[j])).powi(2);
+                }
+                count += 1;
+            }
+        }
+        assert_eq!(count, 2000);
+        [(sum[0] / 2000.0).sqrt(), (sum[1] / 2000.0).sqrt()]
+    };
+    let gains = JointGains::natural(20.0, 1.0);
+    let ctc = JointController::new(
+        "ctc",
+        JointLaw::ComputedTorque,
+        gains,
+        nominal.clone(),
+        Box::new(reference()),
+    )
+    .unwrap();
+    let plain = run(Box::new(ctc));
+    let base = BaseParameters::of_model(&nominal, JointTerms::default(), 100, 7).unwrap();
+    // The self-tuning controller, run by hand to read its estimate at the end.
+    let truth = base.base_values(&base.model_values(&plant_model)).unwrap();
+    let nominal_values = base.base_values(&base.model_values(&nominal)).unwrap();
+    assert!((&truth - &nominal_values).amax() > 0.1, "the payload changes the base parameters");
+    let mut c = AdaptiveController::new(
+        "a",
+        gains,
+        nominal,
+        base,
+        Box::new(reference()),
+        Adaptation::default(),
+    )
+    .unwrap();
+    let start = reference().sample(0.0);
+    let mut plant = DynamicsSystem::new(plant_model).unwrap();
+    plant.set_state(start.position.as_slice(), start.velocity.as_slice()).unwrap();
+    let mut hw = Hardware::new(plant).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+    let names = c.state_interfaces();
+    let handles: Vec<Handle> =
+        names.iter().map(|n| m.hardware().states().handle(n).unwrap()).collect();
+    let effort =
+        ["joint1/effort", "joint2/effort"].map(|n| m.hardware().commands().handle(n).unwrap());
+    m.hardware_mut().switch_command_modes(&["joint1/effort", "joint2/effort"], &[]).unwrap();
+    let mut state = vec![0.0; names.len()];
+    let (mut command, mut sum) = ([0.0; 2], [0.0; 2]);
+    for k in 0..6000 {
+        let t = k as f64 * 1e-3;
+        m.hardware_mut().read(t, 1e-3).unwrap();
+        for (s, h) in state.iter_mut().zip(&handles) {
+            *s = m.hardware().states().get(*h);
+        }
+        if k == 0 {
+            c.on_activate(&state).unwrap();
+        }
+        c.update(t, 1e-3, &state, &mut command).unwrap();
+        if k >= 4000 {
+            let want = reference().sample(t);
+            for j in 0..2 {
+                sum[j] += (want.position[j] - state[2 * j]).powi(2);
+            }
+        }
+        for (h, x) in effort.iter().zip(command) {
+            m.hardware_mut().commands_mut().set(*h, x);
+        }
+        m.hardware_mut().write(t, 1e-3).unwrap();
+    }
+    let learnt = [(sum[0] / 2000.0).sqrt(), (sum[1] / 2000.0).sqrt()];
+    eprintln!(
+        "1 kg unknown payload, RMS over the last 2 s (rad): CTC {plain:?}, self-tuning {learnt:?}"
+    );
+    for j in 0..2 {
+        assert!(learnt[j] < 0.1 * plain[j], "joint {j}: {learnt:?} vs {plain:?}");
+    }
+    let d = (c.estimate() - &truth).amax() / truth.amax();
+    eprintln!(
+        "estimate within {:.2} % of the plant's base parameters after {} updates",
+        100.0 * d,
+        c.updates()
+    );
+    assert!(d < 0.02, "{d}");
+}

@@ -200,6 +200,35 @@ fn read_and_write_allocate_nothing() {
         });
         assert_eq!(count, 0, "{output:?}");
     }
+    // The self-tuning controller (its first update sizes the regressor buffer: warm up).
+    let mut hw = Hardware::new(DynamicsSystem::new(arm2.clone()).unwrap()).unwrap();
+    hw.configure().unwrap();
+    hw.activate().unwrap();
+    let mut m = ControllerManager::new(hw, 1000.0).unwrap();
+    let reference =
+        linkwork_trajectory::Sinusoid::new(&[0.3, 0.6], &[0.8, 0.6], &[3.0, 6.0], &[0.0; 2], 1.0)
+            .unwrap();
+    let base = BaseParameters::of_model(&arm2, JointTerms::default(), 50, 1).unwrap();
+    let c = AdaptiveController::new(
+        "adaptive",
+        JointGains::natural(20.0, 1.0),
+        arm2.clone(),
+        base,
+        Box::new(reference),
+        Adaptation::default(),
+    )
+    .unwrap();
+    let id = m.load(Box::new(c), 1).unwrap();
+    m.activate(id).unwrap();
+    for _ in 0..3 {
+        m.tick().unwrap();
+    }
+    let count = allocations_during(|| {
+        for _ in 0..50 {
+            m.tick().unwrap();
+        }
+    });
+    assert_eq!(count, 0, "the adaptive controller");
     // The sensor and actuator models.
     let mut chain = SensorChain::new(5, 1e-3, 1e-3, 3, 0.01).unwrap();
     let mut encoder = IncrementalEncoder::new(1000, true, 10.0, 16).unwrap();

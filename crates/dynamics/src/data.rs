@@ -73,6 +73,11 @@ pub struct Data {
     /// The Coriolis matrix `C(q, v)` (nv × nv, `Ṁ − 2C` skew-symmetric), after
     /// [`coriolis_matrix`](crate::coriolis_matrix).
     pub coriolis: DMatrix<f64>,
+    /// The joint-torque regressor `Y(q, v, a)` (nv × 10·(njoints − 1): ten columns per body in
+    /// joint order, Pinocchio's), after
+    /// [`joint_torque_regressor`](crate::joint_torque_regressor). Empty until the first call
+    /// sizes it (it is the largest buffer here, and most users never need it).
+    pub torque_regressor: DMatrix<f64>,
     /// The centroidal momentum matrix `A_G` (6 × nv, linear rows first, about the centre of mass
     /// in world axes), after [`centroidal_momentum_matrix`](crate::centroidal_momentum_matrix).
     pub centroidal_matrix: Matrix6xX<f64>,
@@ -197,6 +202,7 @@ impl Data {
             subtree_mass: vec![0.0; n],
             subtree_moment: vec![Vector3::zeros(); n],
             coriolis: DMatrix::zeros(nv, nv),
+            torque_regressor: DMatrix::zeros(0, 0),
             centroidal_matrix: Matrix6xX::zeros(nv),
             centroidal_momentum: Force::zero(),
             kinetic_energy: 0.0,

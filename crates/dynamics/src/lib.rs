@@ -16,6 +16,7 @@ mod inertia;
 mod joint;
 pub mod lagrange;
 mod reframe;
+mod regressor;
 mod rnea;
 
 pub use aba::{aba, aba_with_external_forces};
@@ -29,4 +30,7 @@ pub use data::Data;
 pub use error::{Error, Result, ensure_finite};
 pub use factorization::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
 pub use friction::joint_friction;
+pub use regressor::{
+    PARAMETERS_PER_BODY, dynamic_parameters, joint_torque_regressor, model_parameters,
+};
 pub use rnea::{gravity, nonlinear_effects, rnea, rnea_with_external_forces};

@@ -154,3 +154,47 @@ fn every_fixture_robot_agrees_with_pinocchio() {
         assert!(worst.iter().all(|w| w.1 <= 1e-9), "{name}: worst differences {worst:?}");
     }
 }
+
+/// The joint-torque regressor and the body parameters against Pinocchio's
+/// `computeJointTorqueRegressor` and `toDynamicParameters` (fixture `pinocchio_regressor.json`
+/// of `cargo xtask oracle dynamics`), to 1e-9 relative to each matrix's largest entry; and
+/// `Y π` is Pinocchio's τ.
+#[test]
+fn the_joint_torque_regressor_agrees_with_pinocchio() {
+    use linkwork_dynamics::{joint_torque_regressor, model_parameters};
+    let reference = fixture("dynamics", "pinocchio_regressor.json");
+    let mut compared = 0;
+    for entry in array(&reference["models"], 6) {
+        let name = entry["name"].as_str().unwrap();
+        let path =
+            format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), entry["file"].as_str().unwrap());
+        let options = if entry["floating"].as_bool().unwrap() {
+            UrdfOptions::floating()
+        } else {
+            UrdfOptions::default()
+        };
+        let model = read_urdf_file(path.as_ref(), &options).unwrap().model;
+        let pi = model_parameters(&model);
+        let want_pi = floats(&entry["parameters"]);
+        assert_eq!(pi.len(), want_pi.len(), "{name}: parameter count");
+        let scale = want_pi.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        let d = max_diff(pi.as_slice(), &want_pi);
+        assert!(d <= 1e-9 * scale, "{name}: parameters differ by {d}");
+        let mut data = Data::new(&model);
+        for s in array(&entry["samples"], 1) {
+            let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
+            let y = joint_torque_regressor(&model, &mut data, &q, &v, &a).unwrap().clone();
+            let want = matrix(&s["Y"]);
+            assert_eq!((y.nrows(), y.ncols()), (want.nrows(), want.ncols()), "{name}");
+            let scale = want.max_abs().max(1.0);
+            let d = (&y - &want).max_abs();
+            assert!(d <= 1e-9 * scale, "{name}: Y differs by {d} (largest entry {scale})");
+            let tau = floats(&s["tau"]);
+            let tau_scale = tau.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let d = max_diff((&y * &pi).as_slice(), &tau);
+            assert!(d <= 1e-9 * tau_scale, "{name}: Y π differs from τ by {d}");
+            compared += 1;
+        }
+    }
+    assert!(compared >= 10, "{compared} samples");
+}

@@ -40,6 +40,8 @@ pub use mock::MockSystem;
 pub use motor::DcMotor;
 pub use pid::{AntiWindup, Pid, PidGains};
 pub use plant::{ContactPlane, DynamicsSystem, Integrator};
-pub use sensor::{AbsoluteEncoder, IncrementalEncoder, SensorChain, VelocityEstimator};
+pub use sensor::{
+    AbsoluteEncoder, IncrementalEncoder, Resolver, SensorChain, Tachometer, VelocityEstimator,
+};
 pub use system::{Hardware, System};
 pub use trajectory_controller::{Tolerances, TrajectoryController};

@@ -1,7 +1,8 @@
 //! Position sensors of lecture 9 and what a controller makes of them: an incremental encoder
 //! (lines, 4× quadrature decoding, a gear between joint and encoder, a counter of finite width
-//! that wraps, unwrapped by the decoder), an absolute encoder of `bits` bits, and the velocity
-//! estimate by differencing with an optional first-order low-pass.
+//! that wraps, unwrapped by the decoder), an absolute encoder of `bits` bits, a resolver with
+//! its converter, a tachometer generator, and the velocity estimate by differencing with an
+//! optional first-order low-pass.
 
 use core::f64::consts::TAU;
 
@@ -231,6 +232,117 @@ impl SensorChain {
     }
 }
 
+/// A resolver and its resolver-to-digital converter: the rotor carries `pole_pairs` electrical
+/// cycles per turn; the two windings give `cos` and `sin` of the electrical angle `p θ`, each
+/// with seeded Gaussian noise of standard deviation `noise` (relative to the amplitude), and the
+/// converter reports `atan2` of them quantised to `bits` bits per electrical cycle. A
+/// multi-speed resolver (`p > 1`) is `p` times finer but knows the angle only within one
+/// electrical cycle (`2π / p` of the turn).
+#[derive(Debug, Clone)]
+pub struct Resolver {
+    pole_pairs: f64,
+    steps: f64,
+    noise: f64,
+    rng: Rng,
+}
+
+impl Resolver {
+    /// A resolver of `pole_pairs` (≥ 1) electrical cycles per turn, converted to `bits`
+    /// (1 … 32) per cycle, with winding noise `noise` (≥ 0, relative) from `seed`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for values out of those ranges.
+    pub fn new(pole_pairs: u32, bits: u32, noise: f64, seed: u64) -> Result<Self> {
+        let invalid =
+            |what: &str, reason: String| Err(Error::Invalid { what: what.into(), reason });
+        if pole_pairs == 0 {
+            return invalid("resolver pole_pairs", "must be at least 1".into());
+        }
+        if !(1..=32).contains(&bits) {
+            return invalid("resolver bits", format!("must be 1 … 32, got {bits}"));
+        }
+        if !(noise.is_finite() && noise >= 0.0) {
+            return invalid("resolver noise", format!("must be ≥ 0 and finite, got {noise}"));
+        }
+        Ok(Resolver {
+            pole_pairs: f64::from(pole_pairs),
+            steps: 2f64.powi(bits as i32),
+            noise,
+            rng: Rng::seed_from_u64(seed),
+        })
+    }
+
+    /// The mechanical angle of one converter step (rad).
+    pub fn resolution(&self) -> f64 {
+        TAU / (self.steps * self.pole_pairs)
+    }
+
+    /// The reading (rad, within one electrical cycle: `[0, 2π / p)`) at joint angle `angle`.
+    pub fn read(&mut self, angle: f64) -> f64 {
+        let electrical =
+            if angle.is_finite() { (angle * self.pole_pairs).rem_euclid(TAU) } else { 0.0 };
+        let (s, c) = electrical.sin_cos();
+        let (s, c) = (s + self.noise * self.rng.normal(), c + self.noise * self.rng.normal());
+        let decoded = s.atan2(c).rem_euclid(TAU);
+        let step = TAU / self.steps;
+        ((decoded / step).floor() * step).rem_euclid(TAU) / self.pole_pairs
+    }
+}
+
+/// A DC tachometer generator: a voltage `k ω` (V) with a ripple of relative amplitude
+/// `ripple` at `ripple_cycles` per turn (the commutator's), seeded Gaussian noise of standard
+/// deviation `noise` (V), read back as a velocity by dividing by `k`.
+#[derive(Debug, Clone)]
+pub struct Tachometer {
+    gain: f64,
+    ripple: f64,
+    ripple_cycles: f64,
+    noise: f64,
+    rng: Rng,
+}
+
+impl Tachometer {
+    /// A tachometer of `gain` V per rad/s (> 0), `ripple` (≥ 0, relative) at `ripple_cycles`
+    /// per turn, noise `noise` V (≥ 0) from `seed`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for values out of those ranges.
+    pub fn new(gain: f64, ripple: f64, ripple_cycles: u32, noise: f64, seed: u64) -> Result<Self> {
+        let invalid =
+            |what: &str, reason: String| Err(Error::Invalid { what: what.into(), reason });
+        if !(gain.is_finite() && gain > 0.0) {
+            return invalid(
+                "tachometer gain",
+                format!("must be > 0 and finite (V·s/rad), got {gain}"),
+            );
+        }
+        for (what, x) in [("tachometer ripple", ripple), ("tachometer noise", noise)] {
+            if !(x.is_finite() && x >= 0.0) {
+                return invalid(what, format!("must be ≥ 0 and finite, got {x}"));
+            }
+        }
+        Ok(Tachometer {
+            gain,
+            ripple,
+            ripple_cycles: f64::from(ripple_cycles),
+            noise,
+            rng: Rng::seed_from_u64(seed),
+        })
+    }
+
+    /// The output voltage (V) at joint velocity `velocity` (rad/s) and angle `angle` (rad).
+    pub fn voltage(&mut self, velocity: f64, angle: f64) -> f64 {
+        let ripple = 1.0 + self.ripple * (self.ripple_cycles * angle).sin();
+        let v = self.gain * velocity * ripple + self.noise * self.rng.normal();
+        if v.is_finite() { v } else { 0.0 }
+    }
+
+    /// The velocity (rad/s) a controller reads from `voltage` (V).
+    pub fn velocity(&self, voltage: f64) -> f64 {
+        voltage / self.gain
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -318,5 +430,61 @@ mod tests {
         assert!((first - 1.0 / 11.0).abs() < 1e-12);
         assert_eq!(v.update(f64::NAN, 1e-3), first);
         assert!(VelocityEstimator::new(-1.0).is_err());
+    }
+
+    #[test]
+    fn a_resolver_is_within_one_step_and_a_multi_speed_one_within_its_cycle() {
+        let mut r = Resolver::new(1, 12, 0.0, 1).unwrap();
+        let step = r.resolution();
+        assert!((step - TAU / 4096.0).abs() < 1e-15);
+        let mut worst = 0.0f64;
+        for k in 0..10_000 {
+            let angle = k as f64 * 0.000_731;
+            let read = r.read(angle);
+            let wrapped = angle.rem_euclid(TAU);
+            let e = (wrapped - read + TAU / 2.0).rem_euclid(TAU) - TAU / 2.0;
+            worst = worst.max(e.abs());
+        }
+        assert!(worst <= step + 1e-12 && worst > 0.5 * step, "{worst} vs step {step}");
+        // Four pole pairs: four times finer, and the reading repeats every quarter turn.
+        let mut r4 = Resolver::new(4, 12, 0.0, 1).unwrap();
+        assert!((r4.resolution() - step / 4.0).abs() < 1e-15);
+        let a = r4.read(0.3);
+        let b = r4.read(0.3 + TAU / 4.0);
+        assert!((a - b).abs() <= r4.resolution() + 1e-12, "{a} {b}");
+        assert!(a < TAU / 4.0);
+        // Winding noise of 1 % gives angle noise of about 1 % rad.
+        let mut noisy = Resolver::new(1, 16, 0.01, 7).unwrap();
+        let n = 20_000;
+        let errors: Vec<f64> = (0..n).map(|_| noisy.read(1.0) - 1.0).collect();
+        let mean = errors.iter().sum::<f64>() / n as f64;
+        let sd = (errors.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+        assert!(mean.abs() < 1e-3 && (sd - 0.01).abs() < 0.001, "mean {mean}, sd {sd}");
+        assert!(Resolver::new(0, 12, 0.0, 1).is_err() && Resolver::new(1, 33, 0.0, 1).is_err());
+    }
+
+    #[test]
+    fn a_tachometer_reads_the_speed_through_its_ripple_and_noise() {
+        let mut t = Tachometer::new(0.05, 0.02, 12, 0.001, 3).unwrap();
+        // One turn at 10 rad/s: the ripple averages out.
+        let n = 12_000;
+        let mut sum = 0.0;
+        for k in 0..n {
+            let angle = TAU * k as f64 / n as f64;
+            let volts = t.voltage(10.0, angle);
+            sum += t.velocity(volts);
+        }
+        let mean = sum / n as f64;
+        assert!((mean - 10.0).abs() < 0.01, "{mean}");
+        // The ripple's peak: 2 % of the speed.
+        let mut quiet = Tachometer::new(0.05, 0.02, 12, 0.0, 3).unwrap();
+        let peak = (0..n)
+            .map(|k| {
+                let volts = quiet.voltage(10.0, TAU * k as f64 / n as f64);
+                quiet.velocity(volts)
+            })
+            .fold(0.0, f64::max);
+        assert!((peak - 10.2).abs() < 1e-3, "{peak}");
+        assert!(Tachometer::new(0.0, 0.0, 1, 0.0, 1).is_err());
     }
 }

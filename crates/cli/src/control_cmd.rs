@@ -207,7 +207,14 @@ pub(crate) fn control(args: &ControlArgs, out: &mut dyn Write) -> Result<()> {
     let ticks = (duration / period).round();
     if ticks > MAX_TICKS {
         bail!(
-            "{ticks} ticks exceed the limit of {MAX_TICKS}; use a lower --rate or a shorter --duration"
+            "{ticks:.3e} ticks exceed the limit of {MAX_TICKS:e}; use a lower --rate or a shorter \
+             --duration"
+        );
+    }
+    if ticks < 1.0 {
+        bail!(
+            "--duration {duration} s is shorter than one period of the {} Hz servo ({period} s)",
+            args.rate
         );
     }
     let ticks = (ticks as u64).max(1);

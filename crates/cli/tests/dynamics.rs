@@ -207,6 +207,7 @@ fn control_runs_the_joint_laws_on_the_plant_and_refuses_bad_input() {
     fails(&["--encoder-bits", "0"], "--encoder-bits");
     fails(&["--rate", "0"], "--rate");
     fails(&["--duration", "1e300"], "exceed the limit");
+    fails(&["--duration", "1e-300"], "shorter than one period");
     let three = temp_file(
         "three.json",
         r#"{"generator": "sinusoid", "center": [0, 0, 0], "amplitude": [1, 1, 1],

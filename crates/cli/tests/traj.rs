@@ -208,4 +208,15 @@ fn sinusoid_maxima_are_exact() {
     let doc = json(&linkwork(&["traj", &short, "--json"]));
     assert_eq!(doc["max_velocity"][0]["time"].as_f64(), Some(0.0));
     assert_eq!(doc["max_velocity"][0]["value"].as_f64(), Some(1.0));
+    // Derivatives beyond f64: an error naming the joint and the quantity, not an infinite
+    // maximum with exit 0.
+    let huge = temp_file(
+        "huge.json",
+        r#"{"generator": "sinusoid", "center": [0, 0], "amplitude": [1, 1e300],
+            "frequency": [1, 1e10], "duration": 1}"#,
+    );
+    let out = linkwork(&["traj", &huge]);
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("joint 1's velocity"), "{e}");
 }

@@ -50,6 +50,19 @@ impl Sinusoid {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(Error::NotPositive { what: "duration".into(), value: duration });
         }
+        // |c| + |A| bounds the position, |A| |ω|^d the d-th derivative: all must be finite for
+        // every sample (and the reported maxima up to the jerk) to be.
+        const QUANTITIES: [&str; 4] = ["position", "velocity", "acceleration", "jerk"];
+        for k in 0..n {
+            let (a, w) = (amplitude[k].abs(), frequency[k].abs());
+            let bounds = [center[k].abs() + a, a * w, a * w * w, a * w * w * w];
+            if let Some(d) = bounds.iter().position(|b| !b.is_finite()) {
+                return Err(Error::Overflow {
+                    what: format!("the sinusoid: joint {k}'s {}", QUANTITIES[d]),
+                    reason: "the values are too large for f64; rescale the units".into(),
+                });
+            }
+        }
         let v = DVector::from_column_slice;
         Ok(Sinusoid {
             center: v(center),

@@ -45,8 +45,8 @@ pub struct Cmac {
     outputs: usize,
     learning_rate: f64,
     weights: Vec<f64>,
-    /// The active weight addresses of the last lookup, one per tiling.
-    active: Vec<usize>,
+    /// The active weight addresses of the last lookup, one per tiling, each with weight 1.
+    active: Vec<(usize, f64)>,
     quantised: Vec<usize>,
 }
 
@@ -87,6 +87,44 @@ fn check_vector(what: &str, x: &[f64], expected: usize) -> Result<()> {
         return Err(Error::NotFinite { what: format!("{what}[{i}]"), value: x[i] });
     }
     Ok(())
+}
+
+/// The checks of a lookup: `x` of `inputs` finite values, `y` of `outputs` values.
+fn check_output(what: &str, y: &[f64], inputs: usize, x: &[f64], outputs: usize) -> Result<()> {
+    check_vector("x", x, inputs)?;
+    if y.len() != outputs {
+        return Err(Error::Dimension { what: what.into(), expected: outputs, found: y.len() });
+    }
+    Ok(())
+}
+
+/// `y += Σ b_i w_i` over the active `(address, b_i)` pairs (each address the first of `y.len()`
+/// consecutive weights).
+fn weighted_output(weights: &[f64], active: &[(usize, f64)], y: &mut [f64]) {
+    let m = y.len();
+    for &(a, b) in active {
+        for (o, w) in y.iter_mut().zip(&weights[a..a + m]) {
+            *o += b * w;
+        }
+    }
+}
+
+/// One normalised LMS step towards `target` over the active `(address, b_i)` pairs:
+/// `w_i += β e b_i / Σ b_j²` per output, which removes the fraction β of the error at this
+/// input. Returns the largest |error| before the step.
+fn normalised_lms(weights: &mut [f64], active: &[(usize, f64)], target: &[f64], rate: f64) -> f64 {
+    let norm: f64 = active.iter().map(|(_, b)| b * b).sum();
+    let mut largest = 0.0f64;
+    for (o, t) in target.iter().enumerate() {
+        let y: f64 = active.iter().map(|&(a, b)| b * weights[a + o]).sum();
+        let e = t - y;
+        largest = largest.max(e.abs());
+        let step = rate * e / norm;
+        for &(a, b) in active {
+            weights[a + o] += step * b;
+        }
+    }
+    largest
 }
 
 /// The mix of splitmix64: a well-spread 64-bit hash step.
@@ -167,7 +205,7 @@ impl Cmac {
             outputs,
             learning_rate,
             weights: vec![0.0; total],
-            active: vec![0; tilings],
+            active: vec![(0, 1.0); tilings],
             quantised: vec![0; d],
         })
     }
@@ -206,7 +244,7 @@ impl Cmac {
                     (h % size as u64) as usize
                 }
             };
-            self.active[k] = address * self.outputs;
+            self.active[k] = (address * self.outputs, 1.0);
         }
         true
     }
@@ -218,21 +256,10 @@ impl Cmac {
     /// [`Error::Dimension`] for wrong lengths, [`Error::NotFinite`] naming a NaN or infinite
     /// input.
     pub fn predict(&mut self, x: &[f64], y: &mut [f64]) -> Result<()> {
-        check_vector("x", x, self.lower.len())?;
-        if y.len() != self.outputs {
-            return Err(Error::Dimension {
-                what: "y".into(),
-                expected: self.outputs,
-                found: y.len(),
-            });
-        }
+        check_output("y", y, self.lower.len(), x, self.outputs)?;
         y.fill(0.0);
         if self.activate(x) {
-            for &a in &self.active {
-                for (o, w) in y.iter_mut().zip(&self.weights[a..a + self.outputs]) {
-                    *o += w;
-                }
-            }
+            weighted_output(&self.weights, &self.active, y);
         }
         Ok(())
     }
@@ -249,17 +276,8 @@ impl Cmac {
         if !self.activate(x) {
             return Ok(0.0);
         }
-        let step = self.learning_rate / self.tilings as f64;
-        let mut largest = 0.0f64;
-        for (o, t) in target.iter().enumerate() {
-            let y: f64 = self.active.iter().map(|&a| self.weights[a + o]).sum();
-            let e = t - y;
-            largest = largest.max(e.abs());
-            for &a in &self.active {
-                self.weights[a + o] += step * e;
-            }
-        }
-        Ok(largest)
+        // With every active weight 1, the normalised step β e / Σ 1² is β e / ρ.
+        Ok(normalised_lms(&mut self.weights, &self.active, target, self.learning_rate))
     }
 }
 
@@ -401,21 +419,10 @@ impl BSplineNetwork {
     /// [`Error::Dimension`] for wrong lengths, [`Error::NotFinite`] naming a NaN or infinite
     /// input.
     pub fn predict(&mut self, x: &[f64], y: &mut [f64]) -> Result<()> {
-        check_vector("x", x, self.lower.len())?;
-        if y.len() != self.outputs {
-            return Err(Error::Dimension {
-                what: "y".into(),
-                expected: self.outputs,
-                found: y.len(),
-            });
-        }
+        check_output("y", y, self.lower.len(), x, self.outputs)?;
         y.fill(0.0);
         if self.activate(x) {
-            for &(a, b) in &self.active {
-                for (o, w) in y.iter_mut().zip(&self.weights[a..a + self.outputs]) {
-                    *o += b * w;
-                }
-            }
+            weighted_output(&self.weights, &self.active, y);
         }
         Ok(())
     }
@@ -432,18 +439,7 @@ impl BSplineNetwork {
         if !self.activate(x) {
             return Ok(0.0);
         }
-        let norm: f64 = self.active.iter().map(|(_, b)| b * b).sum();
-        let mut largest = 0.0f64;
-        for (o, t) in target.iter().enumerate() {
-            let y: f64 = self.active.iter().map(|&(a, b)| b * self.weights[a + o]).sum();
-            let e = t - y;
-            largest = largest.max(e.abs());
-            let step = self.learning_rate * e / norm;
-            for &(a, b) in &self.active {
-                self.weights[a + o] += step * b;
-            }
-        }
-        Ok(largest)
+        Ok(normalised_lms(&mut self.weights, &self.active, target, self.learning_rate))
     }
 }
 

@@ -17,6 +17,10 @@ pub use linkwork_dynamics as dynamics;
 /// Forward kinematics, Jacobians, singularities, inverse kinematics (closed-form and numerical)
 /// and workspaces. See [`linkwork_kinematics`].
 pub use linkwork_kinematics as kinematics;
+/// Simulated hardware on rapier: a model as a reduced-coordinate multibody with contacts, a
+/// ground and objects, behind the control crate's `System`. See [`linkwork_sim`].
+#[cfg(feature = "sim")]
+pub use linkwork_sim as sim;
 /// Trajectory generation (lectures 6–7): trapezoidal profiles synchronised across joints,
 /// polynomials, splines and B-splines, Bézier curves, jerk-limited motion, time-optimal path
 /// parameterisation under velocity, acceleration and torque limits, Cartesian lines, arcs and

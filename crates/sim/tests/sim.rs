@@ -1,0 +1,13 @@
+//! linkwork-sim's tests, in one binary (rapier is heavy to link): free motion against
+//! linkwork-dynamics, the applied generalised forces against RNEA, contacts, drives, sensors,
+//! determinism and the controllers of linkwork-control on the simulated hardware.
+#![allow(missing_docs, clippy::unwrap_used, clippy::print_stdout)]
+
+#[path = "sim/actuation.rs"]
+mod actuation;
+#[path = "sim/contacts.rs"]
+mod contacts;
+#[path = "sim/control.rs"]
+mod control;
+#[path = "sim/free_motion.rs"]
+mod free_motion;

@@ -33,6 +33,12 @@ pub trait Controller {
     /// # Errors
     /// A failure (a tolerance exceeded, a NaN); the manager stops the tick and reports it.
     fn update(&mut self, t: f64, period: f64, state: &[f64], command: &mut [f64]) -> Result<()>;
+    /// Whether the last `update` produced fresh commands (default: always). A controller whose
+    /// commands did not arrive (a stalled process, a lost link) says `false`, and the watchdog
+    /// ages its commands as if it had not run.
+    fn fresh(&self) -> bool {
+        true
+    }
 }
 
 /// The watchdog's hold: when an active controller's command is older than `stale_ticks`
@@ -296,6 +302,10 @@ impl<S: System> ControllerManager<S> {
                 &slot.state_buffer,
                 &mut slot.command_buffer,
             )?;
+            report.updates += 1;
+            if !slot.controller.fresh() {
+                continue;
+            }
             let commands = self.hardware.commands_mut();
             for (h, c) in slot.commands.iter().zip(&slot.command_buffer) {
                 commands.set(*h, *c);
@@ -306,7 +316,6 @@ impl<S: System> ControllerManager<S> {
                     claim.hold = None;
                 }
             }
-            report.updates += 1;
         }
         if let Some(w) = self.watchdog {
             report.held = self.hold_stale(k, w);

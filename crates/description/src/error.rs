@@ -249,6 +249,15 @@ pub enum Error {
         limit: u64,
     },
 
+    /// A mesh file that cannot be used: an unsupported format, unreadable, malformed.
+    #[error("mesh {path}: {reason}")]
+    Mesh {
+        /// The file.
+        path: String,
+        /// What is wrong (and, for a format, what would do).
+        reason: String,
+    },
+
     /// A `.xacro` file (or a URDF still containing xacro macros) was given.
     #[error(
         "{file}: this is a xacro file; expand it into plain URDF first, e.g. \

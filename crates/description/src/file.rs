@@ -11,14 +11,11 @@ use crate::error::{Error, Result};
 /// or batch input in use (example-robot-data's largest URDF is 0.6 MB).
 pub const DEFAULT_MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
 
-/// The text of the file at `path`, if it is a regular file of at most `max_bytes` bytes holding
-/// UTF-8. A leading byte-order mark (U+FEFF, as some Windows editors write) is dropped.
+/// The bytes of the file at `path`, if it is a regular file of at most `max_bytes` bytes.
 ///
 /// # Errors
-/// [`Error::Io`] if the file cannot be opened or read or is not UTF-8; [`Error::NotAFile`] for a
-/// directory, FIFO, socket or device; [`Error::FileTooLarge`] above `max_bytes` (also when the
-/// size is only found while reading, as for files of `/proc`).
-pub fn read_text_file(path: &Path, max_bytes: u64) -> Result<String> {
+/// As [`read_text_file`], without the UTF-8 check.
+pub fn read_file_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
     let shown = || path.display().to_string();
     let io =
         |e: std::io::Error| Error::Io { path: shown(), message: format!("cannot be read: {e}") };
@@ -37,6 +34,19 @@ pub fn read_text_file(path: &Path, max_bytes: u64) -> Result<String> {
     if read > max_bytes {
         return Err(Error::FileTooLarge { path: shown(), bytes: read, limit: max_bytes });
     }
+    Ok(bytes)
+}
+
+/// The text of the file at `path`, if it is a regular file of at most `max_bytes` bytes holding
+/// UTF-8. A leading byte-order mark (U+FEFF, as some Windows editors write) is dropped.
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be opened or read or is not UTF-8; [`Error::NotAFile`] for a
+/// directory, FIFO, socket or device; [`Error::FileTooLarge`] above `max_bytes` (also when the
+/// size is only found while reading, as for files of `/proc`).
+pub fn read_text_file(path: &Path, max_bytes: u64) -> Result<String> {
+    let shown = || path.display().to_string();
+    let bytes = read_file_bytes(path, max_bytes)?;
     let mut text = String::from_utf8(bytes)
         .map_err(|e| Error::Io { path: shown(), message: format!("not UTF-8 text: {e}") })?;
     if text.starts_with('\u{feff}') {

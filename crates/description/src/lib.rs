@@ -8,6 +8,7 @@ mod error;
 mod file;
 mod joint;
 mod joint_order;
+mod mesh;
 mod model;
 mod validate;
 
@@ -21,9 +22,10 @@ pub use description::{
     Material, Mesh, Mimic, Origin, RobotDescription, SafetyController, Visual,
 };
 pub use error::{Error, Problem, Result, Warning, WarningKind};
-pub use file::{DEFAULT_MAX_FILE_BYTES, read_text_file};
+pub use file::{DEFAULT_MAX_FILE_BYTES, read_file_bytes, read_text_file};
 pub use joint::{JointAxis, JointKind};
 pub use joint_order::JointOrder;
+pub use mesh::{MAX_MESH_VERTICES, read_mesh_vertices};
 pub use model::{
     Frame, FrameKind, JointModel, LIMIT_TOLERANCE, LimitViolation, Loaded, MimicJoint, Model,
     RootJoint,

@@ -261,6 +261,47 @@ impl RapierSystem {
         &self.contacts
     }
 
+    /// The names of the bodies that contacts name, for a [`Recorder`](crate::Recorder).
+    pub fn owner_names(&self) -> crate::OwnerNames {
+        crate::OwnerNames {
+            robot: self.robot.bodies.iter().map(|b| b.name.clone()).collect(),
+            objects: self.objects.iter().map(|o| o.0.clone()).collect(),
+        }
+    }
+
+    /// Column names of [`contact_forces`](Self::contact_forces): `contact/<body>/force.x|y|z`
+    /// per robot body (model joint order; the base first) and per scene object.
+    pub fn contact_force_columns(&self) -> Vec<String> {
+        let bodies = self.robot.bodies.iter().map(|b| b.name.as_str());
+        let objects = self.objects.iter().map(|o| o.0.as_str());
+        bodies
+            .chain(objects)
+            .flat_map(|b| ["x", "y", "z"].map(|a| format!("contact/{b}/force.{a}")))
+            .collect()
+    }
+
+    /// The total contact force on each robot body and scene object over the last physics step
+    /// (N, world; 3 per body, in the order of
+    /// [`contact_force_columns`](Self::contact_force_columns)) into `out`.
+    ///
+    /// # Panics
+    /// If `out` has not 3 × (bodies + objects) entries.
+    pub fn contact_forces(&self, out: &mut [f64]) {
+        let robot = self.robot.bodies.len();
+        assert_eq!(out.len(), 3 * (robot + self.objects.len()), "contact_forces: out's length");
+        out.fill(0.0);
+        for c in &self.contacts {
+            let slot = match c.on {
+                Owner::Robot(i) => i,
+                Owner::Object(i) => robot + i,
+                Owner::Ground => continue,
+            };
+            for (o, f) in out[3 * slot..3 * slot + 3].iter_mut().zip(c.force.iter()) {
+                *o += f;
+            }
+        }
+    }
+
     /// The name of a contact's body.
     pub fn owner_name(&self, owner: Owner) -> &str {
         match owner {

@@ -74,8 +74,20 @@ impl RapierSystem {
         }
     }
 
-    /// The first robot body or object whose state is not finite or out of the world.
+    /// The first robot body or object whose state is not finite or out of the world, or joint
+    /// moving faster than [`WORLD_BOUND`] (rad/s or m/s).
     fn instability(&self) -> Option<(String, &'static str)> {
+        let mb = self.robot.multibody.and_then(|i| self.physics.multibody_joints.get_multibody(i));
+        if let Some(mb) = mb {
+            let v = mb.generalized_velocity();
+            for j in &self.robot.joints {
+                let x = v[j.dof];
+                if !x.is_finite() || x.abs() > WORLD_BOUND {
+                    let body = self.robot.bodies[j.model_joint].name.clone();
+                    return Some((body, "moves its joint faster than 1e6 rad/s or m/s"));
+                }
+            }
+        }
         let robot = self.robot.bodies.iter().skip(1).map(|b| (b.name.as_str(), b.handle));
         let objects = self.objects.iter().map(|o| (o.0.as_str(), o.1));
         for (name, handle) in robot.chain(objects) {

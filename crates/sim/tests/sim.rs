@@ -9,5 +9,9 @@ mod actuation;
 mod contacts;
 #[path = "sim/control.rs"]
 mod control;
+#[path = "sim/faults.rs"]
+mod faults;
 #[path = "sim/free_motion.rs"]
 mod free_motion;
+#[path = "sim/record.rs"]
+mod record;

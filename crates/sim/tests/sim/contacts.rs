@@ -89,3 +89,178 @@ fn friction_opposes_sliding_at_mu_n() {
     let effective = -f.x / f.z;
     assert!((0.85 * mu..=1.0 * mu).contains(&effective), "effective μ {effective}");
 }
+
+/// Mesh collision shapes enter as the convex hull of the file's vertices (read by the loader
+/// the caller gives; the library reads no files): the block (a unit-cube STL scaled to 0.2 m)
+/// lands with its centre 0.1 m above the ground, the cylinder foot (0.3 m along z) 0.15 m;
+/// without a loader the mesh is left out, listed, and the block falls through.
+#[test]
+fn mesh_and_cylinder_collisions_land_on_the_ground() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mesh_slider.urdf");
+    let model =
+        linkwork_description::urdf::read_urdf_file(&path, &UrdfOptions::default()).unwrap().model;
+    let land = |loader: bool| {
+        let mut b = RapierSystem::builder(model.clone()).ground(Ground::default());
+        if loader {
+            b = b.mesh_loader(Box::new(|p, s| linkwork_description::read_mesh_vertices(p, s).ok()));
+        }
+        let mut sim = b.build().unwrap();
+        settle(&mut sim, 1500);
+        let z = |l: &str| sim.link_pose(l).unwrap().translation.z;
+        (
+            z("block"),
+            z("foot"),
+            sim.skipped_meshes().to_vec(),
+            sim.link_contact_wrench("block").unwrap(),
+        )
+    };
+    let (block, foot, skipped, (force, _)) = land(true);
+    println!(
+        "block at z = {block:.4}, foot at z = {foot:.4}, contact force on the block {force:?}"
+    );
+    assert!(skipped.is_empty(), "{skipped:?}");
+    assert!((block - 0.1).abs() < 3e-3, "{block}");
+    assert!((foot - 0.15).abs() < 3e-3, "{foot}");
+    assert!((force.z - 2.0 * 9.81).abs() < 0.02 * 2.0 * 9.81, "{force:?}");
+    let (block, _, skipped, _) = land(false);
+    assert_eq!(skipped, vec!["block: cube_binary.stl".to_owned()]);
+    assert!(block < -1.0, "{block}");
+}
+
+/// The 12-DoF biped on a floating base, its joints held at zero by the position drives, stands
+/// on the ground: its weight on its feet, the CoP of the foot contacts (from the points, and
+/// from the feet's contact wrench sensors as a controller would see them) inside the feet.
+#[test]
+fn a_standing_biped_has_its_cop_inside_its_feet() {
+    let model = robots::load("biped", &UrdfOptions::floating()).unwrap().model;
+    let q0 = model.neutral();
+    let sole = model.frame_pose_at(&q0, model.frame_index("l_sole").unwrap()).translation.z;
+    let mut sim = RapierSystem::builder(model.clone())
+        .base_pose(Pose::translation_xyz(0.0, 0.0, -sole + 0.002))
+        .ground(Ground::default())
+        .contact_sensor("l_foot")
+        .contact_sensor("r_foot")
+        .build()
+        .unwrap();
+    let names = sim.command_interface_names();
+    let active: Vec<bool> = names.iter().map(|n| n.ends_with("/position")).collect();
+    sim.command_modes_changed(&active).unwrap();
+    let command = vec![0.0; names.len()];
+    for _ in 0..1500 {
+        sim.write(0.0, 1e-3, &command, &active).unwrap();
+    }
+    let states = sim.state_interface_names();
+    let mut values = vec![0.0; states.len()];
+    sim.read(1.5, 1e-3, &mut values).unwrap();
+    let at = |n: &str| values[states.iter().position(|s| s == n).unwrap()];
+    // The base stands still at its height.
+    let base_z = at("root_joint/position.z");
+    assert!((base_z - (-sole)).abs() < 5e-3, "{base_z} vs {}", -sole);
+    assert!(at("root_joint/linear_velocity.z").abs() < 1e-2);
+    // Weight on the feet.
+    let feet: Vec<_> = sim.contacts().iter().filter(|c| c.by == Owner::Ground).collect();
+    let fz: f64 = feet.iter().map(|c| c.force.z).sum();
+    let weight = model.total_mass() * 9.81;
+    assert!((fz - weight).abs() < 0.02 * weight, "{fz} vs {weight}");
+    let on_feet: Vec<&str> = feet.iter().map(|c| sim.owner_name(c.on)).collect();
+    assert!(on_feet.iter().all(|n| *n == "l_foot" || *n == "r_foot"), "{on_feet:?}");
+    // CoP from the points.
+    let cop = feet.iter().fold(Vector3::zeros(), |s, c| s + c.point * c.force.z) / fz;
+    // CoP from the two wrench sensors (link axes, about the link origins): back to the world.
+    let mut from_sensors = Vector3::zeros();
+    let mut total = 0.0;
+    for foot in ["l_foot", "r_foot"] {
+        let pose = sim.link_pose(foot).unwrap();
+        let f = pose.rotation
+            * Vector3::new(
+                at(&format!("{foot}/force.x")),
+                at(&format!("{foot}/force.y")),
+                at(&format!("{foot}/force.z")),
+            );
+        let t = pose.rotation
+            * Vector3::new(
+                at(&format!("{foot}/torque.x")),
+                at(&format!("{foot}/torque.y")),
+                at(&format!("{foot}/torque.z")),
+            );
+        // On the ground plane z = 0: p_x = o_x + (−o_z f_x − τ_y) / f_z, p_y = o_y + (τ_x − o_z f_y) / f_z.
+        let o = pose.translation;
+        let p = Vector3::new(o.x + (-o.z * f.x - t.y) / f.z, o.y + (t.x - o.z * f.y) / f.z, 0.0);
+        from_sensors += p * f.z;
+        total += f.z;
+    }
+    from_sensors /= total;
+    // The support polygon's bounding box: the contact points.
+    let (lo, hi) = feet.iter().fold(
+        (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), c| (lo.inf(&c.point), hi.sup(&c.point)),
+    );
+    println!(
+        "biped: {} contact points, Σf_z = {fz:.3} N (weight {weight:.3}), CoP {:.4?} (sensors {:.4?}), feet span x {:.3}…{:.3}, y {:.3}…{:.3}",
+        feet.len(),
+        cop.as_slice(),
+        from_sensors.as_slice(),
+        lo.x,
+        hi.x,
+        lo.y,
+        hi.y
+    );
+    assert!(feet.len() >= 8);
+    assert!((cop.xy() - from_sensors.xy()).norm() < 2e-3, "{cop:?} {from_sensors:?}");
+    for p in [cop, from_sensors] {
+        assert!(p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y, "{p:?}");
+    }
+}
+
+/// The PUMA 560, on position drives, swings its forearm (horizontal at 0.65 m) across a table
+/// and pushes the box standing on it: the box moves and comes to rest on the table.
+#[test]
+fn the_puma_pushes_a_box_across_a_table() {
+    let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
+    let table = SceneObject::fixed(
+        "table",
+        Shape::Box { size: [0.5, 1.0, 0.1] },
+        Pose::translation_xyz(0.75, 0.2, 0.5),
+    );
+    let parcel = SceneObject::free(
+        "box",
+        Shape::Box { size: [0.1, 0.1, 0.1] },
+        Pose::translation_xyz(0.7, 0.25, 0.6),
+        0.5,
+    );
+    let mut sim = RapierSystem::builder(model)
+        .ground(Ground::default())
+        .object(table)
+        .object(parcel)
+        .build()
+        .unwrap();
+    let mut q = [-0.3, 0.0, -1.57, 0.0, 0.0, 0.0];
+    sim.set_joint_state(&q, &[0.0; 6]).unwrap();
+    let names = sim.command_interface_names();
+    let active: Vec<bool> = names.iter().map(|n| n.ends_with("/position")).collect();
+    sim.command_modes_changed(&active).unwrap();
+    let mut command = vec![0.0; names.len()];
+    let start = sim.object_pose("box").unwrap().translation;
+    let mut touched = false;
+    for k in 0..3000 {
+        // Joint 1 from −0.3 to 0.6 rad over 2 s, then held.
+        q[0] = -0.3 + 0.9 * (k as f64 / 2000.0).min(1.0);
+        for (j, x) in q.iter().enumerate() {
+            command[3 * j] = *x;
+        }
+        sim.write(k as f64 * 1e-3, 1e-3, &command, &active).unwrap();
+        touched |= sim
+            .contacts()
+            .iter()
+            .any(|c| c.on == Owner::Object(1) && matches!(c.by, Owner::Robot(_)));
+    }
+    let end = sim.object_pose("box").unwrap().translation;
+    let moved = (end - start).xy().norm();
+    println!("box pushed from {:.3?} to {:.3?}: {moved:.3} m", start.as_slice(), end.as_slice());
+    assert!(touched, "the arm never touched the box");
+    assert!(moved > 0.05, "{moved}");
+    // Still on the table top (z = 0.55 + half its size), at rest.
+    assert!((end.z - 0.6).abs() < 0.01, "{end:?}");
+    assert!(sim.object_velocity("box").unwrap().norm() < 1e-2);
+}

@@ -41,7 +41,7 @@ pub(crate) enum Law {
 }
 
 impl Law {
-    fn law(self) -> JointLaw {
+    pub(crate) fn law(self) -> JointLaw {
         match self {
             Law::Pd => JointLaw::Pd,
             Law::Pdg => JointLaw::PdGravity,
@@ -51,7 +51,7 @@ impl Law {
         }
     }
 
-    fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Law::Pd => "pd",
             Law::Pdg => "pdg",

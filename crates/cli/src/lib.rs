@@ -16,6 +16,8 @@ mod geometry_cmd;
 mod input;
 mod kinematics_cmd;
 mod plot;
+mod scene;
+mod sim_cmd;
 mod stream;
 mod traj_cmd;
 
@@ -72,6 +74,10 @@ enum Command {
     /// spec on the robot's forward-dynamics plant, with optional model error, payload, encoders
     /// and delay: tracking errors and torques per joint.
     Control(control_cmd::ControlArgs),
+    /// The same controllers on simulated hardware: rapier (contacts, a scene of objects, a
+    /// floating base) or the forward-dynamics plant, with injected faults, the watchdog and a
+    /// recording of every tick.
+    Sim(sim_cmd::SimArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -108,6 +114,7 @@ where
         Command::Dynamics(args) => dynamics_cmd::dynamics(args, out),
         Command::Traj(args) => traj_cmd::traj(args, out),
         Command::Control(args) => control_cmd::control(args, out),
+        Command::Sim(args) => sim_cmd::sim(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

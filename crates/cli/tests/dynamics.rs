@@ -218,3 +218,79 @@ fn control_runs_the_joint_laws_on_the_plant_and_refuses_bad_input() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("3 coordinates") && e.contains("joint1, joint2"), "{e}");
 }
+
+/// `linkwork sim`: computed torque on rapier as on the dynamics plant (within 2×), a scene with
+/// objects on the ground, faults and the watchdog, the recording, and bad input.
+#[test]
+fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
+    let sine = temp_file(
+        "sim_sine.json",
+        r#"{"generator": "sinusoid", "center": [0.3, 0.6], "amplitude": [0.8, 0.6],
+            "frequency": [3.141592653589793, 6.283185307179586], "duration": 2}"#,
+    );
+    let scene = temp_file(
+        "scene.json",
+        r#"{"base": {"xyz": [0, 0, 1.2]}, "ground": {"friction": 0.7},
+            "objects": [{"name": "crate", "shape": {"box": [0.2, 0.2, 0.2]}, "xyz": [0.6, 0, 0.5], "mass": 1}]}"#,
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec!["sim", "arm2", "--reference", sine.as_str(), "--json"];
+        args.extend_from_slice(extra);
+        json(&linkwork(&args))
+    };
+    let rms = |doc: &serde_json::Value| -> Vec<f64> {
+        doc["rms_error"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    let rapier = run(&["--scene", &scene]);
+    let dynamics = run(&["--backend", "dynamics"]);
+    assert_eq!(rapier["backend"], "rapier");
+    assert_eq!(rapier["ticks"], 2000);
+    let (a, b) = (rms(&rapier), rms(&dynamics));
+    assert!(a.iter().zip(&b).all(|(a, b)| *a <= 2.0 * b && *a < 1e-3), "{a:?} {b:?}");
+    let contacts = rapier["contacts"].as_array().unwrap();
+    assert!(contacts.iter().any(|c| c["on"] == "crate" && c["by"] == "ground"), "{contacts:?}");
+    // The controller's commands stop at 1 s: the watchdog holds two commands a tick after 10.
+    let stalled = run(&["--fault", "stall@1", "--fault", "stuck:joint1/position=0.3@0.5+0.01"]);
+    assert_eq!(stalled["stalled_at"], 1000);
+    assert_eq!(stalled["watchdog_held"], 2 * (2000 - 1010));
+    assert_eq!(stalled["faults"][0]["kind"], "stuck");
+    assert_eq!(stalled["faults"][0]["active_ticks"], 10);
+    // A record of every tick.
+    let record = std::env::temp_dir().join(format!("linkwork_sim_{}.csv", std::process::id()));
+    let record = record.to_str().unwrap();
+    let doc = run(&["--scene", &scene, "--record", record, "--duration", "0.5"]);
+    assert_eq!(doc["record"], record);
+    let text = std::fs::read_to_string(record).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "t");
+    assert!(header.contains(&"contact/crate/force.z") && header.contains(&"command/joint1/effort"));
+    assert_eq!(lines.count(), 500);
+    assert!(!std::path::Path::new(&format!("{record}.partial")).exists());
+    let _ = std::fs::remove_file(record);
+    // Bad input, each one line naming what is wrong.
+    let fails = |extra: &[&str], what: &str| {
+        let mut args = vec!["sim", "arm2", "--reference", sine.as_str()];
+        args.extend_from_slice(extra);
+        let out = linkwork(&args);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(what), "{extra:?}: {e}");
+    };
+    let unknown_key = temp_file("bad_scene.json", r#"{"ground": {"frction": 1}}"#);
+    let huge =
+        temp_file("huge_scene.json", r#"{"objects": [{"name": "a", "shape": {"sphere": 1e999}}]}"#);
+    let negative = temp_file(
+        "neg_scene.json",
+        r#"{"objects": [{"name": "a", "shape": {"box": [1, 1, -1]}}]}"#,
+    );
+    fails(&["--scene", &unknown_key], "unknown field `frction`");
+    fails(&["--scene", &huge], "huge_scene.json");
+    fails(&["--scene", &negative], "size.z must be positive");
+    fails(&["--substeps", "0"], "--substeps");
+    fails(&["--fault", "dropout:joint9/position@1"], "joint9/position");
+    fails(&["--fault", "melt@1"], "unknown fault");
+    fails(&["--backend", "dynamics", "--scene", &scene], "needs contacts");
+    fails(&["--floating", "--backend", "dynamics"], "fixed-base");
+}

@@ -211,6 +211,12 @@ impl<S: System> FaultInjector<S> {
         &mut self.inner
     }
 
+    /// The inner system's state at the last read, before the faults.
+    pub fn true_state(&self) -> &[f64] {
+        let newest = (self.head + self.depth - 1) % self.depth;
+        &self.history[newest * self.width..(newest + 1) * self.width]
+    }
+
     /// The faults and what each did so far.
     pub fn effects(&self) -> impl Iterator<Item = (&Fault, FaultEffect)> {
         self.faults.iter().map(|(f, _)| f).zip(self.effects.iter().copied())

@@ -1,0 +1,646 @@
+//! `linkwork sim ROBOT [--floating] --controller … --reference SPEC.json [--duration T]
+//! [--backend rapier|dynamics] [--scene SCENE.json] [--fault SPEC]… [--record FILE] [--svg FILE]
+//! [--json]`: a joint-space controller on simulated hardware — rapier (contacts, a scene) or the
+//! contact-free forward-dynamics plant — with injected faults and the controller manager's
+//! watchdog, a recording of every tick, tracking errors, torques, contacts and faults.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use linkwork::control::{
+    ControllerManager, DynamicsSystem, Hardware, JointController, JointGains, System, Watchdog,
+    interface_name,
+};
+use linkwork::description::{RootJoint, read_mesh_vertices};
+use linkwork::sim::{
+    ContactPoint, Fault, FaultInjector, Owner, OwnerNames, RapierSystem, RecordFormat, Recorder,
+    Stalled, Window,
+};
+use serde::Serialize;
+
+use crate::control_cmd::Law;
+use crate::description_cmd::load_robot;
+use crate::format;
+use crate::plot::{Panel, svg};
+use crate::scene::{Scene, read_scene};
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BackendKind {
+    /// rapier: a reduced-coordinate multibody with contacts, the ground and the scene.
+    Rapier,
+    /// linkwork-control's forward-dynamics plant (ABA, RK4): fixed base, no contacts.
+    Dynamics,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct SimArgs {
+    /// A built-in robot name or a URDF file.
+    robot: String,
+    /// The robot stands on a free-flyer base (rapier backend): legged robots, humanoids.
+    #[arg(long)]
+    floating: bool,
+    /// The joint-space law (its model is the fixed-base robot).
+    #[arg(long, value_enum, default_value = "ctc")]
+    controller: Law,
+    /// The reference: a `linkwork traj` spec (JSON, docs/cli.md), one coordinate per moving
+    /// joint, in the model's joint order.
+    #[arg(long)]
+    reference: PathBuf,
+    /// How long to run (s); default: the reference's duration.
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Control rate (Hz).
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+    rate: f64,
+    /// Physics steps per control period.
+    #[arg(long, default_value_t = 1)]
+    substeps: usize,
+    /// Natural frequency ω_n of the gains (rad/s).
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    omega: f64,
+    /// Damping ratio ζ of the PD gains.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    zeta: f64,
+    /// The simulator.
+    #[arg(long, value_enum, default_value = "rapier")]
+    backend: BackendKind,
+    /// The scene (JSON, docs/cli.md): base pose, ground, objects. Default: the ground at z = 0.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// A fault (repeatable), times in s: `dropout:STATE@T+D`, `stuck:STATE=VALUE@T+D`,
+    /// `latency:TICKS@T+D`, `saturation:JOINT=LIMIT@T+D`, `stall@T` (the controller's commands
+    /// stop arriving); `+D` omitted: until the end.
+    #[arg(long = "fault")]
+    faults: Vec<String>,
+    /// Ticks a command may be old before the watchdog holds the joint (0: no watchdog).
+    #[arg(long, default_value_t = 10)]
+    watchdog: u64,
+    /// Record every tick (states, commands, contact forces) to this file: `.csv`, or `.jsonl`
+    /// for JSON lines with the contact points.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Draw reference, actual, error and torque per joint into this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+/// The most ticks one run may take (10⁷).
+const MAX_TICKS: f64 = 1e7;
+
+/// A parsed `--fault`: a hardware fault, or the controller's stall at a tick.
+enum FaultSpec {
+    Hardware(Fault),
+    Stall(u64),
+}
+
+/// Parses `KIND[:ARGS]@T[+D]` at `rate` (Hz) into ticks.
+fn parse_fault(spec: &str, rate: f64) -> Result<FaultSpec> {
+    let bad = |why: &str| {
+        anyhow::anyhow!(
+            "--fault {spec:?}: {why}; expected dropout:STATE@T+D, stuck:STATE=VALUE@T+D, \
+             latency:TICKS@T+D, saturation:JOINT=LIMIT@T+D or stall@T (times in s)"
+        )
+    };
+    let (what, when) = spec.rsplit_once('@').ok_or_else(|| bad("no @TIME"))?;
+    let (start, length) = match when.split_once('+') {
+        Some((s, d)) => (s, Some(d)),
+        None => (when, None),
+    };
+    let seconds = |x: &str, name: &str| -> Result<f64> {
+        let v: f64 =
+            x.trim().parse().map_err(|_| bad(&format!("{name} \"{x}\" is not a number")))?;
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad(&format!("{name} must be ≥ 0 and finite (s), got {v}")));
+        }
+        Ok(v)
+    };
+    let start = (seconds(start, "the start")? * rate).round() as u64;
+    let ticks = match length {
+        Some(d) => ((seconds(d, "the duration")? * rate).round() as u64).max(1),
+        None => u64::MAX,
+    };
+    let window = Window { start, ticks };
+    let (kind, args) = what.split_once(':').unwrap_or((what, ""));
+    let value = |x: &str, name: &str| -> Result<f64> {
+        x.trim().parse().map_err(|_| bad(&format!("{name} \"{x}\" is not a number")))
+    };
+    Ok(FaultSpec::Hardware(match kind {
+        "dropout" if !args.is_empty() => Fault::Dropout { state: args.to_owned(), window },
+        "stuck" => {
+            let (state, v) = args.split_once('=').ok_or_else(|| bad("stuck needs STATE=VALUE"))?;
+            Fault::Stuck { state: state.to_owned(), value: value(v, "the value")?, window }
+        }
+        "latency" => {
+            let n: usize = args.trim().parse().map_err(|_| bad("latency needs a tick count"))?;
+            Fault::LatencySpike { ticks: n, window }
+        }
+        "saturation" => {
+            let (joint, v) =
+                args.split_once('=').ok_or_else(|| bad("saturation needs JOINT=LIMIT"))?;
+            Fault::Saturation { joint: joint.to_owned(), limit: value(v, "the limit")?, window }
+        }
+        "stall" if args.is_empty() => return Ok(FaultSpec::Stall(start)),
+        _ => return Err(bad(&format!("unknown fault \"{what}\""))),
+    }))
+}
+
+/// What the loop needs from a simulator beyond [`System`]: its contacts.
+pub(crate) trait Backend: System {
+    /// The contact points of the last step.
+    fn contacts(&self) -> &[ContactPoint] {
+        &[]
+    }
+    /// The names of contacts' bodies.
+    fn names(&self) -> OwnerNames {
+        OwnerNames::default()
+    }
+    /// Contact-force columns and their values (see `RapierSystem::contact_forces`).
+    fn force_columns(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn forces(&self, out: &mut [f64]) {
+        let _ = out;
+    }
+}
+
+impl Backend for DynamicsSystem {}
+
+impl Backend for RapierSystem {
+    fn contacts(&self) -> &[ContactPoint] {
+        RapierSystem::contacts(self)
+    }
+    fn names(&self) -> OwnerNames {
+        self.owner_names()
+    }
+    fn force_columns(&self) -> Vec<String> {
+        self.contact_force_columns()
+    }
+    fn forces(&self, out: &mut [f64]) {
+        self.contact_forces(out);
+    }
+}
+
+#[derive(Serialize, Default)]
+struct ContactSummary {
+    on: String,
+    by: String,
+    /// Ticks with at least one contact point of the pair.
+    ticks: u64,
+    /// The largest force of one point (N).
+    max_force: f64,
+    #[serde(skip)]
+    last: Option<u64>,
+}
+
+#[derive(Serialize)]
+struct FaultSummary {
+    kind: &'static str,
+    target: String,
+    start_tick: u64,
+    active_ticks: u64,
+    changed: u64,
+}
+
+#[derive(Serialize)]
+struct Output {
+    robot: String,
+    backend: &'static str,
+    controller: &'static str,
+    rate: f64,
+    duration: f64,
+    joints: Vec<String>,
+    rms_error: Vec<f64>,
+    max_error: Vec<f64>,
+    max_torque: Vec<f64>,
+    ticks: u64,
+    overruns: u64,
+    contacts: Vec<ContactSummary>,
+    faults: Vec<FaultSummary>,
+    watchdog_held: u64,
+    stalled_at: Option<u64>,
+    record: Option<String>,
+}
+
+/// The recording file: written as `FILE.partial`, renamed to `FILE` when the run ends (also
+/// when it ends in an error: the record keeps every tick before it).
+struct RecordFile {
+    path: PathBuf,
+    partial: PathBuf,
+    recorder: Recorder<std::io::BufWriter<std::fs::File>>,
+}
+
+impl RecordFile {
+    fn create(path: &Path, columns: &[String], names: OwnerNames) -> Result<RecordFile> {
+        let format = match path.extension().and_then(|e| e.to_str()) {
+            Some("csv") => RecordFormat::Csv,
+            Some("jsonl" | "ndjson") => RecordFormat::JsonLines,
+            _ => bail!("--record {}: give a .csv or .jsonl file", path.display()),
+        };
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let file = std::fs::File::create(&partial)
+            .with_context(|| format!("cannot create {}", partial.display()))?;
+        let recorder = Recorder::new(std::io::BufWriter::new(file), format, columns, names, 500)?;
+        Ok(RecordFile { path: path.to_owned(), partial, recorder })
+    }
+
+    /// Writes what is pending and renames the file into place; returns the rows.
+    fn finish(self) -> Result<u64> {
+        let done = self.recorder.finish()?;
+        let file = done.writer.into_inner().map_err(|e| anyhow::anyhow!("{}", e.error()))?;
+        file.sync_all().ok();
+        std::fs::rename(&self.partial, &self.path)
+            .with_context(|| format!("cannot rename {} into place", self.partial.display()))?;
+        Ok(done.rows)
+    }
+}
+
+pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
+    for (what, x, positive) in
+        [("--rate", args.rate, true), ("--omega", args.omega, true), ("--zeta", args.zeta, false)]
+    {
+        if !(x.is_finite() && (x > 0.0 || (!positive && x == 0.0))) {
+            bail!("{what} must be {} and finite, got {x}", if positive { "> 0" } else { "≥ 0" });
+        }
+    }
+    if args.substeps == 0 {
+        bail!("--substeps must be at least 1 physics step per control period, got 0");
+    }
+    let root = if args.floating { RootJoint::FreeFlyer } else { RootJoint::Fixed };
+    let loaded = load_robot(&args.robot, root)?;
+    let model = loaded.model;
+    // The controller's model: the fixed-base robot (a floating robot's joints, base held).
+    let controller_model = if args.floating {
+        load_robot(&args.robot, RootJoint::Fixed)?.model
+    } else {
+        model.clone()
+    };
+    let reference = crate::traj_cmd::load_reference(&args.reference)?;
+    let start = reference.sample(0.0);
+    let specs =
+        args.faults.iter().map(|f| parse_fault(f, args.rate)).collect::<Result<Vec<_>>>()?;
+    match args.backend {
+        BackendKind::Rapier => {
+            let scene = match &args.scene {
+                Some(path) => read_scene(path)?,
+                None => Scene::default_scene(),
+            };
+            let mut builder = RapierSystem::builder(model.clone())
+                .substeps(args.substeps)
+                .base_pose(scene.base)
+                .mesh_loader(Box::new(|p, s| read_mesh_vertices(p, s).ok()));
+            if let Some(g) = scene.ground {
+                builder = builder.ground(g);
+            }
+            for o in scene.objects {
+                builder = builder.object(o);
+            }
+            let mut sim = builder.build()?;
+            sim.set_joint_state(start.position.as_slice(), start.velocity.as_slice())
+                .with_context(|| format!("{}: the reference's start", args.reference.display()))?;
+            run(args, &controller_model, sim, specs, out)
+        }
+        BackendKind::Dynamics => {
+            if args.floating {
+                bail!(
+                    "--backend dynamics simulates fixed-base arms; use --backend rapier for --floating"
+                );
+            }
+            if args.scene.is_some() {
+                bail!("a --scene needs contacts: use --backend rapier");
+            }
+            let mut plant = DynamicsSystem::new(model.clone())?
+                .with_integrator(linkwork::control::Integrator::Rk4, args.substeps)?;
+            plant
+                .set_state(start.position.as_slice(), start.velocity.as_slice())
+                .with_context(|| format!("{}: the reference's start", args.reference.display()))?;
+            run(args, &controller_model, plant, specs, out)
+        }
+    }
+}
+
+fn run<B: Backend>(
+    args: &SimArgs,
+    model: &linkwork::description::Model,
+    backend: B,
+    specs: Vec<FaultSpec>,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let reference = crate::traj_cmd::load_reference(&args.reference)?;
+    let joints: Vec<String> =
+        model.joints().iter().filter(|j| j.nv() > 0).map(|j| j.name.clone()).collect();
+    let n = joints.len();
+    if reference.dim() != n {
+        bail!(
+            "{}: the reference has {} coordinates, {} has {n} moving joints ({})",
+            args.reference.display(),
+            reference.dim(),
+            model.name(),
+            joints.join(", ")
+        );
+    }
+    let period = 1.0 / args.rate;
+    let duration = args.duration.unwrap_or_else(|| reference.duration());
+    if !(duration.is_finite() && duration > 0.0) {
+        bail!("--duration must be positive and finite (s), got {duration}");
+    }
+    let ticks = (duration / period).round();
+    if ticks > MAX_TICKS {
+        bail!(
+            "{ticks:.3e} ticks exceed the limit of {MAX_TICKS:e}; use a lower --rate or a shorter --duration"
+        );
+    }
+    if ticks < 1.0 {
+        bail!(
+            "--duration {duration} s is shorter than one period of the {} Hz loop ({period} s)",
+            args.rate
+        );
+    }
+    let ticks = ticks as u64;
+    let mut faults = Vec::new();
+    let mut stall = None;
+    for s in specs {
+        match s {
+            FaultSpec::Hardware(f) => faults.push(f),
+            FaultSpec::Stall(k) => stall = Some(k),
+        }
+    }
+    let system = FaultInjector::new(backend, faults)?;
+    let state_names = system.state_interface_names();
+    let command_names = system.command_interface_names();
+    let index = |names: &[String], j: &str, q: &str| {
+        let want = interface_name(j, q);
+        names
+            .iter()
+            .position(|n| *n == want)
+            .with_context(|| format!("the simulator has no {want}"))
+    };
+    let truth_index =
+        joints.iter().map(|j| index(&state_names, j, "position")).collect::<Result<Vec<_>>>()?;
+    let effort_index =
+        joints.iter().map(|j| index(&state_names, j, "effort")).collect::<Result<Vec<_>>>()?;
+    let mut hw = Hardware::new(system)?;
+    hw.configure()?;
+    hw.activate()?;
+    let mut manager = ControllerManager::new(hw, args.rate)?;
+    if args.watchdog > 0 {
+        manager =
+            manager.with_watchdog(Watchdog { stale_ticks: args.watchdog, kp: 400.0, kd: 40.0 })?;
+    }
+    let gains = match args.controller {
+        Law::Pid | Law::CtcI => JointGains::natural_with_integral(args.omega),
+        _ => JointGains::natural(args.omega, args.zeta),
+    };
+    let controller = JointController::new(
+        args.controller.name(),
+        args.controller.law(),
+        gains,
+        model.clone(),
+        reference,
+    )?;
+    let id = match stall {
+        Some(k) => manager.load(Box::new(Stalled::new(controller, k)), 1)?,
+        None => manager.load(Box::new(controller), 1)?,
+    };
+    manager.activate(id)?;
+    let reference = crate::traj_cmd::load_reference(&args.reference)?;
+    // The recording.
+    let force_columns = manager.hardware().system().inner().force_columns();
+    let mut columns = vec!["t".to_owned()];
+    columns.extend(state_names.iter().cloned());
+    columns.extend(command_names.iter().map(|c| format!("command/{c}")));
+    columns.extend(force_columns.iter().cloned());
+    let mut record = match &args.record {
+        Some(path) => {
+            Some(RecordFile::create(path, &columns, manager.hardware().system().inner().names())?)
+        }
+        None => None,
+    };
+    let mut row = vec![0.0; columns.len()];
+    let names = manager.hardware().system().inner().names();
+    // The loop.
+    let (mut sum, mut max_error, mut max_torque) = (vec![0.0; n], vec![0.0f64; n], vec![0.0f64; n]);
+    let plot = args.svg.is_some();
+    let stride = (ticks / 2000).max(1);
+    let (mut times, mut want, mut got, mut torque) =
+        (Vec::new(), vec![Vec::new(); n], vec![Vec::new(); n], vec![Vec::new(); n]);
+    let mut contacts: BTreeMap<(String, String), ContactSummary> = BTreeMap::new();
+    let mut held = 0u64;
+    let started = Instant::now();
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let mut previous = 0.0;
+    let mut failure = None;
+    let mut done = 0;
+    for k in 0..ticks {
+        if bar.is_none() && k % 256 == 0 && started.elapsed().as_secs_f64() > 1.0 {
+            let b = indicatif::ProgressBar::new(ticks);
+            b.set_position(k);
+            bar = Some(b);
+        }
+        let tick_started = Instant::now();
+        let t = k as f64 * period;
+        match manager.tick_at(t + previous) {
+            Ok(report) => held += report.held as u64,
+            Err(e) => {
+                failure = Some(
+                    anyhow::Error::new(e)
+                        .context(format!("at t = {} s (tick {k})", format::number(t, 6))),
+                );
+                break;
+            }
+        }
+        previous = tick_started.elapsed().as_secs_f64();
+        done = k + 1;
+        let r = reference.sample(t);
+        let system = manager.hardware().system();
+        let truth = system.true_state();
+        for j in 0..n {
+            let q = truth[truth_index[j]];
+            let e = r.position[j] - q;
+            sum[j] += e * e;
+            max_error[j] = max_error[j].max(e.abs());
+            let tau = truth[effort_index[j]];
+            max_torque[j] = max_torque[j].max(tau.abs());
+            if plot && k % stride == 0 {
+                want[j].push(r.position[j]);
+                got[j].push(q);
+                torque[j].push(tau);
+            }
+        }
+        if plot && k % stride == 0 {
+            times.push(t);
+        }
+        let backend = system.inner();
+        for c in backend.contacts() {
+            if matches!(c.on, Owner::Ground) {
+                continue;
+            }
+            let key = (owner(&names, c.on), owner(&names, c.by));
+            let s = contacts.entry(key.clone()).or_default();
+            (s.on, s.by) = key;
+            if s.last != Some(k) {
+                s.ticks += 1;
+                s.last = Some(k);
+            }
+            s.max_force = s.max_force.max(c.force.norm());
+        }
+        if let Some(rec) = &mut record {
+            row[0] = t;
+            let (s, rest) = row[1..].split_at_mut(state_names.len());
+            s.copy_from_slice(manager.hardware().states().values());
+            let (c, f) = rest.split_at_mut(command_names.len());
+            c.copy_from_slice(manager.hardware().commands().values());
+            backend.forces(f);
+            rec.recorder.record(&row, backend.contacts())?;
+        }
+        if let Some(b) = &bar
+            && k % 64 == 0
+        {
+            b.set_position(k);
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let recorded = match record {
+        Some(rec) => {
+            let path = rec.path.display().to_string();
+            let rows = rec.finish()?;
+            Some((path, rows))
+        }
+        None => None,
+    };
+    if let Some(e) = failure {
+        return Err(match &recorded {
+            Some((path, rows)) => e.context(format!("{rows} ticks recorded in {path}")),
+            None => e,
+        });
+    }
+    let system = manager.hardware().system();
+    let faults = system
+        .effects()
+        .map(|(f, e)| FaultSummary {
+            kind: f.kind(),
+            target: match f {
+                Fault::Dropout { state, .. } | Fault::Stuck { state, .. } => state.clone(),
+                Fault::Saturation { joint, .. } => joint.clone(),
+                _ => String::new(),
+            },
+            start_tick: f.window().start,
+            active_ticks: e.active_ticks,
+            changed: e.changed,
+        })
+        .collect();
+    let output = Output {
+        robot: model.name().to_owned(),
+        backend: match args.backend {
+            BackendKind::Rapier => "rapier",
+            BackendKind::Dynamics => "dynamics",
+        },
+        controller: args.controller.name(),
+        rate: args.rate,
+        duration: done as f64 * period,
+        joints: joints.clone(),
+        rms_error: sum.iter().map(|s| (s / done.max(1) as f64).sqrt()).collect(),
+        max_error,
+        max_torque,
+        ticks: manager.ticks(),
+        overruns: manager.overruns(),
+        contacts: contacts.into_values().collect(),
+        faults,
+        watchdog_held: held,
+        stalled_at: stall,
+        record: recorded.as_ref().map(|(p, _)| p.clone()),
+    };
+    if let Some(path) = &args.svg {
+        let mut lines = Vec::new();
+        let mut labels = Vec::new();
+        for j in 0..n {
+            lines.push(want[j].clone());
+            labels.push(format!("{} reference", joints[j]));
+        }
+        for j in 0..n {
+            lines.push(got[j].clone());
+            labels.push(format!("{} actual", joints[j]));
+        }
+        let errors: Vec<Vec<f64>> =
+            (0..n).map(|j| want[j].iter().zip(&got[j]).map(|(a, b)| a - b).collect()).collect();
+        let panels = [
+            Panel { title: "position", unit: "rad or m", lines },
+            Panel { title: "error", unit: "rad or m", lines: errors },
+            Panel { title: "torque", unit: "N·m or N", lines: torque },
+        ];
+        let title = format!(
+            "{} on {} ({}) at {} Hz",
+            output.controller, output.robot, output.backend, args.rate
+        );
+        std::fs::write(path, svg(&title, &times, &panels, &labels))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if args.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&output)?)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{} on {} ({}) at {} Hz for {} s ({} ticks, {} overruns):",
+        output.controller,
+        output.robot,
+        output.backend,
+        args.rate,
+        format::number(output.duration, 6),
+        output.ticks,
+        output.overruns
+    )?;
+    for (j, name) in joints.iter().enumerate() {
+        writeln!(
+            out,
+            "  {name:<12} RMS error {:.3e}, max error {:.3e}, max |τ| {:.4}",
+            output.rms_error[j], output.max_error[j], output.max_torque[j]
+        )?;
+    }
+    for c in &output.contacts {
+        writeln!(
+            out,
+            "  contact {} ← {}: {} ticks, max {:.3} N",
+            c.on, c.by, c.ticks, c.max_force
+        )?;
+    }
+    for f in &output.faults {
+        writeln!(
+            out,
+            "  fault {} {} from tick {}: active {} ticks, {} values changed",
+            f.kind, f.target, f.start_tick, f.active_ticks, f.changed
+        )?;
+    }
+    if let Some(k) = output.stalled_at {
+        writeln!(
+            out,
+            "  commands stopped at tick {k}: the watchdog held {} commands",
+            output.watchdog_held
+        )?;
+    }
+    if let Some((path, rows)) = &recorded {
+        writeln!(out, "recorded {rows} ticks to {path}")?;
+    }
+    if let Some(path) = &args.svg {
+        writeln!(out, "plot written to {}", path.display())?;
+    }
+    Ok(())
+}
+
+fn owner(names: &OwnerNames, o: Owner) -> String {
+    match o {
+        Owner::Robot(i) => names.robot.get(i).cloned().unwrap_or_default(),
+        Owner::Object(i) => names.objects.get(i).cloned().unwrap_or_default(),
+        Owner::Ground => "ground".to_owned(),
+    }
+}

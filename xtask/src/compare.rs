@@ -1,6 +1,7 @@
-//! `cargo xtask bench-compare [kinematics|dynamics|trajectory] [--rounds N] [-- ARGS]`: times the
-//! outside reference — Pinocchio (C++) for kinematics and dynamics, TOPP-RA and Ruckig (their
-//! Python packages, `xtask/compare/trajectory_timer.py`) for trajectories — next to linkwork's
+//! `cargo xtask bench-compare [kinematics|dynamics|trajectory|sim] [--rounds N] [-- ARGS]`: times
+//! the outside reference — Pinocchio (C++) for kinematics and dynamics, TOPP-RA and Ruckig (their
+//! Python packages, `xtask/compare/trajectory_timer.py`) for trajectories, MuJoCo
+//! (`xtask/compare/mujoco_timer.py`) for the simulator — next to linkwork's
 //! criterion benchmarks in the same run and prints the ratio table of `cargo xtask bench`.
 //!
 //! Pinocchio comes from the `pin` wheel in `target/oracle-venv` (the environment of
@@ -128,11 +129,23 @@ impl Suite {
         }
     }
 
+    /// MuJoCo on the Panda arm the simulator benchmarks step.
+    fn sim(root: &Path) -> Suite {
+        Suite {
+            name: "sim",
+            timer: Timer::Python { script: "mujoco_timer.py" },
+            package: "linkwork-sim",
+            bench: "sim",
+            filter: "^sim/step/",
+            runs: vec![("panda".to_owned(), vec![root.to_string_lossy().into_owned()])],
+        }
+    }
+
     /// Who the reference is, for the table's footnote.
     fn reference(&self, root: &Path, python: &Path) -> String {
         match self.timer {
             Timer::Pinocchio { .. } => format!("Pinocchio {}", pinocchio_version(root)),
-            Timer::Python { .. } => {
+            Timer::Python { script } => {
                 let version = |package: &str| {
                     Command::new(python)
                         .args(["-c", &format!("from importlib.metadata import version; print(version('{package}'))")])
@@ -142,6 +155,9 @@ impl Suite {
                         .filter(|v| !v.is_empty())
                         .unwrap_or_else(|| "(version unknown)".to_owned())
                 };
+                if script == "mujoco_timer.py" {
+                    return format!("MuJoCo {} (mj_step, C loop)", version("mujoco"));
+                }
                 format!(
                     "toppra {} and ruckig {} through their Python packages",
                     version("toppra"),
@@ -172,8 +188,9 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         "kinematics" => Suite::kinematics(root)?,
         "dynamics" => Suite::dynamics(root, &python)?,
         "trajectory" => Suite::trajectory(root),
+        "sim" => Suite::sim(root),
         other => bail!(
-            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory"
+            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory, sim"
         ),
     };
     let timer = match suite.timer {

@@ -95,6 +95,10 @@ pub struct RapierSystem {
     pub(crate) effort: Vec<f64>,
     /// Per joint: the drive's position and velocity targets of this tick.
     pub(crate) targets: Vec<[f64; 2]>,
+    /// Whether a drive was on (the multibody's motors set) at the last tick.
+    pub(crate) drives_on: bool,
+    /// Whether efforts were applied at the last physics step.
+    pub(crate) forces_on: bool,
     pub(crate) objects: Vec<(String, RigidBodyHandle)>,
     pub(crate) sensors: Vec<ContactSensor>,
     pub(crate) imus: Vec<Imu>,
@@ -218,6 +222,8 @@ impl RapierSystem {
             modes: vec![[false; 3]; n],
             effort: vec![0.0; n],
             targets: vec![[0.0; 2]; n],
+            drives_on: false,
+            forces_on: false,
             objects,
             sensors,
             imus,
@@ -409,6 +415,13 @@ impl RapierSystem {
             imu.last_velocity = None;
         }
         Ok(())
+    }
+
+    /// One physics step of `dt` (s) and nothing else — no commands, sensors or contact
+    /// bookkeeping: the raw cost of the world, for benchmarks and tools. Time and ticks do not
+    /// advance.
+    pub fn step_world(&mut self, dt: f64) {
+        self.physics.step(dt);
     }
 
     /// Joint `k`'s position (rad or m; continuous joints wrapped to (−π, π]) and velocity.

@@ -20,13 +20,24 @@ impl RapierSystem {
     /// Sets the joint drives for this tick's commands: motors for position and velocity
     /// commands, stored efforts (clamped to the effort limit) for effort commands.
     fn load_commands(&mut self, command: &[f64]) {
+        let drives = self.modes.iter().any(|[p, v, _]| *p || *v);
+        for (k, j) in self.robot.joints.iter().enumerate() {
+            let limit = j.effort_limit;
+            self.effort[k] =
+                if self.modes[k][2] { command[3 * k + 2].clamp(-limit, limit) } else { 0.0 };
+        }
+        // The multibody's motors are set only when a drive is (or was) on: nothing to do
+        // otherwise.
+        if !drives && !self.drives_on {
+            return;
+        }
+        self.drives_on = drives;
         let mb =
             self.robot.multibody.and_then(|i| self.physics.multibody_joints.get_multibody_mut(i));
         let Some(mb) = mb else { return };
         for (k, j) in self.robot.joints.iter().enumerate() {
-            let [position, velocity, effort] = self.modes[k];
+            let [position, velocity, _] = self.modes[k];
             let limit = j.effort_limit;
-            self.effort[k] = if effort { command[3 * k + 2].clamp(-limit, limit) } else { 0.0 };
             let Some(link) = mb.link_mut(j.link) else { continue };
             let data = &mut link.joint.data;
             let bit: JointAxesMask = j.axis.into();
@@ -48,6 +59,12 @@ impl RapierSystem {
     /// Equal and opposite torques (forces at the joint origin, for prismatic joints) on each
     /// effort-commanded joint's two bodies: `Jᵀ` of the pair is then the joint's column alone.
     fn apply_efforts(&mut self) {
+        let any = self.effort.iter().any(|t| *t != 0.0);
+        // Bodies are touched only when there is something to apply or to clear.
+        if !any && !self.forces_on {
+            return;
+        }
+        self.forces_on = any;
         let bodies = &mut self.physics.bodies;
         for b in &self.robot.bodies {
             if let Some(rb) = bodies.get_mut(b.handle) {

@@ -5,6 +5,8 @@
 
 #[path = "sim/actuation.rs"]
 mod actuation;
+#[path = "sim/alloc.rs"]
+mod alloc;
 #[path = "sim/contacts.rs"]
 mod contacts;
 #[path = "sim/control.rs"]
@@ -15,3 +17,7 @@ mod faults;
 mod free_motion;
 #[path = "sim/record.rs"]
 mod record;
+
+#[global_allocator]
+static ALLOCATOR: linkwork_geometry::testing::CountingAllocator =
+    linkwork_geometry::testing::CountingAllocator;

@@ -257,3 +257,86 @@ fn position_and_velocity_drives_follow_their_commands() {
     assert!((effort - g).abs() < 0.03 * g.abs(), "{effort} {g}");
     assert!(v > 0.2 && v < 0.5, "{v}");
 }
+
+/// An IMU on arm2's second link: at rest it reads the orientation of the link and +g "up" in
+/// its axes; with gravity off and joint 1 turning at 2 rad/s on its velocity drive (joint 2 held
+/// at 0), it reads the joint's rate about its axis and the centripetal ω²r of its origin 0.5 m
+/// out.
+#[test]
+fn an_imu_reads_orientation_rate_and_proper_acceleration() {
+    let read = |model: Model, commands: &[(&str, f64)], ticks: usize| {
+        let sim = RapierSystem::builder(model).imu("imu", "link2").build().unwrap();
+        let mut hw = hardware(sim);
+        let names: Vec<&str> = commands.iter().map(|(n, _)| *n).collect();
+        hw.switch_command_modes(&names, &[]).unwrap();
+        for (n, x) in commands {
+            let h = hw.commands().handle(n).unwrap();
+            hw.commands_mut().set(h, *x);
+        }
+        for k in 0..ticks {
+            hw.read(k as f64 * 1e-3, 1e-3).unwrap();
+            hw.write(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        hw.read(ticks as f64 * 1e-3, 1e-3).unwrap();
+        let get = |n: &str| hw.states().get(hw.states().handle(&format!("imu/{n}")).unwrap());
+        let q = linkwork_geometry::UnitQuaternion::from_quaternion(
+            linkwork_geometry::nalgebra::Quaternion::new(
+                get("orientation.w"),
+                get("orientation.x"),
+                get("orientation.y"),
+                get("orientation.z"),
+            ),
+        );
+        let w = linkwork_geometry::Vector3::new(
+            get("angular_velocity.x"),
+            get("angular_velocity.y"),
+            get("angular_velocity.z"),
+        );
+        let a = linkwork_geometry::Vector3::new(
+            get("linear_acceleration.x"),
+            get("linear_acceleration.y"),
+            get("linear_acceleration.z"),
+        );
+        let pose = hw.system().link_pose("link2").unwrap();
+        (q, w, a, pose)
+    };
+    // At rest, held at (0.4, −0.3).
+    let (q, w, a, pose) =
+        read(load("arm2"), &[("joint1/position", 0.4), ("joint2/position", -0.3)], 1500);
+    let up_in_link = pose.rotation.inverse() * linkwork_geometry::Vector3::new(0.0, 0.0, 9.81);
+    println!("IMU at rest: ω {:.2e}, a {a:.4?} (g up in the link {up_in_link:.4?})", w.norm());
+    assert!((q.to_rotation_matrix().matrix() - pose.rotation.matrix()).amax() < 1e-12);
+    assert!(w.norm() < 1e-3, "{w}");
+    assert!((a - up_in_link).norm() < 0.02, "{a} vs {up_in_link}");
+    // Spinning, without gravity.
+    let spinning = load("arm2").with_gravity(linkwork_geometry::Vector3::zeros());
+    let (_, w, a, pose) =
+        read(spinning, &[("joint1/velocity", 2.0), ("joint2/position", 0.0)], 1000);
+    let to_axis = pose.rotation.inverse() * -pose.translation.normalize();
+    println!("IMU spinning: ω {w:.4?}, a {a:.4?} (ω²r = {})", 4.0 * 0.5);
+    // Joint 1 turns about −y (arm2's axis): the rate in the link's axes.
+    assert!((w - linkwork_geometry::Vector3::new(0.0, -2.0, 0.0)).norm() < 0.02, "{w}");
+    assert!((a - to_axis * 2.0).norm() < 0.05, "{a} vs {}", to_axis * 2.0);
+}
+
+/// A controller for a robot the simulator does not have claims interfaces it lacks: refused at
+/// load, naming the interface.
+#[test]
+fn a_controller_for_another_robot_is_refused() {
+    let sim = RapierSystem::builder(load("arm2")).build().unwrap();
+    let mut m = linkwork_control::ControllerManager::new(hardware(sim), 1000.0).unwrap();
+    let puma = load("puma560");
+    let reference =
+        linkwork_trajectory::Sinusoid::new(&[0.0; 6], &[0.1; 6], &[1.0; 6], &[0.0; 6], 1.0)
+            .unwrap();
+    let c = linkwork_control::JointController::new(
+        "ctc",
+        linkwork_control::JointLaw::ComputedTorque,
+        linkwork_control::JointGains::natural(20.0, 1.0),
+        puma,
+        Box::new(reference),
+    )
+    .unwrap();
+    let e = m.load(Box::new(c), 1).unwrap_err().to_string();
+    assert!(e.contains("joint3"), "{e}");
+}

@@ -105,9 +105,14 @@ pub(crate) struct Scene {
 }
 
 impl Scene {
-    /// The default scene: the robot at the origin above the ground at z = 0, no objects.
-    pub(crate) fn default_scene() -> Scene {
-        Scene { base: Pose::identity(), ground: Some(Ground::default()), objects: Vec::new() }
+    /// The default scene: the robot at the origin, no objects, and the ground at z = 0 under a
+    /// floating robot (a fixed-base arm is bolted to its base and may swing below it).
+    pub(crate) fn default_scene(floating: bool) -> Scene {
+        Scene {
+            base: Pose::identity(),
+            ground: floating.then(Ground::default),
+            objects: Vec::new(),
+        }
     }
 }
 

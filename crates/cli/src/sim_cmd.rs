@@ -12,8 +12,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use linkwork::control::{
-    ControllerManager, DynamicsSystem, Hardware, JointController, JointGains, System, Watchdog,
-    interface_name,
+    ActuatorChain, ControllerManager, Drive, DynamicsSystem, Hardware, Instrumented,
+    JointController, JointGains, SensorChain, System, Watchdog, interface_name,
 };
 use linkwork::description::{RootJoint, read_mesh_vertices};
 use linkwork::sim::{
@@ -68,7 +68,8 @@ pub(crate) struct SimArgs {
     /// The simulator.
     #[arg(long, value_enum, default_value = "rapier")]
     backend: BackendKind,
-    /// The scene (JSON, docs/cli.md): base pose, ground, objects. Default: the ground at z = 0.
+    /// The scene (JSON, docs/cli.md): base pose, ground, objects. Default: nothing but the robot
+    /// (and the ground at z = 0 under a floating robot).
     #[arg(long)]
     scene: Option<PathBuf>,
     /// A fault (repeatable), times in s: `dropout:STATE@T+D`, `stuck:STATE=VALUE@T+D`,
@@ -76,6 +77,13 @@ pub(crate) struct SimArgs {
     /// stop arriving); `+D` omitted: until the end.
     #[arg(long = "fault")]
     faults: Vec<String>,
+    /// Measure positions by encoders of B bits per turn (1 … 52) and velocities by
+    /// differencing them (an `Instrumented` sensor chain per joint).
+    #[arg(long)]
+    encoder_bits: Option<u32>,
+    /// Delay (ticks) of the measurements and of the effort commands.
+    #[arg(long, default_value_t = 0)]
+    delay: usize,
     /// Ticks a command may be old before the watchdog holds the joint (0: no watchdog).
     #[arg(long, default_value_t = 10)]
     watchdog: u64,
@@ -291,7 +299,7 @@ pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
         BackendKind::Rapier => {
             let scene = match &args.scene {
                 Some(path) => read_scene(path)?,
-                None => Scene::default_scene(),
+                None => Scene::default_scene(args.floating),
             };
             let mut builder = RapierSystem::builder(model.clone())
                 .substeps(args.substeps)
@@ -373,7 +381,24 @@ fn run<B: Backend>(
             FaultSpec::Stall(k) => stall = Some(k),
         }
     }
-    let system = FaultInjector::new(backend, faults)?;
+    // Sensors and actuators around the simulator when asked, faults around them.
+    let mut instrumented = Instrumented::new(backend);
+    if args.encoder_bits.is_some() || args.delay > 0 {
+        let resolution = match args.encoder_bits {
+            Some(b) if (1..=52).contains(&b) => core::f64::consts::TAU / 2f64.powi(b as i32),
+            Some(b) => bail!("--encoder-bits must be in 1 … 52, got {b}"),
+            None => 0.0,
+        };
+        for (k, j) in joints.iter().enumerate() {
+            let sensor = SensorChain::new(args.delay, resolution, 0.0, k as u64, 0.0)?;
+            instrumented = instrumented.with_sensor(j, sensor)?;
+            if args.delay > 0 {
+                let chain = ActuatorChain::new(args.delay, Drive::Torque, f64::INFINITY, 0.0, 0.0)?;
+                instrumented = instrumented.with_actuator(j, chain)?;
+            }
+        }
+    }
+    let system = FaultInjector::new(instrumented, faults)?;
     let state_names = system.state_interface_names();
     let command_names = system.command_interface_names();
     let index = |names: &[String], j: &str, q: &str| {
@@ -413,19 +438,21 @@ fn run<B: Backend>(
     manager.activate(id)?;
     let reference = crate::traj_cmd::load_reference(&args.reference)?;
     // The recording.
-    let force_columns = manager.hardware().system().inner().force_columns();
+    let force_columns = manager.hardware().system().inner().inner().force_columns();
     let mut columns = vec!["t".to_owned()];
     columns.extend(state_names.iter().cloned());
     columns.extend(command_names.iter().map(|c| format!("command/{c}")));
     columns.extend(force_columns.iter().cloned());
     let mut record = match &args.record {
-        Some(path) => {
-            Some(RecordFile::create(path, &columns, manager.hardware().system().inner().names())?)
-        }
+        Some(path) => Some(RecordFile::create(
+            path,
+            &columns,
+            manager.hardware().system().inner().inner().names(),
+        )?),
         None => None,
     };
     let mut row = vec![0.0; columns.len()];
-    let names = manager.hardware().system().inner().names();
+    let names = manager.hardware().system().inner().inner().names();
     // The loop.
     let (mut sum, mut max_error, mut max_torque) = (vec![0.0; n], vec![0.0f64; n], vec![0.0f64; n]);
     let plot = args.svg.is_some();
@@ -461,7 +488,7 @@ fn run<B: Backend>(
         done = k + 1;
         let r = reference.sample(t);
         let system = manager.hardware().system();
-        let truth = system.true_state();
+        let truth = system.inner().true_state();
         for j in 0..n {
             let q = truth[truth_index[j]];
             let e = r.position[j] - q;
@@ -478,7 +505,7 @@ fn run<B: Backend>(
         if plot && k % stride == 0 {
             times.push(t);
         }
-        let backend = system.inner();
+        let backend = system.inner().inner();
         for c in backend.contacts() {
             if matches!(c.on, Owner::Ground) {
                 continue;

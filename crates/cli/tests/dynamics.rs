@@ -249,6 +249,9 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     assert!(a.iter().zip(&b).all(|(a, b)| *a <= 2.0 * b && *a < 1e-3), "{a:?} {b:?}");
     let contacts = rapier["contacts"].as_array().unwrap();
     assert!(contacts.iter().any(|c| c["on"] == "crate" && c["by"] == "ground"), "{contacts:?}");
+    // Encoders of 12 bits and 2 ticks of delay: worse than ideal, still tracking.
+    let sensed = rms(&run(&["--encoder-bits", "12", "--delay", "2"]));
+    assert!(sensed.iter().zip(&a).all(|(s, a)| *s > *a && *s < 0.05), "{sensed:?}");
     // The controller's commands stop at 1 s: the watchdog holds two commands a tick after 10.
     let stalled = run(&["--fault", "stall@1", "--fault", "stuck:joint1/position=0.3@0.5+0.01"]);
     assert_eq!(stalled["stalled_at"], 1000);
@@ -293,4 +296,5 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     fails(&["--fault", "melt@1"], "unknown fault");
     fails(&["--backend", "dynamics", "--scene", &scene], "needs contacts");
     fails(&["--floating", "--backend", "dynamics"], "fixed-base");
+    fails(&["--encoder-bits", "60"], "--encoder-bits");
 }

@@ -55,6 +55,7 @@ pub struct SimBuilder {
     pub(crate) joint_gains: Vec<(String, DriveGains)>,
     pub(crate) contact_sensors: Vec<String>,
     pub(crate) imus: Vec<ImuSpec>,
+    pub(crate) force_torque: Vec<(String, String)>,
     pub(crate) meshes: Option<Box<MeshLoader>>,
 }
 
@@ -77,6 +78,7 @@ impl SimBuilder {
             joint_gains: Vec::new(),
             contact_sensors: Vec::new(),
             imus: Vec::new(),
+            force_torque: Vec::new(),
             meshes: None,
         }
     }
@@ -154,6 +156,16 @@ impl SimBuilder {
     /// link origin, `a − g`, over the last control period — `+9.81` up at rest).
     pub fn imu(mut self, name: &str, link: &str) -> Self {
         self.imus.push(ImuSpec { name: name.to_owned(), link: link.to_owned() });
+        self
+    }
+
+    /// A six-axis force–torque sensor at moving joint `joint`: state interfaces
+    /// `<name>/force.x` … `<name>/torque.z`, the wrench the joint transmits from its parent body
+    /// to its child (the actuation about its axis included), at the joint frame's origin in its
+    /// axes (N, N·m) — linkwork-dynamics' RNEA on the last physics step's motion with its contact
+    /// forces.
+    pub fn force_torque_sensor(mut self, name: &str, joint: &str) -> Self {
+        self.force_torque.push((name.to_owned(), joint.to_owned()));
         self
     }
 

@@ -6,6 +6,7 @@ mod contacts;
 mod convert;
 mod error;
 mod faults;
+mod ft;
 mod physics;
 mod record;
 mod robot;

@@ -102,6 +102,8 @@ pub struct RapierSystem {
     pub(crate) objects: Vec<(String, RigidBodyHandle)>,
     pub(crate) sensors: Vec<ContactSensor>,
     pub(crate) imus: Vec<Imu>,
+    /// Joint force–torque sensors, if any.
+    pub(crate) ft: Option<crate::ft::JointSensors>,
     pub(crate) contacts: Vec<ContactPoint>,
     pub(crate) tick: u64,
     pub(crate) time: f64,
@@ -211,6 +213,18 @@ impl RapierSystem {
         // zero length does that without moving anything, so that the first tick's forces are
         // applied about the true centres of mass.
         physics.step(0.0);
+        let mut ft_sensors = Vec::new();
+        for (name, joint) in &b.force_torque {
+            let sim_joints: Vec<String> = robot.joints.iter().map(|j| j.name.clone()).collect();
+            let index = robot
+                .joints
+                .iter()
+                .find(|j| j.name == *joint)
+                .map(|j| j.model_joint)
+                .ok_or_else(|| unknown("moving joint", joint, model.name(), &sim_joints))?;
+            ft_sensors.push((name.clone(), index));
+        }
+        let ft = (!ft_sensors.is_empty()).then(|| crate::ft::JointSensors::new(&model, ft_sensors));
         let n = robot.joints.len();
         let ndofs = physics.multibody_joints.multibodies().map(|m| m.ndofs()).max().unwrap_or(0);
         Ok(RapierSystem {
@@ -227,6 +241,7 @@ impl RapierSystem {
             objects,
             sensors,
             imus,
+            ft,
             contacts: Vec::new(),
             tick: 0,
             time: 0.0,
@@ -415,6 +430,41 @@ impl RapierSystem {
             imu.last_velocity = None;
         }
         Ok(())
+    }
+
+    /// The model's `q` (len nq) and `v` (len nv, a free flyer's in its body frame) of the
+    /// simulated robot, into `q` and `v`.
+    pub(crate) fn model_state(&self, q: &mut [f64], v: &mut [f64]) {
+        for j in &self.robot.joints {
+            let (x, w) = self.joint_state(j);
+            let mj = self.model.joint(j.model_joint);
+            if j.continuous {
+                q[mj.idx_q] = x.cos();
+                q[mj.idx_q + 1] = x.sin();
+            } else {
+                q[mj.idx_q] = x;
+            }
+            v[mj.idx_v] = w;
+        }
+        if let Some(base) = self.robot.floating {
+            let rb = &self.physics.bodies[base];
+            let pose = pose_from_glam(rb.position());
+            let quat = linkwork_geometry::UnitQuaternion::from_rotation_matrix(&pose.rotation);
+            let r = pose.rotation.inverse();
+            let lin = r * from_glam(rb.velocity_at_point(to_glam(&pose.translation)));
+            let ang = r * from_glam(rb.angvel());
+            q[..7].copy_from_slice(&[
+                pose.translation.x,
+                pose.translation.y,
+                pose.translation.z,
+                quat.i,
+                quat.j,
+                quat.k,
+                quat.w,
+            ]);
+            v[..3].copy_from_slice(lin.as_slice());
+            v[3..6].copy_from_slice(ang.as_slice());
+        }
     }
 
     /// One physics step of `dt` (s) and nothing else — no commands, sensors or contact

@@ -159,7 +159,14 @@ impl RapierSystem {
         }
         let h = period / self.substeps as f64;
         self.step_dt = h;
-        for _ in 0..self.substeps {
+        for s in 0..self.substeps {
+            if s + 1 == self.substeps
+                && let Some(mut ft) = self.ft.take()
+            {
+                // The joint F/T sensors difference the velocities over the last step.
+                self.model_state(&mut ft.q, &mut ft.v_before);
+                self.ft = Some(ft);
+            }
             self.apply_efforts();
             self.physics.step(h);
             self.collect_contacts(h);
@@ -178,7 +185,10 @@ impl RapierSystem {
     }
 
     /// Fills `state` (the layout of [`System::state_interface_names`]).
-    fn fill_state(&mut self, state: &mut [f64]) {
+    ///
+    /// # Errors
+    /// The joint F/T sensors' RNEA failing (an overflow).
+    fn fill_state(&mut self, state: &mut [f64]) -> Result<()> {
         let mut at = 0;
         for (k, j) in self.robot.joints.iter().enumerate() {
             let (q, v) = self.joint_state(j);
@@ -254,6 +264,31 @@ impl RapierSystem {
             state[at..at + 10].copy_from_slice(&values);
             at += 10;
         }
+        if let Some(mut ft) = self.ft.take() {
+            let (mut q, mut v) = (std::mem::take(&mut ft.q), std::mem::take(&mut ft.v));
+            self.model_state(&mut q, &mut v);
+            (ft.q, ft.v) = (q, v);
+            ft.f_ext.fill(linkwork_geometry::Force::zero());
+            for c in &self.contacts {
+                if let Owner::Robot(i) = c.on
+                    && i > 0
+                {
+                    let x_wj =
+                        pose_from_glam(self.physics.bodies[self.robot.bodies[i].handle].position());
+                    ft.add_contact(i, &x_wj, &c.point, &c.force);
+                }
+            }
+            let n = 6 * ft.sensors.len();
+            let result = if self.step_dt > 0.0 {
+                ft.compute(&self.model, self.step_dt, &mut state[at..at + n])
+            } else {
+                state[at..at + n].fill(0.0);
+                Ok(())
+            };
+            self.ft = Some(ft);
+            result?;
+        }
+        Ok(())
     }
 }
 
@@ -278,6 +313,11 @@ impl System for RapierSystem {
         for imu in &self.imus {
             names.extend(IMU_INTERFACES.iter().map(|i| interface_name(&imu.name, i)));
         }
+        if let Some(ft) = &self.ft {
+            for (name, _) in &ft.sensors {
+                names.extend(WRENCH_INTERFACES.iter().map(|w| interface_name(name, w)));
+            }
+        }
         names
     }
 
@@ -297,8 +337,8 @@ impl System for RapierSystem {
     }
 
     fn read(&mut self, _t: f64, _period: f64, state: &mut [f64]) -> ControlResult<()> {
-        self.fill_state(state);
-        Ok(())
+        let result = self.fill_state(state);
+        result.map_err(|e: Error| -> ControlError { e.into_control(&self.name, "read") })
     }
 
     fn write(

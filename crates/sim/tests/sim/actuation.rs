@@ -340,3 +340,56 @@ fn a_controller_for_another_robot_is_refused() {
     let e = m.load(Box::new(c), 1).unwrap_err().to_string();
     assert!(e.contains("joint3"), "{e}");
 }
+
+/// Force–torque sensors at arm2's joints while the position drives hold it still: each joint
+/// carries the weight beyond it (2 kg at joint 2, 4 kg at joint 1) and, about its axis, the
+/// drive's effort — which is g(q).
+#[test]
+fn joint_force_torque_sensors_carry_the_weight_beyond_them() {
+    let model = load("arm2");
+    let sim = RapierSystem::builder(model.clone())
+        .force_torque_sensor("ft1", "joint1")
+        .force_torque_sensor("ft2", "joint2")
+        .build()
+        .unwrap();
+    let mut hw = hardware(sim);
+    hw.switch_command_modes(&["joint1/position", "joint2/position"], &[]).unwrap();
+    for (n, x) in [("joint1/position", 0.4), ("joint2/position", -0.3)] {
+        let h = hw.commands().handle(n).unwrap();
+        hw.commands_mut().set(h, x);
+    }
+    for k in 0..1500 {
+        hw.read(k as f64 * 1e-3, 1e-3).unwrap();
+        hw.write(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    hw.read(1.5, 1e-3).unwrap();
+    let get = |n: &str| hw.states().get(hw.states().handle(n).unwrap());
+    let wrench = |s: &str| {
+        let v = |q: &str| get(&format!("{s}/{q}"));
+        (
+            linkwork_geometry::Vector3::new(v("force.x"), v("force.y"), v("force.z")),
+            linkwork_geometry::Vector3::new(v("torque.x"), v("torque.y"), v("torque.z")),
+        )
+    };
+    let axis = linkwork_geometry::Vector3::new(0.0, -1.0, 0.0);
+    for (sensor, joint, mass) in [("ft1", "joint1", 4.0), ("ft2", "joint2", 2.0)] {
+        let (f, t) = wrench(sensor);
+        let effort = get(&format!("{joint}/effort"));
+        println!(
+            "{sensor}: |f| = {:.4} N (m g = {:.4}), τ·axis = {:.4} N·m (effort {effort:.4})",
+            f.norm(),
+            mass * 9.81,
+            t.dot(&axis)
+        );
+        assert!((f.norm() - mass * 9.81).abs() < 0.01 * mass * 9.81, "{f}");
+        assert!((t.dot(&axis) - effort).abs() < 0.01 * effort.abs(), "{t} {effort}");
+    }
+    // The force on link 2 holds it up: in the world, along +z.
+    let (f, _) = wrench("ft2");
+    let x_wj2 = hw.system().link_pose("link2").unwrap();
+    let up = x_wj2.rotation * f;
+    assert!(up.z > 0.99 * up.norm(), "{up}");
+    let e =
+        RapierSystem::builder(model).force_torque_sensor("x", "tool_joint").build().err().unwrap();
+    assert!(e.to_string().contains("tool_joint"), "{e}");
+}

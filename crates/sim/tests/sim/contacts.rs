@@ -141,6 +141,7 @@ fn a_standing_biped_has_its_cop_inside_its_feet() {
         .ground(Ground::default())
         .contact_sensor("l_foot")
         .contact_sensor("r_foot")
+        .force_torque_sensor("l_ankle_ft", "l_ankle_roll")
         .build()
         .unwrap();
     let names = sim.command_interface_names();
@@ -207,6 +208,24 @@ fn a_standing_biped_has_its_cop_inside_its_feet() {
         hi.y
     );
     assert!(feet.len() >= 8);
+    // The left ankle's F/T sensor (floating base: the RNEA runs on the free-flyer model) carries
+    // what the ground pushes on the left foot less the foot's own weight.
+    let x_wj = sim.link_pose("l_foot").unwrap();
+    let f = x_wj.rotation
+        * Vector3::new(
+            at("l_ankle_ft/force.x"),
+            at("l_ankle_ft/force.y"),
+            at("l_ankle_ft/force.z"),
+        );
+    let left: f64 =
+        feet.iter().filter(|c| sim.owner_name(c.on) == "l_foot").map(|c| c.force.z).sum();
+    let foot_weight = 0.06934 * 9.81;
+    println!(
+        "left ankle F/T: f_z = {:.4} N (ground on the foot {left:.4} N, foot {foot_weight:.4} N)",
+        -f.z
+    );
+    // The joint pushes the foot down onto the ground: −f_z = ground − foot weight.
+    assert!((-f.z - (left - foot_weight)).abs() < 0.02 * left, "{f:?} {left}");
     assert!((cop.xy() - from_sensors.xy()).norm() < 2e-3, "{cop:?} {from_sensors:?}");
     for p in [cop, from_sensors] {
         assert!(p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y, "{p:?}");

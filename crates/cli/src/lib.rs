@@ -19,6 +19,7 @@ mod plot;
 mod scene;
 mod sim_cmd;
 mod stream;
+mod tracking;
 mod traj_cmd;
 
 /// Exit code of a successful run.

@@ -12,8 +12,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use linkwork::control::{
-    ActuatorChain, ControllerManager, Drive, DynamicsSystem, Hardware, Instrumented,
-    JointController, JointGains, SensorChain, System, Watchdog, interface_name,
+    ControllerManager, DynamicsSystem, Hardware, System, Watchdog, interface_name,
 };
 use linkwork::description::{RootJoint, read_mesh_vertices};
 use linkwork::sim::{
@@ -22,10 +21,8 @@ use linkwork::sim::{
 };
 use serde::Serialize;
 
-use crate::control_cmd::Law;
 use crate::description_cmd::load_robot;
 use crate::format;
-use crate::plot::{Panel, svg};
 use crate::scene::{Scene, read_scene};
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,28 +40,11 @@ pub(crate) struct SimArgs {
     /// The robot stands on a free-flyer base (rapier backend): legged robots, humanoids.
     #[arg(long)]
     floating: bool,
-    /// The joint-space law (its model is the fixed-base robot).
-    #[arg(long, value_enum, default_value = "ctc")]
-    controller: Law,
-    /// The reference: a `linkwork traj` spec (JSON, docs/cli.md), one coordinate per moving
-    /// joint, in the model's joint order.
-    #[arg(long)]
-    reference: PathBuf,
-    /// How long to run (s); default: the reference's duration.
-    #[arg(long, allow_negative_numbers = true)]
-    duration: Option<f64>,
-    /// Control rate (Hz).
-    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
-    rate: f64,
+    #[command(flatten)]
+    common: crate::tracking::LoopArgs,
     /// Physics steps per control period.
     #[arg(long, default_value_t = 1)]
     substeps: usize,
-    /// Natural frequency ω_n of the gains (rad/s).
-    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
-    omega: f64,
-    /// Damping ratio ζ of the PD gains.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    zeta: f64,
     /// The simulator.
     #[arg(long, value_enum, default_value = "rapier")]
     backend: BackendKind,
@@ -77,13 +57,6 @@ pub(crate) struct SimArgs {
     /// stop arriving); `+D` omitted: until the end.
     #[arg(long = "fault")]
     faults: Vec<String>,
-    /// Measure positions by encoders of B bits per turn (1 … 52) and velocities by
-    /// differencing them (an `Instrumented` sensor chain per joint).
-    #[arg(long)]
-    encoder_bits: Option<u32>,
-    /// Delay (ticks) of the measurements and of the effort commands.
-    #[arg(long, default_value_t = 0)]
-    delay: usize,
     /// Ticks a command may be old before the watchdog holds the joint (0: no watchdog).
     #[arg(long, default_value_t = 10)]
     watchdog: u64,
@@ -91,16 +64,7 @@ pub(crate) struct SimArgs {
     /// for JSON lines with the contact points.
     #[arg(long)]
     record: Option<PathBuf>,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    json: bool,
-    /// Draw reference, actual, error and torque per joint into this SVG file.
-    #[arg(long)]
-    svg: Option<PathBuf>,
 }
-
-/// The most ticks one run may take (10⁷).
-const MAX_TICKS: f64 = 1e7;
 
 /// A parsed `--fault`: a hardware fault, or the controller's stall at a tick.
 enum FaultSpec {
@@ -218,17 +182,9 @@ struct FaultSummary {
 
 #[derive(Serialize)]
 struct Output {
-    robot: String,
+    #[serde(flatten)]
+    run: crate::tracking::Summary,
     backend: &'static str,
-    controller: &'static str,
-    rate: f64,
-    duration: f64,
-    joints: Vec<String>,
-    rms_error: Vec<f64>,
-    max_error: Vec<f64>,
-    max_torque: Vec<f64>,
-    ticks: u64,
-    overruns: u64,
     contacts: Vec<ContactSummary>,
     faults: Vec<FaultSummary>,
     watchdog_held: u64,
@@ -272,13 +228,7 @@ impl RecordFile {
 }
 
 pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
-    for (what, x, positive) in
-        [("--rate", args.rate, true), ("--omega", args.omega, true), ("--zeta", args.zeta, false)]
-    {
-        if !(x.is_finite() && (x > 0.0 || (!positive && x == 0.0))) {
-            bail!("{what} must be {} and finite, got {x}", if positive { "> 0" } else { "≥ 0" });
-        }
-    }
+    crate::tracking::check_rates(args.common.rate, args.common.omega, args.common.zeta)?;
     if args.substeps == 0 {
         bail!("--substeps must be at least 1 physics step per control period, got 0");
     }
@@ -291,10 +241,10 @@ pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
     } else {
         model.clone()
     };
-    let reference = crate::traj_cmd::load_reference(&args.reference)?;
+    let reference = crate::traj_cmd::load_reference(&args.common.reference)?;
     let start = reference.sample(0.0);
     let specs =
-        args.faults.iter().map(|f| parse_fault(f, args.rate)).collect::<Result<Vec<_>>>()?;
+        args.faults.iter().map(|f| parse_fault(f, args.common.rate)).collect::<Result<Vec<_>>>()?;
     match args.backend {
         BackendKind::Rapier => {
             let scene = match &args.scene {
@@ -313,7 +263,9 @@ pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
             }
             let mut sim = builder.build()?;
             sim.set_joint_state(start.position.as_slice(), start.velocity.as_slice())
-                .with_context(|| format!("{}: the reference's start", args.reference.display()))?;
+                .with_context(|| {
+                    format!("{}: the reference's start", args.common.reference.display())
+                })?;
             run(args, &controller_model, sim, specs, out)
         }
         BackendKind::Dynamics => {
@@ -327,9 +279,9 @@ pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
             }
             let mut plant = DynamicsSystem::new(model.clone())?
                 .with_integrator(linkwork::control::Integrator::Rk4, args.substeps)?;
-            plant
-                .set_state(start.position.as_slice(), start.velocity.as_slice())
-                .with_context(|| format!("{}: the reference's start", args.reference.display()))?;
+            plant.set_state(start.position.as_slice(), start.velocity.as_slice()).with_context(
+                || format!("{}: the reference's start", args.common.reference.display()),
+            )?;
             run(args, &controller_model, plant, specs, out)
         }
     }
@@ -342,37 +294,9 @@ fn run<B: Backend>(
     specs: Vec<FaultSpec>,
     out: &mut dyn Write,
 ) -> Result<()> {
-    let reference = crate::traj_cmd::load_reference(&args.reference)?;
-    let joints: Vec<String> =
-        model.joints().iter().filter(|j| j.nv() > 0).map(|j| j.name.clone()).collect();
-    let n = joints.len();
-    if reference.dim() != n {
-        bail!(
-            "{}: the reference has {} coordinates, {} has {n} moving joints ({})",
-            args.reference.display(),
-            reference.dim(),
-            model.name(),
-            joints.join(", ")
-        );
-    }
-    let period = 1.0 / args.rate;
-    let duration = args.duration.unwrap_or_else(|| reference.duration());
-    if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration must be positive and finite (s), got {duration}");
-    }
-    let ticks = (duration / period).round();
-    if ticks > MAX_TICKS {
-        bail!(
-            "{ticks:.3e} ticks exceed the limit of {MAX_TICKS:e}; use a lower --rate or a shorter --duration"
-        );
-    }
-    if ticks < 1.0 {
-        bail!(
-            "--duration {duration} s is shorter than one period of the {} Hz loop ({period} s)",
-            args.rate
-        );
-    }
-    let ticks = ticks as u64;
+    let (joints, continuous) = crate::tracking::moving_joints(model);
+    let (reference, ticks) = args.common.reference_for(model.name(), &joints)?;
+    let period = 1.0 / args.common.rate;
     let mut faults = Vec::new();
     let mut stall = None;
     for s in specs {
@@ -382,22 +306,8 @@ fn run<B: Backend>(
         }
     }
     // Sensors and actuators around the simulator when asked, faults around them.
-    let mut instrumented = Instrumented::new(backend);
-    if args.encoder_bits.is_some() || args.delay > 0 {
-        let resolution = match args.encoder_bits {
-            Some(b) if (1..=52).contains(&b) => core::f64::consts::TAU / 2f64.powi(b as i32),
-            Some(b) => bail!("--encoder-bits must be in 1 … 52, got {b}"),
-            None => 0.0,
-        };
-        for (k, j) in joints.iter().enumerate() {
-            let sensor = SensorChain::new(args.delay, resolution, 0.0, k as u64, 0.0)?;
-            instrumented = instrumented.with_sensor(j, sensor)?;
-            if args.delay > 0 {
-                let chain = ActuatorChain::new(args.delay, Drive::Torque, f64::INFINITY, 0.0, 0.0)?;
-                instrumented = instrumented.with_actuator(j, chain)?;
-            }
-        }
-    }
+    let instrumented =
+        crate::tracking::instrument(backend, &joints, args.common.encoder_bits, args.common.delay)?;
     let system = FaultInjector::new(instrumented, faults)?;
     let state_names = system.state_interface_names();
     let command_names = system.command_interface_names();
@@ -415,28 +325,18 @@ fn run<B: Backend>(
     let mut hw = Hardware::new(system)?;
     hw.configure()?;
     hw.activate()?;
-    let mut manager = ControllerManager::new(hw, args.rate)?;
+    let mut manager = ControllerManager::new(hw, args.common.rate)?;
     if args.watchdog > 0 {
         manager =
             manager.with_watchdog(Watchdog { stale_ticks: args.watchdog, kp: 400.0, kd: 40.0 })?;
     }
-    let gains = match args.controller {
-        Law::Pid | Law::CtcI => JointGains::natural_with_integral(args.omega),
-        _ => JointGains::natural(args.omega, args.zeta),
-    };
-    let controller = JointController::new(
-        args.controller.name(),
-        args.controller.law(),
-        gains,
-        model.clone(),
-        reference,
-    )?;
+    let controller = args.common.controller(model, reference)?;
     let id = match stall {
         Some(k) => manager.load(Box::new(Stalled::new(controller, k)), 1)?,
         None => manager.load(Box::new(controller), 1)?,
     };
     manager.activate(id)?;
-    let reference = crate::traj_cmd::load_reference(&args.reference)?;
+    let reference = crate::traj_cmd::load_reference(&args.common.reference)?;
     // The recording.
     let force_columns = manager.hardware().system().inner().inner().force_columns();
     let mut columns = vec!["t".to_owned()];
@@ -454,11 +354,7 @@ fn run<B: Backend>(
     let mut row = vec![0.0; columns.len()];
     let names = manager.hardware().system().inner().inner().names();
     // The loop.
-    let (mut sum, mut max_error, mut max_torque) = (vec![0.0; n], vec![0.0f64; n], vec![0.0f64; n]);
-    let plot = args.svg.is_some();
-    let stride = (ticks / 2000).max(1);
-    let (mut times, mut want, mut got, mut torque) =
-        (Vec::new(), vec![Vec::new(); n], vec![Vec::new(); n], vec![Vec::new(); n]);
+    let mut tracking = crate::tracking::Tracking::new(continuous, ticks, args.common.svg.is_some());
     let mut contacts: BTreeMap<(String, String), ContactSummary> = BTreeMap::new();
     let mut held = 0u64;
     let started = Instant::now();
@@ -489,22 +385,13 @@ fn run<B: Backend>(
         let r = reference.sample(t);
         let system = manager.hardware().system();
         let truth = system.inner().true_state();
-        for j in 0..n {
-            let q = truth[truth_index[j]];
-            let e = r.position[j] - q;
-            sum[j] += e * e;
-            max_error[j] = max_error[j].max(e.abs());
-            let tau = truth[effort_index[j]];
-            max_torque[j] = max_torque[j].max(tau.abs());
-            if plot && k % stride == 0 {
-                want[j].push(r.position[j]);
-                got[j].push(q);
-                torque[j].push(tau);
-            }
-        }
-        if plot && k % stride == 0 {
-            times.push(t);
-        }
+        tracking.record(
+            k,
+            t,
+            r.position.as_slice(),
+            |j| truth[truth_index[j]],
+            |j| truth[effort_index[j]],
+        );
         let backend = system.inner().inner();
         for c in backend.contacts() {
             if matches!(c.on, Owner::Ground) {
@@ -566,74 +453,32 @@ fn run<B: Backend>(
             changed: e.changed,
         })
         .collect();
+    let run = crate::tracking::Summary::new(
+        &tracking,
+        model.name(),
+        &args.common,
+        done as f64 * period,
+        &joints,
+        (manager.ticks(), manager.overruns()),
+    );
     let output = Output {
-        robot: model.name().to_owned(),
+        run,
         backend: match args.backend {
             BackendKind::Rapier => "rapier",
             BackendKind::Dynamics => "dynamics",
         },
-        controller: args.controller.name(),
-        rate: args.rate,
-        duration: done as f64 * period,
-        joints: joints.clone(),
-        rms_error: sum.iter().map(|s| (s / done.max(1) as f64).sqrt()).collect(),
-        max_error,
-        max_torque,
-        ticks: manager.ticks(),
-        overruns: manager.overruns(),
         contacts: contacts.into_values().collect(),
         faults,
         watchdog_held: held,
         stalled_at: stall,
         record: recorded.as_ref().map(|(p, _)| p.clone()),
     };
-    if let Some(path) = &args.svg {
-        let mut lines = Vec::new();
-        let mut labels = Vec::new();
-        for j in 0..n {
-            lines.push(want[j].clone());
-            labels.push(format!("{} reference", joints[j]));
-        }
-        for j in 0..n {
-            lines.push(got[j].clone());
-            labels.push(format!("{} actual", joints[j]));
-        }
-        let errors: Vec<Vec<f64>> =
-            (0..n).map(|j| want[j].iter().zip(&got[j]).map(|(a, b)| a - b).collect()).collect();
-        let panels = [
-            Panel { title: "position", unit: "rad or m", lines },
-            Panel { title: "error", unit: "rad or m", lines: errors },
-            Panel { title: "torque", unit: "N·m or N", lines: torque },
-        ];
-        let title = format!(
-            "{} on {} ({}) at {} Hz",
-            output.controller, output.robot, output.backend, args.rate
-        );
-        std::fs::write(path, svg(&title, &times, &panels, &labels))
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    if args.json {
+    output.run.plot(&tracking, &args.common, Some(output.backend))?;
+    if args.common.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&output)?)?;
         return Ok(());
     }
-    writeln!(
-        out,
-        "{} on {} ({}) at {} Hz for {} s ({} ticks, {} overruns):",
-        output.controller,
-        output.robot,
-        output.backend,
-        args.rate,
-        format::number(output.duration, 6),
-        output.ticks,
-        output.overruns
-    )?;
-    for (j, name) in joints.iter().enumerate() {
-        writeln!(
-            out,
-            "  {name:<12} RMS error {:.3e}, max error {:.3e}, max |τ| {:.4}",
-            output.rms_error[j], output.max_error[j], output.max_torque[j]
-        )?;
-    }
+    output.run.write_text(out, Some(output.backend))?;
     for c in &output.contacts {
         writeln!(
             out,
@@ -658,7 +503,7 @@ fn run<B: Backend>(
     if let Some((path, rows)) = &recorded {
         writeln!(out, "recorded {rows} ticks to {path}")?;
     }
-    if let Some(path) = &args.svg {
+    if let Some(path) = &args.common.svg {
         writeln!(out, "plot written to {}", path.display())?;
     }
     Ok(())

@@ -241,6 +241,9 @@ pub(crate) fn sim(args: &SimArgs, out: &mut dyn Write) -> Result<()> {
     } else {
         model.clone()
     };
+    if crate::tracking::moving_joints(&controller_model).0.is_empty() {
+        bail!("{} has no moving joints to control", controller_model.name());
+    }
     let reference = crate::traj_cmd::load_reference(&args.common.reference)?;
     let start = reference.sample(0.0);
     let specs =

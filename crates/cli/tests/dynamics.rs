@@ -297,4 +297,11 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     fails(&["--backend", "dynamics", "--scene", &scene], "needs contacts");
     fails(&["--floating", "--backend", "dynamics"], "fixed-base");
     fails(&["--encoder-bits", "60"], "--encoder-bits");
+    let fixed = temp_file(
+        "sim_fixed_only.urdf",
+        r#"<robot name="f"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#,
+    );
+    let out = linkwork(&["sim", &fixed, "--reference", &sine]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has no moving joints"));
 }

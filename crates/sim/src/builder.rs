@@ -14,6 +14,11 @@ use crate::system::RapierSystem;
 /// `None` when it cannot.
 pub type MeshLoader = dyn Fn(&Path, Option<[f64; 3]>) -> Option<Vec<Vector3<f64>>>;
 
+/// The most velocity coordinates a simulated robot may have: rapier's multibody factors a dense
+/// `nv × nv` matrix per solver iteration (cost ∝ nv³, memory ∝ nv²), so a 10 000-link chain
+/// would never finish a step.
+pub const MAX_SIM_DOFS: usize = 256;
+
 /// The gains of a joint's position and velocity drives (rapier's force-based joint motor:
 /// `τ = kp (q_c − q) + kd (q̇_c − q̇)`, integrated implicitly, clamped to the effort limit).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -180,11 +185,22 @@ impl SimBuilder {
     /// Builds the simulation.
     ///
     /// # Errors
+    /// [`Error::Unsupported`] for more than [`MAX_SIM_DOFS`] velocity coordinates;
     /// [`Error::Invalid`] for 0 substeps or solver iterations, a non-finite base pose, a duplicate
     /// or invalid object, non-finite or negative gains; [`Error::Unknown`] for a sensor on a link
     /// or gains for a joint the model lacks; [`Error::Unsupported`] for a planar joint.
     pub fn build(self) -> Result<RapierSystem> {
         let invalid = |what: &str, reason: String| Error::Invalid { what: what.into(), reason };
+        if self.model.nv() > MAX_SIM_DOFS {
+            return Err(Error::Unsupported {
+                reason: format!(
+                    "{} has nv = {}: rapier's multibody solves a dense nv × nv system per solver \
+                     iteration; linkwork-sim takes up to {MAX_SIM_DOFS}",
+                    self.model.name(),
+                    self.model.nv()
+                ),
+            });
+        }
         if self.substeps == 0 {
             return Err(invalid(
                 "substeps",

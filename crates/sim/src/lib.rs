@@ -14,7 +14,7 @@ pub mod scene;
 mod system;
 mod tick;
 
-pub use builder::{DriveGains, ImuSpec, MeshLoader, SimBuilder};
+pub use builder::{DriveGains, ImuSpec, MAX_SIM_DOFS, MeshLoader, SimBuilder};
 pub use contacts::{ContactPoint, Owner};
 pub use error::{Error, Result};
 pub use faults::{Fault, FaultEffect, FaultInjector, Stalled, Window};

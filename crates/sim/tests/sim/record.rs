@@ -191,4 +191,12 @@ fn an_unstable_simulation_stops_naming_the_tick_and_body() {
     let mut sim = RapierSystem::builder(model).build().unwrap();
     let e = sim.set_joint_state(&[f64::NAN, 0.0], &[0.0, 0.0]).unwrap_err();
     assert!(matches!(e, Error::NotFinite { .. }), "{e}");
+    // A 10 000-link chain is refused at once, not stepped for hours.
+    let chain = linkwork_testkit::large_urdf(10_000, false);
+    let model =
+        linkwork_description::urdf::read_urdf_str(&chain, "chain.urdf", &UrdfOptions::default())
+            .unwrap()
+            .model;
+    let e = RapierSystem::builder(model).build().err().unwrap();
+    assert!(matches!(e, Error::Unsupported { .. }) && e.to_string().contains("nv = 10000"), "{e}");
 }

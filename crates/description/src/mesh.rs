@@ -100,27 +100,20 @@ fn stl_vertices(path: &Path, bytes: &[u8]) -> Result<Vec<Vector3<f64>>> {
     if !text.trim_start().starts_with("solid") {
         return Err(mesh_error(path, "is not an STL file (binary size mismatch, no \"solid\")"));
     }
-    let mut out = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        if words.next() != Some("vertex") {
-            continue;
-        }
-        out.push(parse_xyz(path, n + 1, words)?);
-        if out.len() > MAX_MESH_VERTICES {
-            return Err(mesh_error(path, "has too many vertices"));
-        }
-    }
-    Ok(out)
+    keyword_vertices(path, text, "vertex")
 }
 
 /// OBJ: the `v x y z [w]` lines.
 fn obj_vertices(path: &Path, bytes: &[u8]) -> Result<Vec<Vector3<f64>>> {
-    let text = String::from_utf8_lossy(bytes);
+    keyword_vertices(path, &String::from_utf8_lossy(bytes), "v")
+}
+
+/// The `KEYWORD x y z …` lines of a text mesh (ASCII STL's `vertex`, OBJ's `v`).
+fn keyword_vertices(path: &Path, text: &str, keyword: &str) -> Result<Vec<Vector3<f64>>> {
     let mut out = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
-        if words.next() != Some("v") {
+        if words.next() != Some(keyword) {
             continue;
         }
         out.push(parse_xyz(path, n + 1, words)?);

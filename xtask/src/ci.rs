@@ -18,16 +18,29 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     step("rustfmt");
     run_command(root, &cargo, &["fmt", "--all", "--", "--check"], &[])?;
 
+    // Every feature but the heavy ones CI leaves out (tidy::CI_SKIPPED_FEATURES).
+    let features = tidy::ci_features(root, None)?;
+    println!("features: {features}");
+
     step("clippy, all targets and features, warnings denied");
     run_command(
         root,
         &cargo,
-        &["clippy", "--workspace", "--all-targets", "--all-features", "--", "-D", "warnings"],
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--features",
+            &features,
+            "--",
+            "-D",
+            "warnings",
+        ],
         &[],
     )?;
 
     step("tests, all features (unit, integration and doc tests)");
-    run_command(root, &cargo, &["test", "--workspace", "--all-features"], &[])?;
+    run_command(root, &cargo, &["test", "--workspace", "--features", &features], &[])?;
 
     step("tests without default features, for crates that have features");
     for package in tidy::packages_with_features(root)? {
@@ -41,12 +54,12 @@ pub(crate) fn run(root: &Path) -> Result<()> {
 
     step("examples, each run once (they check what they print)");
     for (package, example) in examples(root)? {
-        run_command(
-            root,
-            &cargo,
-            &["run", "-q", "--all-features", "-p", &package, "--example", &example],
-            &[],
-        )?;
+        let own = tidy::ci_features(root, Some(&package))?;
+        let mut args = vec!["run", "-q", "-p", &package, "--example", &example];
+        if !own.is_empty() {
+            args.extend(["--features", &own]);
+        }
+        run_command(root, &cargo, &args, &[])?;
     }
 
     step(
@@ -65,7 +78,7 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     run_command(
         root,
         &cargo,
-        &["doc", "--workspace", "--no-deps", "--all-features"],
+        &["doc", "--workspace", "--no-deps", "--features", &features],
         &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
 

@@ -8,6 +8,7 @@
 //! | `bench-compare [kinematics|dynamics|trajectory|sim] [--rounds N] [-- ARGS]` | the outside reference timed before and after linkwork's criterion benchmarks, in the same table of medians and ratios: Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) for kinematics and dynamics, TOPP-RA and Ruckig (their Python packages) for trajectories |
 //! | `fuzz TARGET [--seconds N]` | a cargo-fuzz target of `fuzz/`, seeded from `robots/` |
 //! | `oracle [NAME]` | regenerate reference fixtures with Python packages in `target/oracle-venv` |
+//! | `rerun` | build and check linkwork-sim's `rerun` feature (CI leaves it out): its clippy, tests and docs, and a `linkwork sim --rerun` file read back by rerun's own `rerun rrd verify` |
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use std::path::{Path, PathBuf};
@@ -21,6 +22,7 @@ mod ci;
 mod compare;
 mod fuzz;
 mod oracle;
+mod rerun;
 mod tidy;
 
 const USAGE: &str = "usage: cargo xtask <command>
@@ -43,7 +45,10 @@ commands:
                         run a cargo-fuzz target (urdf) for N seconds with robots/ as seeds
   oracle [NAME]         regenerate the reference fixtures NAME (default: all) from scipy,
                         Pinocchio, Ruckig and TOPP-RA, installed into target/oracle-venv (needs
-                        python3 and PyPI)";
+                        python3 and PyPI)
+  rerun                 build and check the rerun feature of linkwork-sim, which CI leaves out:
+                        clippy, its tests and docs, and a `linkwork sim --rerun` file verified by
+                        rerun's own `rerun rrd verify` (rerun-sdk in target/oracle-venv)";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -65,6 +70,7 @@ fn real_main() -> Result<()> {
         Some("bench-compare") => compare::run(&root, &args[1..]),
         Some("oracle") => oracle::run(&root, args.get(1).map(String::as_str)),
         Some("fuzz") => fuzz::run(&root, &args[1..]),
+        Some("rerun") => rerun::run(&root),
         Some("help" | "--help" | "-h") | None => {
             println!("{USAGE}");
             Ok(())

@@ -65,7 +65,8 @@ pub(crate) struct Package {
     pub(crate) dir: PathBuf,
     /// `(dependency name, kind)` with kind "normal", "dev" or "build".
     pub(crate) deps: Vec<(String, String)>,
-    pub(crate) has_features: bool,
+    /// The features it declares (without `default`).
+    pub(crate) features: Vec<String>,
     /// `(target kind, source file)`, e.g. `("lib", …/src/lib.rs)`.
     pub(crate) targets: Vec<(String, PathBuf)>,
 }
@@ -120,7 +121,13 @@ pub(crate) fn packages(root: &Path) -> Result<Vec<Package>> {
             name: p["name"].as_str().unwrap_or_default().to_owned(),
             dir: manifest.parent().map(Path::to_path_buf).unwrap_or_default(),
             deps,
-            has_features: p["features"].as_object().is_some_and(|f| !f.is_empty()),
+            features: p["features"]
+                .as_object()
+                .into_iter()
+                .flat_map(|f| f.keys())
+                .filter(|f| *f != "default")
+                .cloned()
+                .collect(),
             targets,
         });
     }
@@ -150,9 +157,37 @@ pub(crate) fn unpublished_packages(root: &Path) -> Result<Vec<String>> {
     Ok(out)
 }
 
-/// Names of the members that declare features.
+/// Names of the members with a feature CI builds: their tests without default features check
+/// something the workspace-wide run (every feature CI builds, unified) does not.
 pub(crate) fn packages_with_features(root: &Path) -> Result<Vec<String>> {
-    Ok(packages(root)?.into_iter().filter(|p| p.has_features).map(|p| p.name).collect())
+    Ok(packages(root)?
+        .into_iter()
+        .filter(|p| p.features.iter().any(|f| !CI_SKIPPED_FEATURES.contains(&f.as_str())))
+        .map(|p| p.name)
+        .collect())
+}
+
+/// Features CI does not build: each pulls in a dependency tree that would cost more build time
+/// than the rest of the workspace (rerun: a few hundred crates). `cargo xtask rerun` builds and
+/// checks it (ARCHITECTURE.md, "Features CI leaves out").
+pub(crate) const CI_SKIPPED_FEATURES: &[&str] = &["rerun"];
+
+/// CI's "all features": every feature but [`CI_SKIPPED_FEATURES`] — of every member as
+/// `package/feature` for `cargo … --workspace --features` (`only` = `None`), or of one member
+/// by name for `cargo … -p PACKAGE --features`.
+pub(crate) fn ci_features(root: &Path, only: Option<&str>) -> Result<String> {
+    let mut out = Vec::new();
+    for p in packages(root)? {
+        if only.is_some_and(|o| o != p.name) {
+            continue;
+        }
+        for f in &p.features {
+            if !CI_SKIPPED_FEATURES.contains(&f.as_str()) {
+                out.push(if only.is_some() { f.clone() } else { format!("{}/{f}", p.name) });
+            }
+        }
+    }
+    Ok(out.join(","))
 }
 
 /// Every rule, on the workspace at `root`; an empty list means tidy.
@@ -414,9 +449,33 @@ mod tests {
             name: name.to_owned(),
             dir: PathBuf::new(),
             deps: deps.iter().map(|(d, k)| ((*d).to_owned(), (*k).to_owned())).collect(),
-            has_features: false,
+            features: Vec::new(),
             targets: Vec::new(),
         }
+    }
+
+    #[test]
+    fn ci_builds_every_feature_but_the_skipped_ones() {
+        let root = crate::workspace_root();
+        let all = ci_features(&root, None).unwrap();
+        let all: Vec<&str> = all.split(',').collect();
+        // Positive controls: features that exist and that CI must build.
+        for f in ["linkwork-geometry/serde", "linkwork/sim", "linkwork/serde"] {
+            assert!(all.contains(&f), "{f} missing from {all:?}");
+        }
+        // The skipped feature exists (so the exclusion is not vacuous) and is left out.
+        let sim = packages(&root).unwrap().into_iter().find(|p| p.name == "linkwork-sim").unwrap();
+        assert!(sim.features.iter().any(|f| f == "rerun"), "{:?}", sim.features);
+        assert!(all.iter().all(|f| !f.ends_with("/rerun")), "{all:?}");
+        assert_eq!(ci_features(&root, Some("linkwork-geometry")).unwrap(), "serde");
+        assert_eq!(ci_features(&root, Some("linkwork-sim")).unwrap(), "");
+        // Its only feature skipped, linkwork-sim's tests without default features would repeat
+        // the workspace's.
+        let with = packages_with_features(&root).unwrap();
+        assert!(
+            with.iter().any(|p| p == "linkwork-geometry")
+                && !with.iter().any(|p| p == "linkwork-sim")
+        );
     }
 
     #[test]

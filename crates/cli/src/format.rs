@@ -37,6 +37,31 @@ pub(crate) fn number(v: f64, decimals: usize) -> String {
     }
 }
 
+/// `v` in at most six significant digits, trailing zeros dropped: as a decimal between 1e-4 and
+/// 1e7, in exponent notation outside (a rate of 1e-300 Hz is not printed as 300 digits, its
+/// period not as 9.999999999999999e299).
+pub(crate) fn short(v: f64) -> String {
+    let trim = |m: &str| -> String {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            m.to_owned()
+        }
+    };
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if (1e-4..1e7).contains(&v.abs()) {
+        let digits = usize::try_from(5 - v.abs().log10().floor() as i64).unwrap_or(0);
+        return trim(&format!("{v:.digits$}"));
+    }
+    let e = format!("{v:.5e}");
+    match e.split_once('e') {
+        Some((m, x)) => format!("{}e{x}", trim(m)),
+        None => e,
+    }
+}
+
 /// Values that print as zero print as "0.000…", never "-0.000…".
 fn clean(v: f64, decimals: usize) -> f64 {
     let half_unit = 0.5 * 10f64.powi(-i32::try_from(decimals).unwrap_or(i32::MAX));
@@ -46,6 +71,19 @@ fn clean(v: f64, decimals: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn short_numbers_keep_six_digits() {
+        assert_eq!(short(1.0 / 1e-300), "1e300");
+        assert_eq!(short(1e-300), "1e-300");
+        assert_eq!(short(1000.0), "1000");
+        assert_eq!(short(0.001), "0.001");
+        assert_eq!(short(1.0 / 3.0), "0.333333");
+        assert_eq!(short(-2.5e-7), "-2.5e-7");
+        assert_eq!(short(123456789.0), "1.23457e8");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(short(f64::NAN), "NaN");
+    }
 
     #[test]
     fn vectors_align_and_drop_negative_zero() {

@@ -64,6 +64,11 @@ pub(crate) struct SimArgs {
     /// for JSON lines with the contact points.
     #[arg(long)]
     record: Option<PathBuf>,
+    /// Log the run for the rerun viewer to this `.rrd` file: the collision geometry, every
+    /// body's pose, the contacts and every recorded column over time (needs linkwork built
+    /// with the `rerun` feature).
+    #[arg(long)]
+    rerun: Option<PathBuf>,
 }
 
 /// A parsed `--fault`: a hardware fault, or the controller's stall at a tick.
@@ -140,6 +145,10 @@ pub(crate) trait Backend: System {
     fn forces(&self, out: &mut [f64]) {
         let _ = out;
     }
+    /// The rapier world, for the rerun log.
+    fn rapier(&self) -> Option<&RapierSystem> {
+        None
+    }
 }
 
 impl Backend for DynamicsSystem {}
@@ -156,6 +165,9 @@ impl Backend for RapierSystem {
     }
     fn forces(&self, out: &mut [f64]) {
         self.contact_forces(out);
+    }
+    fn rapier(&self) -> Option<&RapierSystem> {
+        Some(self)
     }
 }
 
@@ -192,11 +204,35 @@ struct Output {
     record: Option<String>,
 }
 
-/// The recording file: written as `FILE.partial`, renamed to `FILE` when the run ends (also
-/// when it ends in an error: the record keeps every tick before it).
-struct RecordFile {
+/// An output file written as `FILE.partial` and renamed to `FILE` when the run ends (also when
+/// it ends in an error: the file keeps every tick before it).
+struct PartialFile {
     path: PathBuf,
     partial: PathBuf,
+}
+
+impl PartialFile {
+    fn create(path: &Path) -> Result<(PartialFile, std::io::BufWriter<std::fs::File>)> {
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let file = std::fs::File::create(&partial)
+            .with_context(|| format!("cannot create {}", partial.display()))?;
+        Ok((PartialFile { path: path.to_owned(), partial }, std::io::BufWriter::new(file)))
+    }
+
+    /// Syncs `writer`'s file and renames it into place.
+    fn commit(self, writer: std::io::BufWriter<std::fs::File>) -> Result<()> {
+        let file = writer.into_inner().map_err(|e| anyhow::anyhow!("{}", e.error()))?;
+        file.sync_all().ok();
+        std::fs::rename(&self.partial, &self.path)
+            .with_context(|| format!("cannot rename {} into place", self.partial.display()))
+    }
+}
+
+/// The recording file (`--record`).
+struct RecordFile {
+    file: PartialFile,
     recorder: Recorder<std::io::BufWriter<std::fs::File>>,
 }
 
@@ -207,23 +243,67 @@ impl RecordFile {
             Some("jsonl" | "ndjson") => RecordFormat::JsonLines,
             _ => bail!("--record {}: give a .csv or .jsonl file", path.display()),
         };
-        let mut partial = path.as_os_str().to_owned();
-        partial.push(".partial");
-        let partial = PathBuf::from(partial);
-        let file = std::fs::File::create(&partial)
-            .with_context(|| format!("cannot create {}", partial.display()))?;
-        let recorder = Recorder::new(std::io::BufWriter::new(file), format, columns, names, 500)?;
-        Ok(RecordFile { path: path.to_owned(), partial, recorder })
+        let (file, writer) = PartialFile::create(path)?;
+        let recorder = Recorder::new(writer, format, columns, names, 500)?;
+        Ok(RecordFile { file, recorder })
     }
 
     /// Writes what is pending and renames the file into place; returns the rows.
     fn finish(self) -> Result<u64> {
         let done = self.recorder.finish()?;
-        let file = done.writer.into_inner().map_err(|e| anyhow::anyhow!("{}", e.error()))?;
-        file.sync_all().ok();
-        std::fs::rename(&self.partial, &self.path)
-            .with_context(|| format!("cannot rename {} into place", self.partial.display()))?;
+        self.file.commit(done.writer)?;
         Ok(done.rows)
+    }
+}
+
+/// The rerun log (`--rerun`, with the `rerun` feature).
+#[cfg(feature = "rerun")]
+struct RerunFile {
+    file: PartialFile,
+    log: linkwork::sim::RerunLog<std::io::BufWriter<std::fs::File>>,
+}
+
+#[cfg(feature = "rerun")]
+impl RerunFile {
+    fn create(path: &Path, sim: Option<&RapierSystem>, columns: &[String]) -> Result<RerunFile> {
+        let Some(sim) = sim else { bail!("--rerun logs rapier runs: use --backend rapier") };
+        let (file, writer) = PartialFile::create(path)?;
+        Ok(RerunFile { file, log: linkwork::sim::RerunLog::new(writer, sim, columns, 500)? })
+    }
+
+    fn log(&mut self, sim: Option<&RapierSystem>, row: &[f64]) -> Result<()> {
+        match sim {
+            Some(sim) => Ok(self.log.log(sim, row)?),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(self) -> Result<u64> {
+        let done = self.log.finish()?;
+        self.file.commit(done.writer)?;
+        Ok(done.rows)
+    }
+}
+
+/// Without the `rerun` feature, `--rerun` says how to get it.
+#[cfg(not(feature = "rerun"))]
+struct RerunFile;
+
+#[cfg(not(feature = "rerun"))]
+impl RerunFile {
+    fn create(_: &Path, _: Option<&RapierSystem>, _: &[String]) -> Result<RerunFile> {
+        bail!(
+            "--rerun needs linkwork built with the rerun feature (a few hundred more crates): \
+             cargo run --release --features rerun -- sim …"
+        )
+    }
+
+    fn log(&mut self, _: Option<&RapierSystem>, _: &[f64]) -> Result<()> {
+        Ok(())
+    }
+
+    fn finish(self) -> Result<u64> {
+        Ok(0)
     }
 }
 
@@ -354,6 +434,14 @@ fn run<B: Backend>(
         )?),
         None => None,
     };
+    let mut rerun = match &args.rerun {
+        Some(path) => Some(RerunFile::create(
+            path,
+            manager.hardware().system().inner().inner().rapier(),
+            &columns,
+        )?),
+        None => None,
+    };
     let mut row = vec![0.0; columns.len()];
     let names = manager.hardware().system().inner().inner().names();
     // The loop.
@@ -409,14 +497,19 @@ fn run<B: Backend>(
             }
             s.max_force = s.max_force.max(c.force.norm());
         }
-        if let Some(rec) = &mut record {
+        if record.is_some() || rerun.is_some() {
             row[0] = t;
             let (s, rest) = row[1..].split_at_mut(state_names.len());
             s.copy_from_slice(manager.hardware().states().values());
             let (c, f) = rest.split_at_mut(command_names.len());
             c.copy_from_slice(manager.hardware().commands().values());
             backend.forces(f);
+        }
+        if let Some(rec) = &mut record {
             rec.recorder.record(&row, backend.contacts())?;
+        }
+        if let Some(log) = &mut rerun {
+            log.log(backend.rapier(), &row)?;
         }
         if let Some(b) = &bar
             && k % 64 == 0
@@ -429,12 +522,15 @@ fn run<B: Backend>(
     }
     let recorded = match record {
         Some(rec) => {
-            let path = rec.path.display().to_string();
+            let path = rec.file.path.display().to_string();
             let rows = rec.finish()?;
             Some((path, rows))
         }
         None => None,
     };
+    if let Some(log) = rerun {
+        log.finish()?;
+    }
     if let Some(e) = failure {
         return Err(match &recorded {
             Some((path, rows)) => e.context(format!("{rows} ticks recorded in {path}")),

@@ -143,7 +143,7 @@ pub(crate) fn check_rates(rate: f64, omega: f64, zeta: f64) -> Result<()> {
 pub(crate) fn tick_count(duration: f64, rate: f64) -> Result<u64> {
     let period = 1.0 / rate;
     if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration must be positive and finite (s), got {duration}");
+        bail!("--duration must be positive and finite (s), got {}", crate::format::short(duration));
     }
     let ticks = (duration / period).round();
     if ticks > MAX_TICKS {
@@ -154,7 +154,10 @@ pub(crate) fn tick_count(duration: f64, rate: f64) -> Result<u64> {
     }
     if ticks < 1.0 {
         bail!(
-            "--duration {duration} s is shorter than one period of the {rate} Hz loop ({period} s)"
+            "--duration {} s is shorter than one period of the {} Hz loop ({} s)",
+            crate::format::short(duration),
+            crate::format::short(rate),
+            crate::format::short(period)
         );
     }
     Ok(ticks as u64)

@@ -208,6 +208,8 @@ fn control_runs_the_joint_laws_on_the_plant_and_refuses_bad_input() {
     fails(&["--rate", "0"], "--rate");
     fails(&["--duration", "1e300"], "exceed the limit");
     fails(&["--duration", "1e-300"], "shorter than one period");
+    // A tiny rate is refused in a short line: the numbers in exponent notation, not 300 digits.
+    fails(&["--rate", "1e-300", "--duration", "1"], "the 1e-300 Hz loop (1e300 s)");
     let three = temp_file(
         "three.json",
         r#"{"generator": "sinusoid", "center": [0, 0, 0], "amplitude": [1, 1, 1],
@@ -297,6 +299,10 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     fails(&["--backend", "dynamics", "--scene", &scene], "needs contacts");
     fails(&["--floating", "--backend", "dynamics"], "fixed-base");
     fails(&["--encoder-bits", "60"], "--encoder-bits");
+    // Without the rerun feature (CI's build), --rerun says how to build it.
+    if !cfg!(feature = "rerun") {
+        fails(&["--rerun", "run.rrd"], "--features rerun");
+    }
     let fixed = temp_file(
         "sim_fixed_only.urdf",
         r#"<robot name="f"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#,

@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 use std::io::Write;
-use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 use crate::contacts::{ContactPoint, Owner};
@@ -61,13 +61,87 @@ pub struct Recorder<W: Write + Send + 'static> {
     rows_in_chunk: usize,
     rows: u64,
     text: String,
-    chunks: Option<SyncSender<String>>,
-    recycled: Receiver<String>,
-    thread: Option<JoinHandle<std::io::Result<W>>>,
+    out: ChunkWriter<Vec<u8>, W>,
 }
 
-fn io_error(e: &std::io::Error) -> Error {
-    Error::Invalid { what: "recording".into(), reason: format!("cannot write: {e}") }
+/// A writer thread: `write` takes each chunk it is handed into its state (then the chunk goes
+/// back for reuse), `finish` turns the state into the result when the producer is done — two
+/// chunks in flight at most, so the producer fills one while the thread writes the other.
+pub(crate) struct ChunkWriter<T, R> {
+    chunks: Option<SyncSender<T>>,
+    recycled: Receiver<T>,
+    thread: Option<JoinHandle<std::io::Result<R>>>,
+    what: &'static str,
+}
+
+impl<T: Send + 'static, R: Send + 'static> ChunkWriter<T, R> {
+    /// Starts the thread (named after `what`, which also names the errors) on `state`.
+    pub(crate) fn spawn<S: Send + 'static>(
+        mut state: S,
+        what: &'static str,
+        mut write: impl FnMut(&mut S, &mut T) -> std::io::Result<()> + Send + 'static,
+        finish: impl FnOnce(S) -> std::io::Result<R> + Send + 'static,
+    ) -> Result<Self> {
+        let (chunks, inbox) = sync_channel::<T>(2);
+        let (give_back, recycled) = sync_channel::<T>(4);
+        let thread = std::thread::Builder::new()
+            .name(format!("linkwork-sim {what}"))
+            .spawn(move || {
+                for mut chunk in inbox {
+                    write(&mut state, &mut chunk)?;
+                    let _ = give_back.try_send(chunk);
+                }
+                finish(state)
+            })
+            .map_err(|e| io_error(what, &e))?;
+        Ok(ChunkWriter { chunks: Some(chunks), recycled, thread: Some(thread), what })
+    }
+
+    /// A chunk the thread gave back, if any.
+    pub(crate) fn recycled(&self) -> Option<T> {
+        self.recycled.try_recv().ok()
+    }
+
+    /// Hands `chunk` to the thread (waits while two are in flight).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] with the thread's I/O error when it stopped.
+    pub(crate) fn send(&mut self, chunk: T) -> Result<()> {
+        let sent = self.chunks.as_ref().is_some_and(|c| c.send(chunk).is_ok());
+        if sent { Ok(()) } else { Err(self.stop().err().unwrap_or_else(|| self.stopped())) }
+    }
+
+    fn stopped(&self) -> Error {
+        Error::Invalid { what: self.what.into(), reason: "the writer thread stopped".into() }
+    }
+
+    /// Waits for the thread to write everything handed over and returns its result.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] with the writer's I/O error, or when the thread is gone.
+    pub(crate) fn stop(&mut self) -> Result<R> {
+        self.chunks = None;
+        match self.thread.take().map(JoinHandle::join) {
+            Some(Ok(Ok(result))) => Ok(result),
+            Some(Ok(Err(e))) => Err(io_error(self.what, &e)),
+            _ => Err(self.stopped()),
+        }
+    }
+}
+
+impl<T, R> Drop for ChunkWriter<T, R> {
+    /// Waits for the thread to write what it was handed (a run that ends in an error or a panic
+    /// keeps every chunk handed over).
+    fn drop(&mut self) {
+        self.chunks = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn io_error(what: &str, e: &std::io::Error) -> Error {
+    Error::Invalid { what: what.into(), reason: format!("cannot write: {e}") }
 }
 
 /// Writes `x` as JSON (non-finite as `null`).
@@ -139,22 +213,7 @@ impl<W: Write + Send + 'static> Recorder<W> {
         writer
             .write_all(header.as_bytes())
             .and_then(|()| writer.flush())
-            .map_err(|e| io_error(&e))?;
-        // Two chunks in flight at most: the loop formats one while the thread writes the other.
-        let (chunks, inbox) = sync_channel::<String>(2);
-        let (give_back, recycled) = sync_channel::<String>(4);
-        let thread = std::thread::Builder::new()
-            .name("linkwork-sim recorder".into())
-            .spawn(move || {
-                for mut chunk in inbox {
-                    writer.write_all(chunk.as_bytes())?;
-                    writer.flush()?;
-                    chunk.clear();
-                    let _ = give_back.try_send(chunk);
-                }
-                Ok(writer)
-            })
-            .map_err(|e| io_error(&e))?;
+            .map_err(|e| io_error("recording", &e))?;
         Ok(Recorder {
             format,
             width: columns.len(),
@@ -163,9 +222,17 @@ impl<W: Write + Send + 'static> Recorder<W> {
             rows_in_chunk: 0,
             rows: 0,
             text: String::new(),
-            chunks: Some(chunks),
-            recycled,
-            thread: Some(thread),
+            out: ChunkWriter::spawn(
+                writer,
+                "recording",
+                |w: &mut W, chunk: &mut Vec<u8>| {
+                    w.write_all(chunk)?;
+                    w.flush()?;
+                    chunk.clear();
+                    Ok(())
+                },
+                Ok,
+            )?,
         })
     }
 
@@ -243,28 +310,14 @@ impl<W: Write + Send + 'static> Recorder<W> {
         if self.text.is_empty() {
             return Ok(());
         }
-        let next = match self.recycled.try_recv() {
-            Ok(buffer) => buffer,
-            Err(TryRecvError::Empty | TryRecvError::Disconnected) => {
-                String::with_capacity(self.text.capacity())
-            }
+        // A given-back buffer is empty, so valid UTF-8; a fresh one has the chunk's capacity.
+        let next = match self.out.recycled() {
+            Some(buffer) => String::from_utf8(buffer).unwrap_or_default(),
+            None => String::with_capacity(self.text.capacity()),
         };
         let chunk = std::mem::replace(&mut self.text, next);
         self.rows_in_chunk = 0;
-        let sent = self.chunks.as_ref().is_some_and(|c| c.send(chunk).is_ok());
-        if sent { Ok(()) } else { Err(self.thread_failure()) }
-    }
-
-    /// The writer thread's error (it stopped).
-    fn thread_failure(&mut self) -> Error {
-        self.chunks = None;
-        match self.thread.take().map(JoinHandle::join) {
-            Some(Ok(Err(e))) => io_error(&e),
-            _ => Error::Invalid {
-                what: "recording".into(),
-                reason: "the writer thread stopped".into(),
-            },
-        }
+        self.out.send(chunk.into_bytes())
     }
 
     /// Writes what is pending and returns the writer.
@@ -273,15 +326,7 @@ impl<W: Write + Send + 'static> Recorder<W> {
     /// [`Error::Invalid`] with the writer's I/O error.
     pub fn finish(mut self) -> Result<Recorded<W>> {
         self.hand_over()?;
-        self.chunks = None;
-        match self.thread.take().map(JoinHandle::join) {
-            Some(Ok(Ok(writer))) => Ok(Recorded { writer, rows: self.rows }),
-            Some(Ok(Err(e))) => Err(io_error(&e)),
-            _ => Err(Error::Invalid {
-                what: "recording".into(),
-                reason: "the writer thread stopped".into(),
-            }),
-        }
+        Ok(Recorded { writer: self.out.stop()?, rows: self.rows })
     }
 }
 
@@ -289,12 +334,6 @@ impl<W: Write + Send + 'static> Drop for Recorder<W> {
     /// A recording dropped without [`finish`](Recorder::finish) (an error or a panic unwinding
     /// through the loop) still hands over its last chunk and waits for the writer.
     fn drop(&mut self) {
-        if self.chunks.is_some() {
-            let _ = self.hand_over();
-            self.chunks = None;
-            if let Some(t) = self.thread.take() {
-                let _ = t.join();
-            }
-        }
+        let _ = self.hand_over();
     }
 }

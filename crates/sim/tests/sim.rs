@@ -17,6 +17,9 @@ mod faults;
 mod free_motion;
 #[path = "sim/record.rs"]
 mod record;
+#[cfg(feature = "rerun")]
+#[path = "sim/rerun_log.rs"]
+mod rerun_log;
 
 #[global_allocator]
 static ALLOCATOR: linkwork_geometry::testing::CountingAllocator =

@@ -11,7 +11,7 @@ use linkwork_sim::{Error, Ground, RapierSystem, RecordFormat, Recorder, SceneObj
 
 /// A writer whose bytes stay readable after the recorder (and its thread) are gone.
 #[derive(Clone, Default)]
-struct Shared(Arc<Mutex<Vec<u8>>>);
+pub(crate) struct Shared(pub(crate) Arc<Mutex<Vec<u8>>>);
 
 impl Write for Shared {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
@@ -29,7 +29,8 @@ impl Shared {
     }
 }
 
-fn scene() -> RapierSystem {
+/// arm2 hanging 1.2 m above the ground, a 1 kg box falling beside it.
+pub(crate) fn scene() -> RapierSystem {
     let model = robots::load("arm2", &UrdfOptions::default()).unwrap().model;
     RapierSystem::builder(model)
         .ground(Ground { height: -1.2, ..Ground::default() })

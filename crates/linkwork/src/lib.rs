@@ -17,6 +17,10 @@ pub use linkwork_dynamics as dynamics;
 /// Forward kinematics, Jacobians, singularities, inverse kinematics (closed-form and numerical)
 /// and workspaces. See [`linkwork_kinematics`].
 pub use linkwork_kinematics as kinematics;
+/// Path planning (lectures 10–12): convex polygons and Minkowski sums, C-obstacles, planning
+/// problems with dense motion checks, sampling planners (RRT-Connect) with shortcutting. See
+/// [`linkwork_planning`].
+pub use linkwork_planning as planning;
 /// Simulated hardware on rapier: a model as a reduced-coordinate multibody with contacts, a
 /// ground and objects, behind the control crate's `System`. See [`linkwork_sim`].
 #[cfg(feature = "sim")]

@@ -1,0 +1,100 @@
+//! The sampling planners on the problems: a 2-D narrow passage (a gap of 0.05 in a
+//! 10 × 10 world) and a 7-D wall with a hypercube window, 100 seeds each; every returned path
+//! re-checked state by state at a resolution 100 times finer than the planner's (whose box
+//! worlds check segments exactly).
+#![allow(missing_docs, clippy::unwrap_used, clippy::print_stdout)]
+
+use linkwork_planning::{
+    AxisBox, BoxWorld, DEFAULT_RESOLUTION, Discretized, PlanOptions, Problem, rrt_connect,
+};
+
+fn b(lo: Vec<f64>, hi: Vec<f64>) -> AxisBox {
+    AxisBox::new("box", lo, hi).unwrap()
+}
+
+type Setup = (AxisBox, BoxWorld, Vec<f64>, Vec<f64>);
+
+/// A 10 × 10 world split at x = 5 by a wall 0.2 thick with a gap of `gap` at y = 5.
+fn narrow_passage(gap: f64) -> Setup {
+    let world = BoxWorld::new(2)
+        .with_obstacle("lower", b(vec![4.9, 0.0], vec![5.1, 5.0]))
+        .unwrap()
+        .with_obstacle("upper", b(vec![4.9, 5.0 + gap], vec![5.1, 10.0]))
+        .unwrap();
+    (b(vec![0.0, 0.0], vec![10.0, 10.0]), world, vec![1.0, 5.0], vec![9.0, 5.0])
+}
+
+/// The unit 7-cube split at x₀ = 0.5 by a wall 0.1 thick, open only through the window
+/// |xᵢ − 0.5| < `half` for i = 1 … 6 (twelve boxes around it).
+fn hypercube_wall(half: f64) -> Setup {
+    let mut world = BoxWorld::new(7);
+    for i in 1..7 {
+        for side in 0..2 {
+            let mut lo = vec![0.0; 7];
+            let mut hi = vec![1.0; 7];
+            (lo[0], hi[0]) = (0.45, 0.55);
+            if side == 0 {
+                hi[i] = 0.5 - half;
+            } else {
+                lo[i] = 0.5 + half;
+            }
+            world =
+                world.with_obstacle(format!("wall {i}{}", ["-", "+"][side]), b(lo, hi)).unwrap();
+        }
+    }
+    let mut start = vec![0.5; 7];
+    let mut goal = vec![0.5; 7];
+    (start[0], goal[0]) = (0.1, 0.9);
+    (start[3], goal[5]) = (0.9, 0.1);
+    (b(vec![0.0; 7], vec![1.0; 7]), world, start, goal)
+}
+
+/// Plans `seeds` times; returns how many were solved, each solved path checked densely.
+fn solve_all(setup: Setup, seeds: u64, name: &str) -> usize {
+    let (bounds, world, start, goal) = setup;
+    let problem = Problem::new(
+        bounds.clone(),
+        world.clone(),
+        start.clone(),
+        goal.clone(),
+        DEFAULT_RESOLUTION,
+    )
+    .unwrap();
+    // The re-check: states along each motion 100 times denser than the planner's resolution,
+    // the world's exact segment test hidden.
+    let fine =
+        Problem::new(bounds, Discretized(world), start, goal, DEFAULT_RESOLUTION / 100.0).unwrap();
+    let (mut solved, mut samples, mut lengths) = (0, Vec::new(), Vec::new());
+    for seed in 0..seeds {
+        let plan = rrt_connect(&problem, &PlanOptions { seed, ..PlanOptions::default() });
+        if plan.solved {
+            assert!(fine.path_valid(&plan.path), "{name} seed {seed}: an invalid path");
+            assert!(plan.length <= plan.raw_length + 1e-12);
+            solved += 1;
+            samples.push(plan.samples);
+            lengths.push(plan.length);
+        } else {
+            assert!(plan.path.is_empty());
+        }
+    }
+    samples.sort_unstable();
+    lengths.sort_by(f64::total_cmp);
+    println!(
+        "{name}: {solved}/{seeds} solved, median {} samples, median length {:.4}",
+        samples.get(samples.len() / 2).copied().unwrap_or(0),
+        lengths.get(lengths.len() / 2).copied().unwrap_or(f64::NAN)
+    );
+    solved
+}
+
+#[test]
+fn rrt_connect_threads_a_narrow_passage_in_99_of_100_seeds() {
+    let solved = solve_all(narrow_passage(0.05), 100, "2-D gap 0.05");
+    assert!(solved >= 99, "{solved}");
+}
+
+#[test]
+fn rrt_connect_passes_a_7d_hypercube_window_in_99_of_100_seeds() {
+    let solved = solve_all(hypercube_wall(0.15), 100, "7-D window 0.3");
+    assert!(solved >= 99, "{solved}");
+}

@@ -2,13 +2,17 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod graph;
 pub mod kdtree;
 pub mod polygon;
 mod rrt;
 mod simplify;
 pub mod space;
+pub mod visibility;
 
 pub use error::{Error, Result};
+pub use graph::{Graph, Route};
 pub use polygon::{ConvexPolygon, convex_hull};
 pub use rrt::{Plan, PlanOptions, rrt_connect};
 pub use space::{AxisBox, BoxWorld, DEFAULT_RESOLUTION, Discretized, Problem, StateValidity};
+pub use visibility::PolygonWorld;

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod cells;
 mod error;
 pub mod graph;
 pub mod kdtree;
@@ -10,6 +11,7 @@ mod simplify;
 pub mod space;
 pub mod visibility;
 
+pub use cells::{Cell, Classify, Decomposition, Occupancy};
 pub use error::{Error, Result};
 pub use graph::{Graph, Route};
 pub use polygon::{ConvexPolygon, convex_hull};

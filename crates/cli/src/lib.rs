@@ -15,6 +15,7 @@ mod format;
 mod geometry_cmd;
 mod input;
 mod kinematics_cmd;
+mod plan_cmd;
 mod plot;
 mod scene;
 mod sim_cmd;
@@ -79,6 +80,9 @@ enum Command {
     /// floating base) or the forward-dynamics plant, with injected faults, the watchdog and a
     /// recording of every tick.
     Sim(sim_cmd::SimArgs),
+    /// A collision-free path for a point robot among boxes (visibility graph, grid, quadtree,
+    /// RRT-Connect): the path, re-checked, its length and the time it took.
+    Plan(plan_cmd::PlanArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -116,6 +120,7 @@ where
         Command::Traj(args) => traj_cmd::traj(args, out),
         Command::Control(args) => control_cmd::control(args, out),
         Command::Sim(args) => sim_cmd::sim(args, out),
+        Command::Plan(args) => plan_cmd::plan(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

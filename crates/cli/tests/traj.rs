@@ -7,6 +7,7 @@ mod common;
 use common::{json, linkwork, temp_file};
 
 use linkwork::trajectory::{Synchronization, Trajectory, TrapezoidMove};
+use linkwork_testkit::floats;
 
 #[test]
 fn trapezoid_json_is_the_library_motion_and_the_svg_is_written() {
@@ -219,4 +220,112 @@ fn sinusoid_maxima_are_exact() {
     assert_eq!(out.status.code(), Some(1));
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("joint 1's velocity"), "{e}");
+}
+
+/// `linkwork plan`: every planner on a room with a gap, the same seed giving the same path, an
+/// SVG, an unsolvable problem as an unsolved result, and bad input as one-line errors.
+#[test]
+fn plan_runs_every_planner_on_a_box_problem_and_refuses_bad_input() {
+    let room = temp_file(
+        "room.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [10, 10]},
+            "start": [1, 9], "goal": [9, 1],
+            "obstacles": [{"name": "lower", "lo": [4.9, 0], "hi": [5.1, 5]},
+                          {"name": "upper", "lo": [4.9, 5.5], "hi": [5.1, 10]},
+                          {"name": "crate", "lo": [2, 6], "hi": [3.5, 8.5]}]}"#,
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec!["plan", room.as_str(), "--json"];
+        args.extend_from_slice(extra);
+        json(&linkwork(&args))
+    };
+    let mut lengths = Vec::new();
+    for planner in ["visibility", "grid", "quadtree", "rrt-connect"] {
+        let v = run(&["--planner", planner]);
+        assert_eq!(v["solved"], true, "{planner}: {v}");
+        assert_eq!(v["valid"], true, "{planner}: {v}");
+        assert_eq!(v["planner"], planner);
+        let path = v["path"].as_array().unwrap();
+        assert_eq!(floats(&path[0]), [1.0, 9.0]);
+        assert_eq!(floats(&path[path.len() - 1]), [9.0, 1.0]);
+        lengths.push(v["length"].as_f64().unwrap());
+    }
+    // The visibility graph's path is the shortest.
+    assert!(lengths.iter().all(|l| *l >= lengths[0] - 1e-9), "{lengths:?}");
+    // The same seed, the same path; another seed, another path.
+    let (a, b, c) = (run(&["--seed", "5"]), run(&["--seed", "5"]), run(&["--seed", "6"]));
+    assert_eq!(a["path"], b["path"]);
+    assert_ne!(a["path"], c["path"]);
+    // A picture.
+    let svg_path = std::env::temp_dir().join(format!("linkwork_plan_{}.svg", std::process::id()));
+    let svg_path = svg_path.to_str().unwrap();
+    let out = linkwork(&["plan", &room, "--svg", svg_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("rrt-connect on"));
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("crate"));
+    let _ = std::fs::remove_file(svg_path);
+    // Walled off: not solved, exit 0, no path.
+    let closed = temp_file(
+        "closed.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [10, 10]}, "start": [1, 5], "goal": [9, 5],
+            "obstacles": [{"lo": [4.9, 0], "hi": [5.1, 10]}]}"#,
+    );
+    for planner in ["visibility", "quadtree", "rrt-connect"] {
+        let v = json(&linkwork(&[
+            "plan",
+            &closed,
+            "--planner",
+            planner,
+            "--time-limit",
+            "0.2",
+            "--json",
+        ]));
+        assert_eq!(v["solved"], false, "{planner}: {v}");
+        assert!(v["path"].as_array().unwrap().is_empty());
+    }
+    // Bad input, one line each naming what is wrong.
+    let fails = |file: &str, extra: &[&str], what: &str| {
+        let mut args = vec!["plan", file];
+        args.extend_from_slice(extra);
+        let out = linkwork(&args);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(what), "{extra:?}: {e}");
+    };
+    fails(&room, &["--planner", "teleport"], "unknown planner \"teleport\"; known: visibility");
+    fails(&room, &["--time-limit=-1"], "--time-limit must be between 0 and 1e9 s");
+    let write = |name: &str, text: &str| temp_file(name, text);
+    let inside = write(
+        "inside.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [10, 10]}, "start": [5, 5], "goal": [9, 1], "obstacles": [{"name": "wall", "lo": [4, 0], "hi": [6, 9]}]}"#,
+    );
+    fails(&inside, &[], "the start [5.0, 5.0] is not valid: inside obstacle \"wall\"");
+    let outside = write(
+        "outside.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [10, 10]}, "start": [1, 1], "goal": [11, 1]}"#,
+    );
+    fails(&outside, &[], "coordinate 0 = 11 is outside the bounds");
+    let unknown = write(
+        "unknown.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [1, 1]}, "start": [0, 0], "goal": [1, 1], "obstacle": []}"#,
+    );
+    fails(&unknown, &[], "unknown field `obstacle`");
+    let huge = write(
+        "huge.json",
+        r#"{"dimension": 2, "bounds": {"lo": [0, 0], "hi": [1e999, 1]}, "start": [0, 0], "goal": [1, 1]}"#,
+    );
+    fails(&huge, &[], "huge.json");
+    let short = write(
+        "short.json",
+        r#"{"dimension": 3, "bounds": {"lo": [0, 0], "hi": [1, 1]}, "start": [0, 0], "goal": [1, 1]}"#,
+    );
+    fails(&short, &[], "bounds.lo has 2 values, expected dimension = 3");
+    let cube = write(
+        "cube.json",
+        r#"{"dimension": 3, "bounds": {"lo": [0, 0, 0], "hi": [1, 1, 1]}, "start": [0, 0, 0], "goal": [1, 1, 1]}"#,
+    );
+    fails(&cube, &["--planner", "visibility"], "plans in the plane");
+    fails(&cube, &["--svg", "x.svg"], "--svg draws planar problems");
 }

@@ -16,6 +16,8 @@ use crate::space::StateValidity;
 #[derive(Debug, Clone, Default)]
 pub struct PolygonWorld {
     obstacles: Vec<(String, ConvexPolygon)>,
+    /// Corners outside these bounds (lower, upper corner) are not nodes of the graph.
+    bounds: Option<(Point2<f64>, Point2<f64>)>,
 }
 
 /// A node of the visibility graph: its point, and the obstacle and corner it is (if any).
@@ -65,6 +67,13 @@ impl PolygonWorld {
     /// An empty world.
     pub fn new() -> Self {
         PolygonWorld::default()
+    }
+
+    /// The world with corners outside the rectangle `[lo, hi]` left out of its visibility
+    /// graphs (a path then stays inside, when start and goal are).
+    pub fn within(mut self, lo: Point2<f64>, hi: Point2<f64>) -> Self {
+        self.bounds = Some((lo, hi));
+        self
     }
 
     /// Adds the obstacle `polygon` named `name`.
@@ -120,7 +129,10 @@ impl PolygonWorld {
         let mut nodes: Vec<Corner> = vec![(*start, None), (*goal, None)];
         for (k, (_, o)) in self.obstacles.iter().enumerate() {
             for (c, v) in o.vertices().iter().enumerate() {
-                if self.inside(v).is_none() {
+                let outside = self
+                    .bounds
+                    .is_some_and(|(lo, hi)| v.x < lo.x || v.y < lo.y || v.x > hi.x || v.y > hi.y);
+                if !outside && self.inside(v).is_none() {
                     nodes.push((*v, Some((k, c))));
                 }
             }

@@ -1,0 +1,244 @@
+//! `linkwork plan PROBLEM.json --planner NAME [--seed S] [--time-limit S] [--json] [--svg FILE]`:
+//! a point robot among boxes (docs/cli.md), planned by the visibility graph, a grid, a quadtree
+//! or RRT-Connect; the path re-checked, its length and the time it took.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use linkwork::planning::{
+    AxisBox, BoxWorld, DEFAULT_RESOLUTION, Plan, PlannerKind, PlannerSettings, Problem,
+    plan_box_world,
+};
+use serde::{Deserialize, Serialize};
+
+#[derive(Args, Debug)]
+pub(crate) struct PlanArgs {
+    /// The problem (JSON, docs/cli.md): dimension, bounds, start, goal, obstacles, resolution.
+    problem: PathBuf,
+    /// visibility | grid | quadtree | rrt-connect.
+    #[arg(long, default_value = "rrt-connect")]
+    planner: String,
+    /// The seed of the sampling planners (the same seed, the same path).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Give up after this many seconds (sampling planners): an unsolved result, not an error.
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Cells per axis of the grid planner.
+    #[arg(long, default_value_t = 128)]
+    cells: usize,
+    /// Depth of the quadtree planner.
+    #[arg(long, default_value_t = 10)]
+    depth: u32,
+    /// The notes' smoothness weight w_f of A* on the graph planners (per radian of turning).
+    #[arg(long, default_value_t = 0.0)]
+    smoothness: f64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Draw a 2-D problem and its path to this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct BoundsSpec {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ObstacleSpec {
+    #[serde(default)]
+    name: Option<String>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ProblemSpec {
+    dimension: usize,
+    bounds: BoundsSpec,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    #[serde(default)]
+    obstacles: Vec<ObstacleSpec>,
+    #[serde(default)]
+    resolution: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    solved: bool,
+    path: &'a [Vec<f64>],
+    length: f64,
+    time_ms: f64,
+    valid: bool,
+    planner: &'static str,
+    seed: u64,
+    samples: usize,
+    checks: u64,
+    #[serde(skip_serializing_if = "str::is_empty")]
+    reason: &'static str,
+}
+
+/// The problem of `spec`, its obstacles named (`obstacles[i]` when unnamed).
+fn problem(spec: ProblemSpec) -> Result<Problem<BoxWorld>> {
+    let d = spec.dimension;
+    if d == 0 {
+        bail!("dimension must be at least 1");
+    }
+    for (what, v) in [("bounds.lo", &spec.bounds.lo), ("bounds.hi", &spec.bounds.hi)] {
+        if v.len() != d {
+            bail!("{what} has {} values, expected dimension = {d}", v.len());
+        }
+    }
+    let bounds = AxisBox::new("bounds", spec.bounds.lo, spec.bounds.hi)?;
+    let mut world = BoxWorld::new(d);
+    for (i, o) in spec.obstacles.into_iter().enumerate() {
+        let name = o.name.unwrap_or_else(|| format!("obstacles[{i}]"));
+        let what = format!("obstacle \"{name}\"");
+        for (key, v) in [("lo", &o.lo), ("hi", &o.hi)] {
+            if v.len() != d {
+                bail!("{what}: {key} has {} values, expected dimension = {d}", v.len());
+            }
+        }
+        world = world.with_obstacle(name, AxisBox::new(&what, o.lo, o.hi)?)?;
+    }
+    let resolution = spec.resolution.unwrap_or(DEFAULT_RESOLUTION);
+    Ok(Problem::new(bounds, world, spec.start, spec.goal, resolution)?)
+}
+
+pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
+    let kind =
+        PlannerKind::from_name(&args.planner).map_err(|e| anyhow::anyhow!("--planner: {e}"))?;
+    let time_limit = match args.time_limit {
+        None => None,
+        Some(t) if (0.0..1e9).contains(&t) => Some(Duration::from_secs_f64(t)),
+        Some(t) => bail!("--time-limit must be between 0 and 1e9 s, got {t}"),
+    };
+    if !(args.smoothness.is_finite() && args.smoothness >= 0.0) {
+        bail!("--smoothness must be ≥ 0 and finite, got {}", args.smoothness);
+    }
+    let spec: ProblemSpec = crate::input::read_json(&args.problem)?;
+    let problem = problem(spec).with_context(|| args.problem.display().to_string())?;
+    let settings = PlannerSettings {
+        sampling: linkwork::planning::PlanOptions {
+            seed: args.seed,
+            time_limit,
+            ..linkwork::planning::PlanOptions::default()
+        },
+        grid_cells: args.cells,
+        tree_depth: args.depth,
+        smoothness: args.smoothness,
+    };
+    let started = Instant::now();
+    let result = plan_box_world(&problem, kind, &settings)?;
+    let time_ms = started.elapsed().as_secs_f64() * 1e3;
+    let valid = result.solved && problem.path_valid(&result.path);
+    if let Some(path) = &args.svg {
+        std::fs::write(path, svg(&problem, &result)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if args.json {
+        let json = PlanJson {
+            solved: result.solved,
+            path: &result.path,
+            length: result.length,
+            time_ms,
+            valid,
+            planner: kind.name(),
+            seed: args.seed,
+            samples: result.samples,
+            checks: result.checks,
+            reason: result.reason,
+        };
+        serde_json::to_writer(&mut *out, &json)?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    let name = args.problem.display();
+    if result.solved {
+        writeln!(
+            out,
+            "{} on {name}: solved in {time_ms:.3} ms — {} states, length {:.6} (before shortcutting {:.6}), {} samples, {} checks, seed {}",
+            kind.name(),
+            result.path.len(),
+            result.length,
+            result.raw_length,
+            result.samples,
+            result.checks,
+            args.seed
+        )?;
+        for q in &result.path {
+            writeln!(out, "  {}", crate::format::vector(q, 6))?;
+        }
+    } else {
+        writeln!(
+            out,
+            "{} on {name}: not solved ({}) after {time_ms:.3} ms, {} samples",
+            kind.name(),
+            result.reason,
+            result.samples
+        )?;
+    }
+    Ok(())
+}
+
+/// A picture of a planar problem: the bounds, the obstacles, the start, the goal and the path.
+fn svg(problem: &Problem<BoxWorld>, plan: &Plan) -> Result<String> {
+    use std::fmt::Write as _;
+    if problem.dimension() != 2 {
+        bail!("--svg draws planar problems; this one has {} dimensions", problem.dimension());
+    }
+    let (lo, hi) = (problem.bounds().lo(), problem.bounds().hi());
+    let size = 600.0;
+    let scale = size / (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let x = |v: f64| (v - lo[0]) * scale + 10.0;
+    let y = |v: f64| (hi[1] - v) * scale + 10.0;
+    let (w, h) = ((hi[0] - lo[0]) * scale + 20.0, (hi[1] - lo[1]) * scale + 20.0);
+    let mut s = String::new();
+    writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.1} {h:.1}">"#
+    )?;
+    writeln!(
+        s,
+        r#"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="white" stroke="black"/>"#,
+        x(lo[0]),
+        y(hi[1]),
+        (hi[0] - lo[0]) * scale,
+        (hi[1] - lo[1]) * scale
+    )?;
+    for (name, o) in problem.validity().obstacles() {
+        writeln!(
+            s,
+            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#999"><title>{}</title></rect>"##,
+            x(o.lo()[0]),
+            y(o.hi()[1]),
+            ((o.hi()[0] - o.lo()[0]) * scale).max(0.5),
+            ((o.hi()[1] - o.lo()[1]) * scale).max(0.5),
+            name.replace('&', "&amp;").replace('<', "&lt;")
+        )?;
+    }
+    if !plan.path.is_empty() {
+        let points: Vec<String> =
+            plan.path.iter().map(|q| format!("{:.2},{:.2}", x(q[0]), y(q[1]))).collect();
+        writeln!(
+            s,
+            r##"<polyline points="{}" fill="none" stroke="#1f5fbf" stroke-width="2"/>"##,
+            points.join(" ")
+        )?;
+    }
+    for (q, colour) in [(problem.start(), "#2a9d3a"), (problem.goal(), "#c0392b")] {
+        writeln!(s, r#"<circle cx="{:.2}" cy="{:.2}" r="5" fill="{colour}"/>"#, x(q[0]), y(q[1]))?;
+    }
+    s.push_str("</svg>\n");
+    Ok(s)
+}

@@ -23,6 +23,8 @@ pub struct KdTree {
     nodes: Vec<Node>,
     /// The search's pending nodes: (node, depth, squared distance to its region).
     stack: Vec<(u32, u32, f64)>,
+    /// Per pending node, the offsets (per axis) from the query to its region: `dim` each.
+    offsets: Vec<f64>,
 }
 
 fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
@@ -32,7 +34,13 @@ fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 impl KdTree {
     /// An empty tree of points with `dim` coordinates (≥ 1).
     pub fn new(dim: usize) -> Self {
-        KdTree { dim: dim.max(1), points: Vec::new(), nodes: Vec::new(), stack: Vec::new() }
+        KdTree {
+            dim: dim.max(1),
+            points: Vec::new(),
+            nodes: Vec::new(),
+            stack: Vec::new(),
+            offsets: Vec::new(),
+        }
     }
 
     /// The number of points.
@@ -129,35 +137,58 @@ impl KdTree {
         if self.nodes.is_empty() {
             return;
         }
+        let dim = self.dim;
         let mut bound = f64::INFINITY;
         let mut stack = std::mem::take(&mut self.stack);
+        let mut offsets = std::mem::take(&mut self.offsets);
         stack.clear();
+        offsets.clear();
         // (node, its depth — its splitting axis is depth mod dim —, the squared distance from
-        // q to the node's region along the splits taken).
+        // q to the node's region), and the region's offsets from q per axis (Arya and Mount's
+        // incremental distance: crossing a split replaces one axis' offset).
         stack.push((0, 0, 0.0));
+        offsets.resize(dim, 0.0);
         while let Some((node, depth, region)) = stack.pop() {
+            let base = offsets.len() - dim;
             if region > bound {
+                offsets.truncate(base);
                 continue;
             }
             let i = node as usize;
-            let p = &self.points[i * self.dim..(i + 1) * self.dim];
+            let p = &self.points[i * dim..(i + 1) * dim];
             bound = visit(i, squared_distance(p, q));
-            let axis = depth as usize % self.dim;
+            let axis = depth as usize % dim;
             let diff = q[axis] - p[axis];
             let (near, far) = if diff < 0.0 {
                 (self.nodes[i].left, self.nodes[i].right)
             } else {
                 (self.nodes[i].right, self.nodes[i].left)
             };
-            // The far side is at least diff² away; pushed first, so the near side is searched
-            // first.
-            if far != NONE {
-                stack.push((far, depth + 1, region.max(diff * diff)));
+            // Children reuse this entry's offsets; the far side's differ along the axis. It is
+            // pushed first, so the near side is searched first.
+            let old = offsets[base + axis];
+            let far_region = region - old * old + diff * diff;
+            let mut pushed = 0;
+            if far != NONE && far_region <= bound {
+                stack.push((far, depth + 1, far_region));
+                pushed += 1;
             }
             if near != NONE {
                 stack.push((near, depth + 1, region));
+                pushed += 1;
+            }
+            // Lay out the offsets of what was pushed (far then near) in place of this entry's.
+            match pushed {
+                0 => offsets.truncate(base),
+                1 if near != NONE => {}
+                1 => offsets[base + axis] = diff,
+                _ => {
+                    offsets.extend_from_within(base..base + dim);
+                    offsets[base + axis] = diff;
+                }
             }
         }
+        self.offsets = offsets;
         self.stack = stack;
     }
 }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod brep;
 pub mod cells;
 mod error;
 pub mod graph;
@@ -12,6 +13,7 @@ mod simplify;
 pub mod space;
 pub mod visibility;
 
+pub use brep::BRep;
 pub use cells::{Cell, Classify, Decomposition, Occupancy};
 pub use error::{Error, Result};
 pub use graph::{Graph, Route};

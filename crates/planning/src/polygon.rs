@@ -195,6 +195,34 @@ impl ConvexPolygon {
         self.minkowski_difference(other).contains(&Point2::origin())
     }
 
+    /// The C-obstacle of this obstacle for a disc robot of radius `radius` (m) whose reference
+    /// point is its centre (lecture 11: the obstacle "expanded" by the radius): the Minkowski sum
+    /// with a regular `sides`-gon circumscribing the disc (≥ 3 sides), so it contains the exact
+    /// rounded dilation and exceeds it by at most `radius · (1/cos(π/sides) − 1)`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`](crate::Error::Invalid) for a radius that is negative or not finite,
+    /// or fewer than 3 sides.
+    pub fn dilated(&self, radius: f64, sides: usize) -> Result<ConvexPolygon> {
+        if !(radius.is_finite() && radius >= 0.0) || sides < 3 {
+            return Err(crate::Error::Invalid {
+                what: "dilation".into(),
+                reason: format!(
+                    "needs a finite radius ≥ 0 and at least 3 sides, got {radius} and {sides}"
+                ),
+            });
+        }
+        let n = sides as f64;
+        let outer = radius / (core::f64::consts::PI / n).cos();
+        let disc: Vec<Point2<f64>> = (0..sides)
+            .map(|k| {
+                let a = (2.0 * k as f64 + 1.0) * core::f64::consts::PI / n;
+                Point2::new(outer * a.cos(), outer * a.sin())
+            })
+            .collect();
+        Ok(self.minkowski_sum(&ConvexPolygon::hull(&disc)?))
+    }
+
     /// The C-obstacle of this obstacle for a robot that translates, `robot` given at its
     /// reference configuration (its reference point at the origin): `C_O(H) = H ⊖ O`, the set of
     /// reference-point positions at which the robot touches the obstacle.
@@ -336,6 +364,34 @@ mod tests {
         }
         // Both outcomes occur (the comparison is not vacuous).
         assert!(hits > 30 && misses > 30, "{hits} hits, {misses} misses");
+    }
+
+    #[test]
+    fn a_disc_robots_c_obstacle_is_the_dilation_within_its_bound() {
+        let square =
+            ConvexPolygon::rectangle(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+        let (r, sides) = (0.5, 32);
+        let c = square.dilated(r, sides).unwrap();
+        let excess = r * (1.0 / (core::f64::consts::PI / sides as f64).cos() - 1.0);
+        // Every corner of the C-obstacle is between r and r + excess from the square.
+        let distance_to_square = |p: &Point2<f64>| {
+            let v = square.vertices();
+            (0..4)
+                .map(|i| segment_distance(p, &v[i], &v[(i + 1) % 4]))
+                .fold(f64::INFINITY, f64::min)
+        };
+        for p in c.vertices() {
+            let d = distance_to_square(p);
+            assert!(d >= r - 1e-12 && d <= r + excess + 1e-12, "{p}: {d}");
+        }
+        // The disc at a C-free point clears the square; inside the C-obstacle (by more than the
+        // excess) it would touch it.
+        assert!(
+            !c.contains(&Point2::new(2.6, 0.5)) && distance_to_square(&Point2::new(2.6, 0.5)) > r
+        );
+        assert!(c.contains(&Point2::new(2.45, 0.5)));
+        assert!((c.area() - (2.0 + 2.0 * r * 3.0 + core::f64::consts::PI * r * r)).abs() < 0.01);
+        assert!(square.dilated(-1.0, 8).is_err() && square.dilated(1.0, 2).is_err());
     }
 
     #[test]

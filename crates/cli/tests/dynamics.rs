@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, linkwork, temp_file};
+use common::{fails_with, json, linkwork, temp_file};
 
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
@@ -277,11 +277,7 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     let fails = |extra: &[&str], what: &str| {
         let mut args = vec!["sim", "arm2", "--reference", sine.as_str()];
         args.extend_from_slice(extra);
-        let out = linkwork(&args);
-        assert_eq!(out.status.code(), Some(1), "{extra:?}");
-        let e = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(e.lines().count(), 1, "{e}");
-        assert!(e.contains(what), "{extra:?}: {e}");
+        fails_with(&args, what);
     };
     let unknown_key = temp_file("bad_scene.json", r#"{"ground": {"frction": 1}}"#);
     let huge =

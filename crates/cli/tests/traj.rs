@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, linkwork, temp_file};
+use common::{fails_with, json, linkwork, temp_file};
 
 use linkwork::trajectory::{Synchronization, Trajectory, TrapezoidMove};
 use linkwork_testkit::floats;
@@ -288,11 +288,7 @@ fn plan_runs_every_planner_on_a_box_problem_and_refuses_bad_input() {
     let fails = |file: &str, extra: &[&str], what: &str| {
         let mut args = vec!["plan", file];
         args.extend_from_slice(extra);
-        let out = linkwork(&args);
-        assert_eq!(out.status.code(), Some(1), "{extra:?}");
-        let e = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(e.lines().count(), 1, "{e}");
-        assert!(e.contains(what), "{extra:?}: {e}");
+        fails_with(&args, what);
     };
     fails(&room, &["--planner", "teleport"], "unknown planner \"teleport\"; known: visibility");
     fails(&room, &["--time-limit=-1"], "--time-limit must be between 0 and 1e9 s");

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::polygon::ConvexPolygon;
 use crate::rrt::Plan;
-use crate::space::{AxisBox, BoxWorld, Problem, StateValidity, distance, path_length};
+use crate::space::{AxisBox, BoxWorld, Problem, StateValidity, distance};
 use crate::visibility::PolygonWorld;
 
 /// How a cell meets the obstacles.
@@ -306,15 +306,7 @@ impl Decomposition {
     /// goal joined to the nearest EMPTY cell centres they reach in a checked straight motion
     /// (up to 16 tried each). Not solved when the EMPTY cells do not connect them.
     pub fn plan<V: StateValidity>(&self, problem: &Problem<V>, smoothness: f64) -> Plan {
-        let mut plan = Plan {
-            solved: false,
-            path: Vec::new(),
-            length: 0.0,
-            raw_length: 0.0,
-            samples: 0,
-            checks: 0,
-            reason: "no connection through the empty cells",
-        };
+        let mut plan = Plan::unsolved("no connection through the empty cells");
         let mut scratch = vec![0.0; problem.dimension()];
         let mut graph = self.graph.clone();
         let mut ends = [0usize; 2];
@@ -336,18 +328,8 @@ impl Decomposition {
             graph.connect(ends[0], ends[1]);
         }
         let Some(route) = graph.astar(ends[0], ends[1], smoothness, true) else { return plan };
-        plan.path = route.nodes.iter().map(|&n| graph.state(n).to_vec()).collect();
-        plan.path.dedup();
-        plan.raw_length = path_length(&plan.path);
-        if problem.path_valid(&plan.path) {
-            plan.solved = true;
-            plan.length = plan.raw_length;
-            plan.reason = "";
-        } else {
-            plan.path.clear();
-            plan.reason = "the path failed its re-check";
-        }
-        plan
+        let path = route.nodes.iter().map(|&n| graph.state(n).to_vec()).collect();
+        plan.checked(problem, path)
     }
 }
 

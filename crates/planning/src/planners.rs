@@ -9,7 +9,7 @@ use crate::cells::Decomposition;
 use crate::error::{Error, Result};
 use crate::polygon::ConvexPolygon;
 use crate::rrt::{Plan, PlanOptions, rrt_connect};
-use crate::space::{BoxWorld, Problem, path_length};
+use crate::space::{BoxWorld, Problem};
 use crate::visibility::PolygonWorld;
 
 /// A planner of [`plan_box_world`].
@@ -127,34 +127,15 @@ pub fn plan_box_world(
                 world = world.with_obstacle(name.clone(), rect)?;
             }
             let (s, g) = (problem.start(), problem.goal());
-            let mut plan = Plan {
-                solved: false,
-                path: Vec::new(),
-                length: 0.0,
-                raw_length: 0.0,
-                samples: 0,
-                checks: 0,
-                reason: "the goal cannot be reached",
-            };
             // An endpoint within the margin of a box is inside its inflated rectangle: not solved.
-            let found = world
-                .shortest_path(&Point2::new(s[0], s[1]), &Point2::new(g[0], g[1]))
-                .map_err(|_| {
-                    plan.reason = "the start or the goal is within 1e-9 of the diagonal of a box"
-                });
-            if let Ok(Some((path, _))) = found {
-                plan.path = path.iter().map(|p| vec![p.x, p.y]).collect();
-                plan.raw_length = path_length(&plan.path);
-                if problem.path_valid(&plan.path) {
-                    plan.solved = true;
-                    plan.length = plan.raw_length;
-                    plan.reason = "";
-                } else {
-                    plan.path.clear();
-                    plan.reason = "the path failed its re-check";
+            Ok(match world.shortest_path(&Point2::new(s[0], s[1]), &Point2::new(g[0], g[1])) {
+                Ok(Some((path, _))) => Plan::unsolved("")
+                    .checked(problem, path.iter().map(|p| vec![p.x, p.y]).collect()),
+                Ok(None) => Plan::unsolved("the goal cannot be reached"),
+                Err(_) => {
+                    Plan::unsolved("the start or the goal is within 1e-9 of the diagonal of a box")
                 }
-            }
-            Ok(plan)
+            })
         }
     }
 }

@@ -61,6 +61,45 @@ pub struct Plan {
     pub reason: &'static str,
 }
 
+impl Plan {
+    /// No path, for `reason`.
+    pub(crate) fn unsolved(reason: &'static str) -> Self {
+        Plan {
+            solved: false,
+            path: Vec::new(),
+            length: 0.0,
+            raw_length: 0.0,
+            samples: 0,
+            checks: 0,
+            reason,
+        }
+    }
+
+    /// `path` made this plan's if it passes the problem's dense re-check (its length filled
+    /// in, and the raw length too if unset); otherwise no path, and the reason says so.
+    pub(crate) fn checked<V: StateValidity>(
+        mut self,
+        problem: &Problem<V>,
+        mut path: Vec<Vec<f64>>,
+    ) -> Self {
+        path.dedup();
+        if problem.path_valid(&path) {
+            self.length = path_length(&path);
+            if self.raw_length == 0.0 {
+                self.raw_length = self.length;
+            }
+            self.path = path;
+            self.solved = true;
+            self.reason = "";
+        } else {
+            self.path.clear();
+            self.solved = false;
+            self.reason = "the path failed its re-check";
+        }
+        self
+    }
+}
+
 /// One tree: its states in a kd-tree (index = node) and each node's parent.
 struct Tree {
     nodes: KdTree,
@@ -154,15 +193,7 @@ pub fn rrt_connect<V: StateValidity>(problem: &Problem<V>, options: &PlanOptions
         scratch: vec![0.0; dim],
         checks: 0,
     };
-    let mut plan = Plan {
-        solved: false,
-        path: Vec::new(),
-        length: 0.0,
-        raw_length: 0.0,
-        samples: 0,
-        checks: 0,
-        reason: "sample limit",
-    };
+    let mut plan = Plan::unsolved("sample limit");
     // The straight motion may already be free.
     if problem.motion_valid(problem.start(), problem.goal(), &mut work.scratch, &mut work.checks) {
         plan.path = vec![problem.start().to_vec(), problem.goal().to_vec()];
@@ -218,19 +249,12 @@ fn finish<V: StateValidity>(
 ) -> Plan {
     plan.checks = checks;
     plan.raw_length = path_length(&plan.path);
+    let mut path = std::mem::take(&mut plan.path);
     if options.simplify {
-        plan.path = simplify(problem, std::mem::take(&mut plan.path), rng, &mut plan.checks);
+        path = simplify(problem, path, rng, &mut plan.checks);
     }
     // The dense re-check every returned path passes; a path that fails it is not returned.
-    if problem.path_valid(&plan.path) {
-        plan.solved = true;
-        plan.length = path_length(&plan.path);
-        plan.reason = "";
-    } else {
-        plan.path.clear();
-        plan.reason = "the path failed its re-check";
-    }
-    plan
+    plan.checked(problem, path)
 }
 
 #[cfg(test)]

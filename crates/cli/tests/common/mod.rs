@@ -11,6 +11,16 @@ pub(crate) fn linkwork(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_linkwork")).args(args).output().unwrap()
 }
 
+/// Runs the `linkwork` binary with `args`, which must fail with exit code 1 and a one-line error
+/// that contains `what`.
+pub(crate) fn fails_with(args: &[&str], what: &str) {
+    let out = linkwork(args);
+    assert_eq!(out.status.code(), Some(1), "{args:?}");
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(e.lines().count(), 1, "{args:?}: {e}");
+    assert!(e.contains(what), "{args:?}: {e}");
+}
+
 /// Runs the `linkwork` binary with `args` in the directory `dir` (the current one if `None`) with
 /// the environment variables `env` set.
 pub(crate) fn linkwork_with(

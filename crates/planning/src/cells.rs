@@ -194,15 +194,19 @@ impl Decomposition {
         while let Some(cell) = queue.pop_front() {
             if cell.occupancy != Occupancy::Mixed || cell.depth >= max_depth {
                 leaves.push(cell);
-                if leaves.len() + queue.len() > MAX_CELLS {
-                    return Err(Error::Invalid {
-                        what: "tree".into(),
-                        reason: format!(
-                            "more than {MAX_CELLS} cells at depth {max_depth}: lower the depth"
-                        ),
-                    });
-                }
                 continue;
+            }
+            // Checked before the children exist, so a tree that would explode (2ᵈ children per
+            // MIXED cell) stops early; in high dimensions the budget is 8 million corner
+            // coordinates.
+            let budget = MAX_CELLS.min(8_000_000 / d.max(1));
+            if leaves.len() + queue.len() + (1usize << d) > budget {
+                return Err(Error::Invalid {
+                    what: "tree".into(),
+                    reason: format!(
+                        "more than {budget} cells in {d} dimensions at depth {max_depth}: lower the depth"
+                    ),
+                });
             }
             let mid = centre(&cell);
             for child in 0..(1usize << d) {
@@ -425,5 +429,13 @@ mod tests {
         assert_eq!(grid.node_of_cell(3), Some(3));
         assert!(grid.plan(&free, 0.0).solved);
         assert!(Decomposition::grid(&bounds, &world, 3000).is_err());
+        // A 12-D slab splits half of every level's 4096 children: refused before it explodes.
+        let cube = AxisBox::new("bounds", vec![0.0; 12], vec![1.0; 12]).unwrap();
+        let (mut lo, mut hi) = (vec![0.0; 12], vec![1.0; 12]);
+        (lo[0], hi[0]) = (0.3, 0.7);
+        let slab =
+            BoxWorld::new(12).with_obstacle("slab", AxisBox::new("slab", lo, hi).unwrap()).unwrap();
+        let e = Decomposition::tree(&cube, &slab, 10).unwrap_err().to_string();
+        assert!(e.contains("cells in 12 dimensions"), "{e}");
     }
 }

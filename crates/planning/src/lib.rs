@@ -1,17 +1,27 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod bounding;
 pub mod brep;
 pub mod cells;
+pub mod csg;
+pub mod cspace;
 mod error;
 pub mod graph;
 pub mod kdtree;
 pub mod planners;
 pub mod polygon;
+pub mod potential;
+pub mod prm;
+pub mod robot;
 mod rrt;
+pub mod rrt_star;
 mod simplify;
 pub mod space;
+pub mod trapezoid;
 pub mod visibility;
+pub mod voronoi;
+pub mod voxel;
 
 pub use brep::BRep;
 pub use cells::{Cell, Classify, Decomposition, Occupancy};

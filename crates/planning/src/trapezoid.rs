@@ -1,0 +1,1 @@
+//! Exact trapezoidal (vertical) and cylindrical decomposition of polygonal worlds (lecture 11).

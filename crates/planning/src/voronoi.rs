@@ -1,0 +1,1 @@
+//! Voronoi retraction (lecture 11): the generalised Voronoi diagram of the obstacles as a roadmap.

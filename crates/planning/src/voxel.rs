@@ -1,0 +1,1 @@
+//! Voxel grids and sweeps / extrusions (lecture 10).

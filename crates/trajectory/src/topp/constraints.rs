@@ -259,7 +259,10 @@ fn taylor_shift(p: &[f64], t0: f64, out: &mut Vec<f64>) {
 /// the deviation (the convex-hull property): rigorous, without root finding, and within `O(Δ²)`
 /// — as small as the deviation itself — of the exact range.
 fn chord(p: &[f64], delta: f64, buffers: &mut Bernstein) -> (f64, f64, f64, f64) {
-    let n = p.len() - 1;
+    // The zero polynomial (no coefficients: e.g. the second derivative of a line).
+    let Some(n) = p.len().checked_sub(1) else {
+        return (0.0, 0.0, 0.0, 0.0);
+    };
     if buffers.tables.len() <= n {
         buffers.tables.resize(n + 1, Vec::new());
     }

@@ -124,6 +124,11 @@ fn any_c1_polynomial_path_and_bad_input() {
     let t = TimeOptimal::new(&bspline, &vm, &am, 200).unwrap();
     assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
     assert!((t.sample(t.duration()).position[1] - 1.0).abs() < 1e-9);
+    // A straight line (degree 1: its second derivative has no coefficients) — this panicked.
+    let straight = crate::Bezier::new(&[vec![0.0, 0.0], vec![2.0, 1.0]], 1.0).unwrap();
+    let t = TimeOptimal::new(&straight, &vm, &am, 50).unwrap();
+    assert_eq!(first_violation(&t, &limits, 1e-9).unwrap(), None);
+    assert!((t.sample(t.duration()).position[0] - 2.0).abs() < 1e-9);
     // A path whose tangent jumps is refused, as are bad limits and grids.
     let line = crate::LinearInterpolation::new(&[0.0, 0.0], &[1.0, 1.0], &[1.0, 1.0], 0.1).unwrap();
     assert!(matches!(TimeOptimal::new(&line, &vm, &am, 10), Err(Error::Sequence { .. })));

@@ -46,6 +46,11 @@ impl Aabb {
         Ok(Aabb { lo, hi })
     }
 
+    /// The box `[lo, hi]` of corners the caller knows to be finite and ordered.
+    pub(crate) fn new_unchecked(lo: Point3<f64>, hi: Point3<f64>) -> Self {
+        Aabb { lo, hi }
+    }
+
     /// The smallest box holding every point of `points` (m, any order).
     ///
     /// # Errors

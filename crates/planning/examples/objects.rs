@@ -155,12 +155,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         octree_table(&csg, &sweep_bounds, 6, exact)?;
     }
 
-    println!("Octree build time of the CSG solid (wall clock, this machine):");
+    println!("Octree build time of the CSG solid (wall clock, best of 3, this machine):");
     for depth in 3..=7 {
-        let start = Instant::now();
-        let t = Octree::from_csg(&solid, &bounds, depth)?;
-        let ms = start.elapsed().as_secs_f64() * 1e3;
-        println!("  depth {depth}: {:8} nodes, {ms:9.3} ms", t.nodes().len());
+        let mut best = f64::INFINITY;
+        let mut nodes = 0;
+        for _ in 0..3 {
+            let start = Instant::now();
+            let t = Octree::from_csg(&solid, &bounds, depth)?;
+            best = best.min(start.elapsed().as_secs_f64() * 1e3);
+            nodes = t.nodes().len();
+        }
+        println!(
+            "  depth {depth}: {nodes:8} nodes, {best:9.3} ms, {:6.1} ns/node",
+            best * 1e6 / nodes as f64
+        );
     }
     Ok(())
 }

@@ -205,6 +205,19 @@ pub struct Contact {
 pub struct ChainWorld {
     chain: PlanarChain,
     world: PolygonWorld,
+    /// Each obstacle's bounding circle (centre, radius grown by 1e-9 of the scale): a link
+    /// whose own circle is farther away cannot meet it (a cheap test first).
+    circles: Vec<(Point2<f64>, f64)>,
+}
+
+/// A circle round `points` (their mean, the largest distance to it); the radius grown by
+/// `1e-9` of the coordinates' scale so rounding cannot make it miss a point.
+fn bounding_circle(points: &[Point2<f64>]) -> (Point2<f64>, f64) {
+    let n = points.len().max(1) as f64;
+    let centre = Point2::from(points.iter().fold(Vector2::zeros(), |acc, p| acc + p.coords) / n);
+    let scale = points.iter().map(|p| p.coords.amax()).fold(1.0, f64::max);
+    let radius = points.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
+    (centre, radius + 1e-9 * scale)
 }
 
 /// Options of [`ChainWorld::plan_on_map`].
@@ -277,7 +290,25 @@ fn chord(w: f64) -> f64 {
 impl ChainWorld {
     /// The chain among the world's obstacles.
     pub fn new(chain: PlanarChain, world: PolygonWorld) -> Self {
-        ChainWorld { chain, world }
+        let circles =
+            world.obstacles().iter().map(|(_, o)| bounding_circle(o.vertices())).collect();
+        ChainWorld { chain, world, circles }
+    }
+
+    /// The first obstacle that `test(obstacle vertices)` finds among those whose bounding
+    /// circles come within `reach` (m) of the link's.
+    fn first_near(
+        &self,
+        corners: &[Point2<f64>],
+        reach: f64,
+        test: impl Fn(&[Point2<f64>]) -> bool,
+    ) -> Option<usize> {
+        let (c, r) = bounding_circle(corners);
+        self.world
+            .obstacles()
+            .iter()
+            .zip(&self.circles)
+            .position(|((_, o), (oc, or))| (c - oc).norm() <= r + or + reach && test(o.vertices()))
     }
 
     /// The chain.
@@ -294,11 +325,7 @@ impl ChainWorld {
     fn contact(&self, q: &[f64]) -> Option<Contact> {
         let mut found = None;
         self.chain.any_link(q, |link, corners, _| {
-            let hit = self
-                .world
-                .obstacles()
-                .iter()
-                .position(|(_, o)| meets_interior(corners, o.vertices()));
+            let hit = self.first_near(corners, 0.0, |o| meets_interior(corners, o));
             found = hit.map(|obstacle| Contact { link, obstacle });
             found.is_some()
         });
@@ -329,9 +356,8 @@ impl ChainWorld {
             let delta = shift + self.chain.corner_radius(link) * chord(range);
             let scale = corners.iter().map(|p| p.coords.amax()).fold(1.0, f64::max);
             let delta = delta * (1.0 + 1e-9) + 1e-12 * scale;
-            let hit = self.world.obstacles().iter().position(|(_, o)| {
-                meets_interior(corners, o.vertices())
-                    || boundary_distance(corners, o.vertices()) <= delta
+            let hit = self.first_near(corners, delta, |o| {
+                meets_interior(corners, o) || boundary_distance(corners, o) <= delta
             });
             shift += self.chain.lengths[link] * chord(range);
             found = hit.map(|obstacle| Contact { link, obstacle });

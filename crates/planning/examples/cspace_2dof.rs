@@ -117,7 +117,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// Serial against parallel, 2-D at 360² and 3-D at 90³, both cell tests.
+/// The CPU time (user + system, s) of this process so far, from `/proc/self/stat` (Linux; clock
+/// ticks of 1/100 s); `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command name (which is in parentheses and may hold spaces).
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok());
+    Some((ticks(11)? + ticks(12)?) / 100.0)
+}
+
+/// The least of three wall-clock times of `f` (s), and its last result.
+fn best_of_3<T>(f: impl Fn() -> T) -> (f64, T) {
+    let (mut best, mut out) = timed(&f);
+    for _ in 0..2 {
+        let (s, o) = timed(&f);
+        best = best.min(s);
+        out = o;
+    }
+    (best, out)
+}
+
+/// Serial against parallel, 2-D at 360² and 3-D at 90³, both cell tests (best of 3 runs each).
 fn measure(world: &ChainWorld, grid: &JointGrid) -> Result<(), Box<dyn std::error::Error>> {
     let arm3 = ChainWorld::new(
         PlanarChain::new(Point2::origin(), vec![0.7, 0.6, 0.5], 0.06)?,
@@ -126,9 +148,19 @@ fn measure(world: &ChainWorld, grid: &JointGrid) -> Result<(), Box<dyn std::erro
     let grid3 = JointGrid::new(vec![JointAxis::revolute(90); 3])?;
     for (name, w, g) in [("2-link 360²", world, grid), ("3-link 90³", &arm3, &grid3)] {
         for test in [CellTest::Centre, CellTest::Conservative] {
-            let (serial_s, serial) = timed(|| w.map_serial(g, test));
-            let (parallel_s, parallel) = timed(|| w.map(g, test));
+            let cpu0 = cpu_seconds();
+            let (serial_s, serial) = best_of_3(|| w.map_serial(g, test));
+            let cpu1 = cpu_seconds();
+            let (parallel_s, parallel) = best_of_3(|| w.map(g, test));
+            let cpu2 = cpu_seconds();
             let (serial, parallel) = (serial?, parallel?);
+            if let (Some(a), Some(b), Some(c)) = (cpu0, cpu1, cpu2) {
+                println!(
+                    "  {name} {test:?}: CPU time per map serial {:.1} ms, parallel {:.1} ms",
+                    1e3 * (b - a) / 3.0,
+                    1e3 * (c - b) / 3.0
+                );
+            }
             assert_eq!(serial, parallel, "parallel and serial maps differ");
             let cells = g.len() as f64;
             println!(

@@ -151,7 +151,9 @@ impl Se2Slices {
 
     /// The exact test at `(x, y, θ)` (m, m, rad): the first obstacle whose interior the robot
     /// meets, found as the reference point strictly inside that obstacle's C-obstacle formed at
-    /// θ itself (touching is free); `None` when free.
+    /// θ itself (touching is free); `None` when free. It forms the robot's rotation and a
+    /// Minkowski difference per obstacle (a few small allocations), so it is the reference test,
+    /// not a hot-loop one; the stored slices answer at their own angles without that.
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a coordinate that is not finite.

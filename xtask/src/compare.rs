@@ -3,6 +3,8 @@
 //! Python packages, `xtask/compare/trajectory_timer.py`) for trajectories, MuJoCo
 //! (`xtask/compare/mujoco_timer.py`) for the simulator — next to linkwork's
 //! criterion benchmarks in the same run and prints the ratio table of `cargo xtask bench`.
+//! `planning` is a suite of its own ([`planning`]): OMPL's RRTConnect and linkwork's RRT-Connect,
+//! each solve timed alone over seeds.
 //!
 //! Pinocchio comes from the `pin` wheel in `target/oracle-venv` (the environment of
 //! `cargo xtask oracle`), completed with the headers of `xtask/compare/requirements.txt`.
@@ -26,6 +28,8 @@ use serde_json::Value;
 
 use crate::bench_summary;
 use crate::{cargo, oracle, run_command};
+
+mod planning;
 
 /// The headers the wheels lack, installed on top of the oracle's packages.
 const REQUIREMENTS: &str = "xtask/compare/requirements.txt";
@@ -181,6 +185,10 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         _ => ("kinematics", &rest[..]),
     };
     let extra: Vec<&str> = extra.iter().copied().filter(|a| *a != "--").collect();
+    if name == "planning" {
+        // Per-seed solves on both sides, not criterion: a suite of its own.
+        return planning::run(root, rounds, &extra);
+    }
 
     println!("load before: {}", load_average());
     let python = oracle::python_with(root, &[oracle::ORACLE_REQUIREMENTS, REQUIREMENTS])?;
@@ -190,7 +198,7 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         "trajectory" => Suite::trajectory(root),
         "sim" => Suite::sim(root),
         other => bail!(
-            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory, sim"
+            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory, sim, planning"
         ),
     };
     let timer = match suite.timer {

@@ -387,6 +387,9 @@ impl Experiment {
 mod tests {
     use super::*;
 
+    /// A planner as read back: its name, settings, property names and runs.
+    type ParsedPlanner = (String, Vec<String>, Vec<String>, Vec<Vec<String>>);
+
     /// What the reader takes from a log: the header values and per planner its name, settings,
     /// property names and runs (values split at "; ").
     #[derive(Debug)]
@@ -403,7 +406,7 @@ mod tests {
         time_limit: f64,
         run_count: usize,
         enums: Vec<String>,
-        planners: Vec<(String, Vec<String>, Vec<String>, Vec<Vec<String>>)>,
+        planners: Vec<ParsedPlanner>,
     }
 
     /// A reader of the format, written from the layout of `ompl_benchmark_statistics.py`'s

@@ -76,6 +76,11 @@ impl PolygonWorld {
         self
     }
 
+    /// The rectangle set by [`within`](Self::within), as (lower, upper corner) (m), if any.
+    pub fn bounds(&self) -> Option<(Point2<f64>, Point2<f64>)> {
+        self.bounds
+    }
+
     /// Adds the obstacle `polygon` named `name`.
     ///
     /// # Errors

@@ -109,13 +109,14 @@ fn strictly_inside(polygon: &ConvexPolygon, p: &Point2<f64>) -> bool {
 /// The distance (m) from `p` to the nearest obstacle of `world` (0 inside one) and, if the
 /// world has bounds, to their walls.
 pub fn clearance_at(world: &PolygonWorld, p: &Point2<f64>) -> f64 {
-    segment_clearance(world, p, p)
+    segment_clearance(world, p, p, f64::INFINITY)
 }
 
 /// The least distance (m) from the segment `a b` to an obstacle of `world` (0 when it meets
 /// one) or, if the world has bounds, a wall (the segment taken inside them).
-fn segment_clearance(world: &PolygonWorld, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
-    let mut best = f64::INFINITY;
+fn segment_clearance(world: &PolygonWorld, a: &Point2<f64>, b: &Point2<f64>, bound: f64) -> f64 {
+    // `bound` is known to be at least the answer: obstacles farther are skipped.
+    let mut best = bound;
     if let Some((lo, hi)) = world.bounds() {
         for p in [a, b] {
             best = best.min((p.x - lo.x).min(hi.x - p.x).min(p.y - lo.y).min(hi.y - p.y).max(0.0));
@@ -169,7 +170,7 @@ pub fn path_clearance(world: &PolygonWorld, path: &[Point2<f64>]) -> f64 {
         [p] => clearance_at(world, p),
         _ => path
             .windows(2)
-            .map(|w| segment_clearance(world, &w[0], &w[1]))
+            .map(|w| segment_clearance(world, &w[0], &w[1], f64::INFINITY))
             .fold(f64::INFINITY, f64::min),
     }
 }
@@ -242,6 +243,9 @@ impl VoronoiRoadmap {
             })?;
         let mut graph = Graph::new(2);
         let mut node_of = vec![u32::MAX; triangulation.num_all_faces()];
+        // Each node's circumradius: its distance to a sample, so at least its clearance (a
+        // bound that lets the exact clearance skip far obstacles).
+        let mut radius: Vec<f64> = Vec::new();
         let free = |p: &Point2<f64>| {
             p.x >= lo.x
                 && p.x <= hi.x
@@ -263,17 +267,22 @@ impl VoronoiRoadmap {
             if !(free(&p) && free(&q) && boxes.sees(world, &p, &q)) {
                 continue;
             }
-            let mut node = |face: usize, at: &Point2<f64>| {
+            let mut node = |face: usize, at: &Point2<f64>, corner: spade::Point2<f64>| {
                 if node_of[face] == u32::MAX {
                     node_of[face] = graph.add_node(&[at.x, at.y]) as u32;
+                    radius.push((corner.x - at.x).hypot(corner.y - at.y) * (1.0 + 1e-9));
                 }
                 node_of[face] as usize
             };
-            let (n1, n2) = (node(f1.fix().index(), &p), node(f2.fix().index(), &q));
+            let n1 = node(f1.fix().index(), &p, f1.positions()[0]);
+            let n2 = node(f2.fix().index(), &q, f2.positions()[0]);
             graph.connect(n1, n2);
         }
         let clearance = (0..graph.len())
-            .map(|i| clearance_at(world, &Point2::new(graph.state(i)[0], graph.state(i)[1])))
+            .map(|i| {
+                let p = Point2::new(graph.state(i)[0], graph.state(i)[1]);
+                segment_clearance(world, &p, &p, radius[i])
+            })
             .collect();
         Ok(VoronoiRoadmap {
             world: world.clone(),
@@ -376,12 +385,21 @@ impl VoronoiRoadmap {
         if !plan.solved {
             return Ok(VoronoiPlan { plan, clearance: 0.0, roadmap_clearance: 0.0 });
         }
-        let points: Vec<Point2<f64>> = plan.path.iter().map(|q| Point2::new(q[0], q[1])).collect();
-        Ok(VoronoiPlan {
-            clearance: path_clearance(&self.world, &points),
-            roadmap_clearance: path_clearance(&self.world, &on_diagram),
-            plan,
-        })
+        // A segment's clearance is at most its ends': the nodes' exact clearances bound it.
+        let w = &self.world;
+        let mut roadmap_clearance = self.clearance[route.nodes[0]];
+        for pair in route.nodes.windows(2) {
+            let bound = self.clearance[pair[0]].min(self.clearance[pair[1]]);
+            roadmap_clearance =
+                roadmap_clearance.min(segment_clearance(w, &at(pair[0]), &at(pair[1]), bound));
+        }
+        let legs = segment_clearance(w, start, &at(ns), self.clearance[ns]).min(segment_clearance(
+            w,
+            &at(ng),
+            goal,
+            self.clearance[ng],
+        ));
+        Ok(VoronoiPlan { clearance: roadmap_clearance.min(legs), roadmap_clearance, plan })
     }
 }
 

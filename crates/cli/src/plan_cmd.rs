@@ -1,6 +1,6 @@
 //! `linkwork plan PROBLEM.json --planner NAME [--seed S] [--time-limit S] [--json] [--svg FILE]`:
-//! a point robot among boxes (docs/cli.md), planned by the visibility graph, a grid, a quadtree
-//! or RRT-Connect; the path re-checked, its length and the time it took.
+//! a point robot among boxes (docs/cli.md), planned by any of the planners of
+//! `linkwork_planning::PLANNERS`; the path re-checked, its length and the time it took.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -18,7 +18,8 @@ use serde::{Deserialize, Serialize};
 pub(crate) struct PlanArgs {
     /// The problem (JSON, docs/cli.md): dimension, bounds, start, goal, obstacles, resolution.
     problem: PathBuf,
-    /// visibility | grid | quadtree | rrt-connect.
+    /// visibility | grid | quadtree | trapezoidal | cylindrical | voronoi | potential |
+    /// rrt-connect.
     #[arg(long, default_value = "rrt-connect")]
     planner: String,
     /// The seed of the sampling planners (the same seed, the same path).
@@ -36,6 +37,10 @@ pub(crate) struct PlanArgs {
     /// The notes' smoothness weight w_f of A* on the graph planners (per radian of turning).
     #[arg(long, default_value_t = 0.0)]
     smoothness: f64,
+    /// The Voronoi planner's spacing of obstacle boundary samples (fraction of the bounds'
+    /// diagonal).
+    #[arg(long, default_value_t = 0.002)]
+    spacing: f64,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -137,6 +142,7 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
         grid_cells: args.cells,
         tree_depth: args.depth,
         smoothness: args.smoothness,
+        voronoi_spacing: args.spacing,
     };
     let started = Instant::now();
     let result = plan_box_world(&problem, kind, &settings)?;

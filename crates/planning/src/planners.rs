@@ -1,16 +1,20 @@
 //! The planners by name, on one problem type: what `linkwork plan` runs. A box world (a point
-//! robot among closed axis-aligned boxes) is planned by the visibility graph (in the plane),
-//! a uniform grid or a 2ᵈ-tree of cells, or RRT-Connect; every planner returns a [`Plan`] whose
-//! path passed the problem's dense re-check, or no path.
+//! robot among closed axis-aligned boxes) is planned by the visibility graph, the exact
+//! trapezoidal or cylindrical decomposition or the Voronoi retraction (in the plane), a uniform
+//! grid or a 2ᵈ-tree of cells, a potential field, or the sampling planners; every planner
+//! returns a [`Plan`] whose path passed the problem's dense re-check, or no path.
 
 use linkwork_geometry::nalgebra::Point2;
 
 use crate::cells::Decomposition;
 use crate::error::{Error, Result};
 use crate::polygon::ConvexPolygon;
+use crate::potential::{DescentOptions, Escape, PotentialField, RandomWalk, plan_potential};
 use crate::rrt::{Plan, PlanOptions, rrt_connect};
 use crate::space::{BoxWorld, Problem};
+use crate::trapezoid::ExactDecomposition;
 use crate::visibility::PolygonWorld;
+use crate::voronoi::VoronoiRoadmap;
 
 /// A planner of [`plan_box_world`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,15 +25,29 @@ pub enum PlannerKind {
     Grid,
     /// A quadtree (octree, 2ᵈ-tree) of cells and A* through the EMPTY ones.
     Quadtree,
+    /// The exact trapezoidal (vertical) decomposition and A* on its connectivity graph, in the
+    /// plane.
+    Trapezoidal,
+    /// The exact cylindrical decomposition and A* on its connectivity graph, in the plane.
+    Cylindrical,
+    /// The Voronoi retraction: A* along the generalised Voronoi diagram, in the plane.
+    Voronoi,
+    /// The potential field, escaping local minima by a navigation function (up to 3
+    /// dimensions) or random walks (more).
+    Potential,
     /// RRT-Connect with shortcutting.
     RrtConnect,
 }
 
 /// The planners by their names in `linkwork plan --planner`.
-pub const PLANNERS: [(&str, PlannerKind); 4] = [
+pub const PLANNERS: [(&str, PlannerKind); 8] = [
     ("visibility", PlannerKind::Visibility),
     ("grid", PlannerKind::Grid),
     ("quadtree", PlannerKind::Quadtree),
+    ("trapezoidal", PlannerKind::Trapezoidal),
+    ("cylindrical", PlannerKind::Cylindrical),
+    ("voronoi", PlannerKind::Voronoi),
+    ("potential", PlannerKind::Potential),
     ("rrt-connect", PlannerKind::RrtConnect),
 ];
 
@@ -65,6 +83,9 @@ pub struct PlannerSettings {
     pub tree_depth: u32,
     /// The notes' smoothness weight `w_f` of A* on graphs (cost per radian of turning).
     pub smoothness: f64,
+    /// The Voronoi retraction's spacing of boundary samples, as a fraction of the bounds'
+    /// diagonal (a passage narrower than about ten spacings may be missed).
+    pub voronoi_spacing: f64,
 }
 
 impl Default for PlannerSettings {
@@ -74,20 +95,23 @@ impl Default for PlannerSettings {
             grid_cells: 128,
             tree_depth: 10,
             smoothness: 0.0,
+            voronoi_spacing: 0.002,
         }
     }
 }
 
 /// Plans `problem` with `kind`.
 ///
-/// The visibility graph needs a plane (dimension 2). Its corners are the boxes' corners moved
-/// out by 1e-9 of the bounds' diagonal, because the boxes are closed (a path through a corner
-/// would touch the box); corners outside the bounds are left out. Its path is the exact
-/// shortest one to within that margin.
+/// The visibility graph, the exact decompositions and the Voronoi retraction need a plane
+/// (dimension 2). They see the boxes as rectangles moved out by 1e-9 of the bounds' diagonal,
+/// because the boxes are closed (a path through a corner would touch the box); the visibility
+/// graph's path is the exact shortest one to within that margin. The potential field's gains
+/// scale with the bounds' diagonal `D`: attraction κ = 1, influence ρ0 = 0.05·D, repulsion
+/// η = D·ρ0³/8 (the repulsion at ρ0/2 balances the attraction from D/2 away), steps of 0.005·D.
 ///
 /// # Errors
-/// [`Error::Invalid`] for the visibility graph on a problem that is not planar, or a grid or a
-/// tree with too many cells.
+/// [`Error::Invalid`] for a planar planner on a problem that is not planar, a grid or a tree
+/// with too many cells, a Voronoi spacing outside (0, 1] or one too fine for the world.
 pub fn plan_box_world(
     problem: &Problem<BoxWorld>,
     kind: PlannerKind,
@@ -105,39 +129,105 @@ pub fn plan_box_world(
                 .plan(problem, settings.smoothness))
         }
         PlannerKind::Visibility => {
-            if problem.dimension() != 2 {
-                return Err(Error::Invalid {
-                    what: "planner visibility".into(),
-                    reason: format!(
-                        "the visibility graph plans in the plane; this problem has {} dimensions",
-                        problem.dimension()
-                    ),
-                });
-            }
-            let margin = 1e-9 * bounds.diagonal();
-            let mut world = PolygonWorld::new().within(
-                Point2::new(bounds.lo()[0], bounds.lo()[1]),
-                Point2::new(bounds.hi()[0], bounds.hi()[1]),
-            );
-            for (name, o) in problem.validity().obstacles() {
-                let rect = ConvexPolygon::rectangle(
-                    Point2::new(o.lo()[0] - margin, o.lo()[1] - margin),
-                    Point2::new(o.hi()[0] + margin, o.hi()[1] + margin),
-                )?;
-                world = world.with_obstacle(name.clone(), rect)?;
-            }
+            let world = polygon_world(problem, "visibility")?;
             let (s, g) = (problem.start(), problem.goal());
             // An endpoint within the margin of a box is inside its inflated rectangle: not solved.
             Ok(match world.shortest_path(&Point2::new(s[0], s[1]), &Point2::new(g[0], g[1])) {
                 Ok(Some((path, _))) => Plan::unsolved("")
                     .checked(problem, path.iter().map(|p| vec![p.x, p.y]).collect()),
                 Ok(None) => Plan::unsolved("the goal cannot be reached"),
-                Err(_) => {
-                    Plan::unsolved("the start or the goal is within 1e-9 of the diagonal of a box")
-                }
+                Err(_) => Plan::unsolved(NEAR_A_BOX),
             })
         }
+        PlannerKind::Trapezoidal | PlannerKind::Cylindrical => {
+            let world = polygon_world(problem, kind.name())?;
+            let cells = if kind == PlannerKind::Trapezoidal {
+                ExactDecomposition::trapezoidal(&world)?
+            } else {
+                ExactDecomposition::cylindrical(&world)?
+            };
+            Ok(cells.plan_problem(problem, settings.smoothness).unwrap_or_else(|e| match e {
+                Error::InvalidEndpoint { .. } => Plan::unsolved(NEAR_A_BOX),
+                _ => Plan::unsolved("the decomposition failed"),
+            }))
+        }
+        PlannerKind::Voronoi => {
+            let world = polygon_world(problem, "voronoi")?;
+            let spacing = settings.voronoi_spacing;
+            if !(spacing > 0.0 && spacing <= 1.0) {
+                return Err(Error::Invalid {
+                    what: "voronoi spacing".into(),
+                    reason: format!("must be in (0, 1] (of the diagonal), got {spacing}"),
+                });
+            }
+            let roadmap = VoronoiRoadmap::new(&world, spacing * bounds.diagonal())?;
+            let (s, g) = (problem.start(), problem.goal());
+            Ok(
+                match roadmap.plan(
+                    &Point2::new(s[0], s[1]),
+                    &Point2::new(g[0], g[1]),
+                    settings.smoothness,
+                ) {
+                    Ok(v) if v.plan.solved => Plan::unsolved("").checked(problem, v.plan.path),
+                    Ok(v) => v.plan,
+                    Err(Error::InvalidEndpoint { .. }) => Plan::unsolved(NEAR_A_BOX),
+                    Err(e) => return Err(e),
+                },
+            )
+        }
+        PlannerKind::Potential => {
+            let d = bounds.diagonal();
+            let influence = 0.05 * d;
+            // Repulsion balancing the attraction from half the diagonal away at half the
+            // influence distance: η·4/ρ0³ = κ·D/2.
+            let field = PotentialField::new(1.0, d * influence.powi(3) / 8.0, influence)?;
+            let escape = if problem.dimension() <= 3 {
+                Escape::NavigationFunction { cells_per_axis: settings.grid_cells }
+            } else {
+                Escape::RandomWalk(RandomWalk { step: 0.02 * d, ..RandomWalk::default() })
+            };
+            let options = DescentOptions {
+                step: 0.005 * d,
+                goal_tolerance: 0.01 * d,
+                escape,
+                seed: settings.sampling.seed,
+                simplify: settings.sampling.simplify,
+                ..DescentOptions::default()
+            };
+            Ok(plan_potential(problem, &field, &options)?.0)
+        }
     }
+}
+
+/// Why a planner that inflates the boxes found no path for an endpoint next to one.
+const NEAR_A_BOX: &str = "the start or the goal is within 1e-9 of the diagonal of a box";
+
+/// The problem's boxes as polygons, moved out by 1e-9 of the bounds' diagonal because the boxes
+/// are closed (a path through a corner would touch the box), inside the bounds.
+fn polygon_world(problem: &Problem<BoxWorld>, planner: &str) -> Result<PolygonWorld> {
+    if problem.dimension() != 2 {
+        return Err(Error::Invalid {
+            what: format!("planner {planner}"),
+            reason: format!(
+                "this planner plans in the plane; this problem has {} dimensions",
+                problem.dimension()
+            ),
+        });
+    }
+    let bounds = problem.bounds();
+    let margin = 1e-9 * bounds.diagonal();
+    let mut world = PolygonWorld::new().within(
+        Point2::new(bounds.lo()[0], bounds.lo()[1]),
+        Point2::new(bounds.hi()[0], bounds.hi()[1]),
+    );
+    for (name, o) in problem.validity().obstacles() {
+        let rect = ConvexPolygon::rectangle(
+            Point2::new(o.lo()[0] - margin, o.lo()[1] - margin),
+            Point2::new(o.hi()[0] + margin, o.hi()[1] + margin),
+        )?;
+        world = world.with_obstacle(name.clone(), rect)?;
+    }
+    Ok(world)
 }
 
 #[cfg(test)]

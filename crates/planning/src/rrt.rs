@@ -27,6 +27,10 @@ pub struct PlanOptions {
     pub time_limit: Option<Duration>,
     /// Shortcut the path found (every shortcut re-checked at the problem's resolution).
     pub simplify: bool,
+    /// Return the explored graph (trees or roadmap) in [`Plan::graph`] and
+    /// [`Plan::graph_states`], for pictures; off by default (then nothing is recorded or
+    /// allocated).
+    pub record_graph: bool,
 }
 
 impl Default for PlanOptions {
@@ -37,6 +41,7 @@ impl Default for PlanOptions {
             max_samples: 1_000_000,
             time_limit: None,
             simplify: true,
+            record_graph: false,
         }
     }
 }
@@ -59,6 +64,13 @@ pub struct Plan {
     pub checks: u64,
     /// Why not solved: `"sample limit"` or `"time limit"`; empty when solved.
     pub reason: &'static str,
+    /// With [`PlanOptions::record_graph`]: the explored graph's edges, as pairs of indices into
+    /// [`graph_states`](Self::graph_states) (a tree's edges run parent → child; RRT-Connect's
+    /// two trees are both in it, the start's first). Empty otherwise.
+    pub graph: Vec<[usize; 2]>,
+    /// With [`PlanOptions::record_graph`]: the explored graph's states (each of the problem's
+    /// dimension). Empty otherwise.
+    pub graph_states: Vec<Vec<f64>>,
 }
 
 impl Plan {
@@ -72,6 +84,8 @@ impl Plan {
             samples: 0,
             checks: 0,
             reason,
+            graph: Vec::new(),
+            graph_states: Vec::new(),
         }
     }
 
@@ -107,6 +121,18 @@ struct Tree {
 }
 
 impl Tree {
+    /// Appends this tree's states and parent → child edges to `plan`'s graph.
+    fn record(&self, plan: &mut Plan) {
+        let base = plan.graph_states.len();
+        for i in 0..self.nodes.len() {
+            plan.graph_states.push(self.nodes.point(i).to_vec());
+            let p = self.parent[i];
+            if p != u32::MAX {
+                plan.graph.push([base + p as usize, base + i]);
+            }
+        }
+    }
+
     fn new(root: &[f64]) -> Self {
         let mut nodes = KdTree::new(root.len());
         nodes.insert(root);
@@ -231,16 +257,22 @@ pub fn rrt_connect<V: StateValidity>(problem: &Problem<V>, options: &PlanOptions
             rest.pop();
             path.extend(rest.into_iter().rev());
             plan.path = path;
+            if options.record_graph {
+                trees.iter().for_each(|t| t.record(&mut plan));
+            }
             return finish(problem, plan, work.checks, &mut rng, options);
         }
         a = 1 - a;
     }
     plan.checks = work.checks;
+    if options.record_graph {
+        trees.iter().for_each(|t| t.record(&mut plan));
+    }
     plan
 }
 
 /// Shortcuts a found path (when asked), re-checks it, and fills in the figures.
-fn finish<V: StateValidity>(
+pub(crate) fn finish<V: StateValidity>(
     problem: &Problem<V>,
     mut plan: Plan,
     checks: u64,

@@ -93,6 +93,17 @@ pub trait StateValidity {
         let _ = (a, b);
         None
     }
+
+    /// The batched motion check: whether the straight motion from the valid state `a` to `b`
+    /// (already checked by the [`Problem`]) is free, for a world that checks a whole segment in
+    /// one call. `Some(true)` only if every state `a + i/n·(b − a)`, `0 < i < n`,
+    /// `n = ⌈|b − a| / step⌉`, is valid — never accepting a motion the dense check at `step`
+    /// rejects; counts the states it checks in `checks`. `None` lets the [`Problem`] check them
+    /// one by one. The default is [`motion_exact`](Self::motion_exact).
+    fn motion_valid_at(&self, a: &[f64], b: &[f64], step: f64, checks: &mut u64) -> Option<bool> {
+        let _ = (step, checks);
+        self.motion_exact(a, b)
+    }
 }
 
 impl AxisBox {
@@ -302,7 +313,8 @@ impl<V: StateValidity> Problem<V> {
     }
 
     /// Whether the straight motion from `a` to `b` is valid: exactly when the validity can tell
-    /// ([`StateValidity::motion_exact`], e.g. a [`BoxWorld`]), else `b` and the states between
+    /// ([`StateValidity::motion_exact`], e.g. a [`BoxWorld`]) or in one batched call
+    /// ([`StateValidity::motion_valid_at`], e.g. a [`RobotWorld`](crate::robot::RobotWorld)), else `b` and the states between
     /// them at most [`step`](Self::step) apart, checked coarse to fine (the midpoint first,
     /// then the quarters, …, as OMPL's discrete motion validator), so a blocked motion fails
     /// early — an obstacle a step thick across the motion is always found. `a` is taken as
@@ -320,7 +332,7 @@ impl<V: StateValidity> Problem<V> {
             return false;
         }
         // Both ends inside the (convex) bounds: so is the segment; the world may know the rest.
-        if let Some(free) = self.validity.motion_exact(a, b) {
+        if let Some(free) = self.validity.motion_valid_at(a, b, self.step, checks) {
             return free;
         }
         let length = distance(a, b);

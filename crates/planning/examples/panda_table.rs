@@ -1,0 +1,138 @@
+//! A 7-DoF Franka Panda beside a table with a shelf on it (lecture 12: sampling planners for a
+//! real arm): the hand starts in the shelf's lower compartment and goes to the one above it,
+//! around the board between them, with RRT-Connect over many seeds. Prints the solved count,
+//! the median and longest time per plan, the samples and the collision checks; every path is
+//! re-checked state by state at the problem's resolution.
+//!
+//! `cargo run -p linkwork-planning --release --example panda_table [SEEDS] [--shapes]`
+//! (default: 100 seeds in a release build, 10 in a debug build; `--shapes` checks the links'
+//! capsules with parry instead of the sphere model).
+#![allow(clippy::print_stdout)]
+
+use std::time::Instant;
+
+use linkwork_description::urdf::{UrdfOptions, read_urdf_str};
+use linkwork_geometry::{Pose, Vector3};
+use linkwork_planning::robot::{CollisionModel, RobotOptions, RobotWorld, Scene, Solid};
+use linkwork_planning::{DEFAULT_RESOLUTION, Discretized, PlanOptions, Problem, rrt_connect};
+
+/// franka_description's collision model (capsules as cylinders with end balls), from the
+/// example-robot-data fixtures.
+const PANDA: &str = include_str!(
+    "../../description/tests/fixtures/erd/panda_description/urdf/panda_collision.urdf"
+);
+
+/// The hand in the lower compartment, pointing into the shelf.
+const START: [f64; 7] = [-1.2488, 1.7581, 1.3376, -1.9036, 2.7038, 2.4308, -0.5474];
+/// The hand in the compartment above.
+const GOAL: [f64; 7] = [-1.2965, 1.1209, 1.6210, -1.9302, -2.8558, 2.5126, -0.5959];
+
+/// A table (top and four legs) in front of the robot, and on it a shelf: two sides, a back,
+/// a bottom, two boards and a top. Metres, the world frame at the robot's base.
+fn scene() -> Result<Scene, linkwork_planning::Error> {
+    let mut s = Scene::new().with_box("table top", [0.8, 1.4, 0.04], [0.7, 0.0, -0.02])?;
+    for (i, (x, y)) in [(0.35, -0.65), (0.35, 0.65), (1.05, -0.65), (1.05, 0.65)].iter().enumerate()
+    {
+        s = s.with_box(format!("table leg {i}"), [0.05, 0.05, 0.7], [*x, *y, -0.39])?;
+    }
+    let (x0, depth, width, height) = (0.55, 0.35, 1.0, 0.8);
+    let xc = x0 + depth / 2.0;
+    s = s
+        .with_box("shelf side left", [depth, 0.02, height], [xc, width / 2.0, height / 2.0])?
+        .with_box("shelf side right", [depth, 0.02, height], [xc, -width / 2.0, height / 2.0])?
+        .with_box("shelf back", [0.02, width, height], [x0 + depth, 0.0, height / 2.0])?;
+    for (name, z) in [("shelf bottom", 0.01), ("shelf board", 0.3), ("shelf top", height)] {
+        s = s.with_box(name, [depth, width, 0.02], [xc, 0.0, z])?;
+    }
+    // A lamp post behind the robot, as a cylinder.
+    s.with_obstacle(
+        "post",
+        Solid::Cylinder { radius: 0.04, length: 1.5 },
+        Pose::from_translation(Vector3::new(-0.45, 0.35, 0.4)),
+    )
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let seeds: u64 = match args.iter().find(|a| !a.starts_with("--")) {
+        Some(n) => n.parse()?,
+        None if cfg!(debug_assertions) => 10,
+        None => 100,
+    };
+    let model = if args.iter().any(|a| a == "--shapes") {
+        CollisionModel::Shapes
+    } else {
+        CollisionModel::Spheres
+    };
+    let panda = read_urdf_str(PANDA, "panda_collision.urdf", &UrdfOptions::default())?.model;
+    let options = RobotOptions {
+        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
+        fixed: vec![("panda_finger_joint1".into(), 0.02), ("panda_finger_joint2".into(), 0.02)],
+        collision_model: model,
+        // The capsules of neighbouring links overlap at the home pose by design.
+        allowed_states: vec![vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]],
+        ..RobotOptions::default()
+    };
+    let world = RobotWorld::new(panda, scene()?, options)?;
+    println!(
+        "Panda ({} links with geometry, {} spheres, {} of {} link pairs checked) among {} obstacles, {model:?}",
+        world.link_names().len(),
+        world.sphere_count(),
+        world.acm().checked,
+        world.acm().pairs,
+        scene()?.len(),
+    );
+    let bounds = world.bounds()?;
+    let problem = Problem::new(
+        bounds.clone(),
+        world.clone(),
+        START.to_vec(),
+        GOAL.to_vec(),
+        DEFAULT_RESOLUTION,
+    )?;
+    let dense = Problem::new(
+        bounds,
+        Discretized(world.clone()),
+        START.to_vec(),
+        GOAL.to_vec(),
+        DEFAULT_RESOLUTION,
+    )?;
+    // The straight motion is blocked by the board: the problem needs a plan.
+    let (mut scratch, mut c) = (vec![0.0; 7], 0);
+    assert!(
+        !dense.motion_valid(&START, &GOAL, &mut scratch, &mut c),
+        "the straight motion is free"
+    );
+
+    let (mut times, mut samples, mut checks, mut solved, mut length) = (Vec::new(), 0, 0, 0, 0.0);
+    for seed in 0..seeds {
+        let t = Instant::now();
+        let plan = rrt_connect(&problem, &PlanOptions { seed, ..PlanOptions::default() });
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        samples += plan.samples;
+        checks += plan.checks;
+        if !plan.solved {
+            println!("  seed {seed}: not solved ({})", plan.reason);
+        }
+        if plan.solved {
+            solved += 1;
+            length += plan.length;
+            assert!(dense.path_valid(&plan.path), "seed {seed}: the path fails the dense re-check");
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    let max = times[times.len() - 1];
+    let n = seeds.max(1) as f64;
+    println!("RRT-Connect, {seeds} seeds: solved {solved}/{seeds}");
+    println!("  time per plan: median {median:.3} ms, max {max:.3} ms");
+    println!(
+        "  per plan: {:.0} samples, {:.0} collision checks, path length {:.2} rad",
+        samples as f64 / n,
+        checks as f64 / n,
+        length / (solved.max(1) as f64)
+    );
+    println!("  every solved path passed the dense re-check");
+    assert_eq!(solved as u64, seeds, "some seeds were not solved");
+    Ok(())
+}

@@ -1,0 +1,438 @@
+//! The checks: forward kinematics, a broad phase on each link's bounding sphere against each
+//! obstacle's box and each other link's sphere, the exact narrow phase (spheres or parry), and
+//! the clearance certificate of a motion.
+
+use linkwork_description::JointKind;
+use linkwork_geometry::Vector3;
+use linkwork_kinematics::{Data, forward_kinematics};
+
+use super::{CollisionModel, Robot, RobotWorld};
+use crate::space::StateValidity;
+
+/// Subtracted from every clearance (m) before it certifies a motion: rounding can never turn a
+/// touching pair into a free one.
+const MARGIN: f64 = 1e-9;
+
+/// What makes a state invalid (indices into the planned joints, links and obstacles).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Hit {
+    Limit(usize),
+    Obstacle(usize, usize),
+    Pair(usize, usize),
+}
+
+/// The buffers of the checks.
+#[derive(Debug)]
+pub(crate) struct Work {
+    data: Data,
+    q: Vec<f64>,
+    /// Each link's bounding-sphere centre in the world.
+    bound: Vec<Vector3<f64>>,
+    /// Each link's sphere centres in the world (valid when `stamp[link] == now`).
+    spheres: Vec<Vec<Vector3<f64>>>,
+    stamp: Vec<u64>,
+    now: u64,
+    /// Per link and per pair: how fast its clearance can fall per unit of the motion's t.
+    pub(crate) link_speed: Vec<f64>,
+    pub(crate) pair_speed: Vec<f64>,
+    queue: Vec<[f64; 4]>,
+    state: Vec<f64>,
+}
+
+impl Work {
+    pub(crate) fn new(robot: &Robot) -> Self {
+        Work {
+            data: Data::new(&robot.model),
+            q: robot.base_q.clone(),
+            bound: vec![Vector3::zeros(); robot.links.len()],
+            spheres: robot.links.iter().map(|l| vec![Vector3::zeros(); l.spheres.len()]).collect(),
+            stamp: vec![0; robot.links.len()],
+            now: 0,
+            link_speed: vec![0.0; robot.links.len()],
+            pair_speed: vec![0.0; robot.pairs.len().max(robot.links.len() * robot.links.len())],
+            queue: Vec::new(),
+            state: vec![0.0; robot.active.len()],
+        }
+    }
+}
+
+/// Writes the position `x` of a joint of `kind` into its part of `q`.
+pub(crate) fn write_joint(kind: &JointKind, q: &mut [f64], x: f64) {
+    match kind {
+        JointKind::Continuous(_) => {
+            if let [c, s, ..] = q {
+                (*c, *s) = (x.cos(), x.sin());
+            }
+        }
+        _ => {
+            if let Some(v) = q.first_mut() {
+                *v = x;
+            }
+        }
+    }
+}
+
+/// The joints from `body` up to the root (model indices, `body` first).
+fn support(robot: &Robot, body: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut j = body;
+    while j != 0 {
+        out.push(j);
+        j = robot.model.joint(j).parent;
+    }
+    out
+}
+
+/// The rate bounds: a point of link k moves at most `Σ_i |Δq_i| · rate[k][i]` when the planned
+/// joints move by `Δq` (revolute i: the distance from its axis to the link's farthest point,
+/// bounded by the lengths of the joint placements between them plus the link's reach about its
+/// joint; prismatic i: 1), and the distance of a pair changes at most by the rates of the joints
+/// that move one link and not the other (common joints move both rigidly).
+pub(crate) fn rates(robot: &mut Robot) {
+    let n = robot.active.len();
+    let model = &robot.model;
+    let lower = model.lower_limits();
+    let upper = model.upper_limits();
+    let mut link_rate = vec![0.0; robot.links.len() * n];
+    let supports: Vec<Vec<usize>> = robot.links.iter().map(|l| support(robot, l.body)).collect();
+    for (k, link) in robot.links.iter().enumerate() {
+        let reach = link.spheres.iter().map(|(c, r)| c.norm() + r).fold(0.0, f64::max);
+        for (i, a) in robot.active.iter().enumerate() {
+            let Some(pos) = supports[k].iter().position(|&j| j == a.joint) else { continue };
+            link_rate[k * n + i] = match a.kind {
+                JointKind::Prismatic(_) => 1.0,
+                _ => {
+                    // The joints after `a` down to the body: their offsets and strokes.
+                    let chain: f64 = supports[k][..pos]
+                        .iter()
+                        .map(|&j| {
+                            let jm = model.joint(j);
+                            let stroke = match jm.kind {
+                                JointKind::Prismatic(_) => {
+                                    lower[jm.idx_q].abs().max(upper[jm.idx_q].abs())
+                                }
+                                _ => 0.0,
+                            };
+                            jm.placement.translation.norm() + stroke
+                        })
+                        .sum();
+                    chain + reach
+                }
+            };
+        }
+    }
+    let mut pair_rate = vec![0.0; robot.pairs.len() * n];
+    for (p, &(a, b)) in robot.pairs.iter().enumerate() {
+        for (i, act) in robot.active.iter().enumerate() {
+            let in_a = supports[a].contains(&act.joint);
+            let in_b = supports[b].contains(&act.joint);
+            if in_a != in_b {
+                pair_rate[p * n + i] = link_rate[a * n + i] + link_rate[b * n + i];
+            }
+        }
+    }
+    robot.link_rate = link_rate;
+    robot.pair_rate = pair_rate;
+}
+
+/// The distance from `p` to the box `[lo, hi]` (0 inside).
+#[inline]
+fn box_distance(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+    let d = (lo - p).sup(&(p - hi)).sup(&Vector3::zeros());
+    d.norm()
+}
+
+/// Checks `q` (len = planned joints); `Ok(ρ)`: valid, and free for every t within `ρ` (≤ `cap`)
+/// of this state along a motion whose clearance speeds are in `work` (when `moving`; else
+/// `ρ = cap` and the speeds are not read); `Err`: what it hits.
+pub(crate) fn evaluate(
+    world: &RobotWorld,
+    work: &mut Work,
+    q: &[f64],
+    moving: bool,
+    cap: f64,
+) -> Result<f64, Hit> {
+    place(world, work, q)?;
+    let robot = &*world.robot;
+    let mut rho = cap;
+    let spheres = world.model == CollisionModel::Spheres;
+    for (k, link) in robot.links.iter().enumerate() {
+        let v = if moving { work.link_speed[k] } else { 0.0 };
+        for (o, obstacle) in world.scene.obstacles.iter().enumerate() {
+            let lb = box_distance(&work.bound[k], &obstacle.lo, &obstacle.hi) - link.bound.1;
+            if lb > 0.0 && lb > v * rho {
+                continue;
+            }
+            let d = if spheres {
+                let centres = world_spheres(world, work, k);
+                let mut d = f64::INFINITY;
+                for (c, (_, r)) in centres.iter().zip(&link.spheres) {
+                    let lb = box_distance(c, &obstacle.lo, &obstacle.hi) - r;
+                    if lb > 0.0 && (lb >= d || lb > v * rho) {
+                        continue;
+                    }
+                    let local = obstacle.inverse.rotation * c + obstacle.inverse.translation;
+                    d = d.min(obstacle.solid.point_distance(&local) - r);
+                    if d <= 0.0 {
+                        break;
+                    }
+                }
+                d
+            } else {
+                shapes_distance(world, work, k, None, Some(o), v > 0.0)
+            };
+            if d <= 0.0 {
+                return Err(Hit::Obstacle(k, o));
+            }
+            if v > 0.0 {
+                rho = rho.min((d - MARGIN) / v);
+            }
+        }
+    }
+    for (p, &(a, b)) in robot.pairs.iter().enumerate() {
+        let v = if moving { work.pair_speed[p] } else { 0.0 };
+        let lb = (work.bound[a] - work.bound[b]).norm()
+            - robot.links[a].bound.1
+            - robot.links[b].bound.1;
+        if lb > 0.0 && lb > v * rho {
+            continue;
+        }
+        let d = pair_distance(world, work, a, b, v > 0.0);
+        if d <= 0.0 {
+            return Err(Hit::Pair(a, b));
+        }
+        if v > 0.0 {
+            rho = rho.min((d - MARGIN) / v);
+        }
+    }
+    Ok(rho.max(0.0) * (1.0 - 1e-12))
+}
+
+/// Checks the limits of `q`, writes it into the full configuration and places the links.
+pub(crate) fn place(world: &RobotWorld, work: &mut Work, q: &[f64]) -> Result<(), Hit> {
+    let robot = &*world.robot;
+    if q.len() != robot.active.len() {
+        return Err(Hit::Limit(q.len().min(robot.active.len().saturating_sub(1))));
+    }
+    for (i, (a, x)) in robot.active.iter().zip(q).enumerate() {
+        // NaN fails both comparisons.
+        if !(a.lower <= *x && *x <= a.upper) {
+            return Err(Hit::Limit(i));
+        }
+        write_joint(&a.kind, &mut work.q[a.idx_q..], *x);
+    }
+    forward_kinematics(&robot.model, &mut work.data, &work.q);
+    work.now += 1;
+    for (k, link) in robot.links.iter().enumerate() {
+        let x = &work.data.joint_in_world[link.body];
+        work.bound[k] = x.rotation * link.bound.0 + x.translation;
+    }
+    Ok(())
+}
+
+/// The distance between links `a` and `b` placed by [`place`] (≤ 0: touching); `exact`: the
+/// distance, else any positive value when apart.
+pub(crate) fn pair_distance(
+    world: &RobotWorld,
+    work: &mut Work,
+    a: usize,
+    b: usize,
+    exact: bool,
+) -> f64 {
+    if world.model == CollisionModel::Shapes {
+        return shapes_distance(world, work, a, Some(b), None, exact);
+    }
+    let (la, lb) = (&world.robot.links[a], &world.robot.links[b]);
+    world_spheres(world, work, a);
+    world_spheres(world, work, b);
+    let mut d = f64::INFINITY;
+    for (ca, (_, ra)) in work.spheres[a].iter().zip(&la.spheres) {
+        for (cb, (_, rb)) in work.spheres[b].iter().zip(&lb.spheres) {
+            d = d.min((ca - cb).norm() - ra - rb);
+            if d <= 0.0 {
+                return d;
+            }
+        }
+    }
+    d
+}
+
+/// Link `k`'s sphere centres in the world for the current FK.
+fn world_spheres<'w>(world: &RobotWorld, work: &'w mut Work, k: usize) -> &'w [Vector3<f64>] {
+    if work.stamp[k] != work.now {
+        let link = &world.robot.links[k];
+        let x = &work.data.joint_in_world[link.body];
+        for (out, (c, _)) in work.spheres[k].iter_mut().zip(&link.spheres) {
+            *out = x.rotation * c + x.translation;
+        }
+        work.stamp[k] = work.now;
+    }
+    &work.spheres[k]
+}
+
+/// The distance (0 when touching) between link `k`'s solids and link `other`'s or obstacle
+/// `obstacle`'s, by parry; `exact`: the distance, else only whether they touch (0 or ∞).
+fn shapes_distance(
+    world: &RobotWorld,
+    work: &Work,
+    k: usize,
+    other: Option<usize>,
+    obstacle: Option<usize>,
+    exact: bool,
+) -> f64 {
+    use super::geometry::to_parry;
+    let links = &world.robot.links;
+    let pose_of = |l: usize| to_parry(&work.data.joint_in_world[links[l].body]);
+    let xk = pose_of(k);
+    let mut d = f64::INFINITY;
+    let mut against = |pose: &glamx::DPose3, shape: &super::geometry::Support| {
+        for (s, _, local) in &links[k].solids {
+            let here = xk * *local;
+            let this = if exact {
+                super::geometry::distance(&here, &s.shape, pose, shape)
+            } else if super::geometry::touching(&here, &s.shape, pose, shape) {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+            d = d.min(this);
+            if d <= 0.0 {
+                return true;
+            }
+        }
+        false
+    };
+    if let Some(o) = obstacle {
+        let ob = &world.scene.obstacles[o];
+        if against(&ob.parry_pose, &ob.solid.shape) {
+            return 0.0;
+        }
+    }
+    if let Some(l) = other {
+        let xl = pose_of(l);
+        for (s, _, local) in &links[l].solids {
+            if against(&(xl * *local), &s.shape) {
+                return 0.0;
+            }
+        }
+    }
+    d
+}
+
+/// The motion from `a` to `b` as the dense check at `step` sees it: `b` is taken as checked
+/// (the problem checks it first), the states `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are
+/// checked coarse to fine, and a checked state certifies the states within its free radius.
+/// Stricter than the dense check in two cases: an `a` in collision is refused, and so is a
+/// motion whose certificates leave a gap shorter than an eighth of a step between two checked
+/// states (it grazes an obstacle) — every accepted motion is certified free as a whole.
+pub(crate) fn motion(
+    world: &RobotWorld,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+    checks: &mut u64,
+) -> bool {
+    let robot = &*world.robot;
+    let dim = robot.active.len();
+    if a.len() != dim || b.len() != dim {
+        return false;
+    }
+    let length = crate::space::distance(a, b);
+    let segments = (length / step).ceil();
+    if !segments.is_finite() {
+        return false;
+    }
+    if segments < 2.0 {
+        return true;
+    }
+    if segments > u32::MAX as f64 {
+        return false;
+    }
+    let n = segments as u64;
+    let mut work = world.work.borrow_mut();
+    let work = &mut *work;
+    // The speeds of this motion.
+    for (k, speed) in work.link_speed.iter_mut().enumerate() {
+        let rates = &robot.link_rate[k * dim..(k + 1) * dim];
+        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+    }
+    for p in 0..robot.pairs.len() {
+        let rates = &robot.pair_rate[p * dim..(p + 1) * dim];
+        work.pair_speed[p] =
+            rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+    }
+    *checks += 1;
+    // `a` is taken as valid by the dense check; a shortcut may start between the checked
+    // states of an earlier motion, in collision: refuse it rather than add it to a path.
+    let Ok(ra) = evaluate(world, work, a, true, 1.0) else { return false };
+    if ra >= 1.0 {
+        return true;
+    }
+    let rb = match evaluate(world, work, b, true, 1.0 - ra) {
+        Ok(r) => r,
+        Err(_) => return false,
+    };
+    work.queue.clear();
+    work.queue.push([0.0, ra, 1.0, rb]);
+    let nf = n as f64;
+    let mut head = 0;
+    while head < work.queue.len() {
+        let [t0, r0, t1, r1] = work.queue[head];
+        head += 1;
+        let (lo, hi) = (t0 + r0, t1 - r1);
+        if lo >= hi {
+            continue;
+        }
+        // The grid points strictly inside (lo, hi) are not yet certified.
+        let first = ((lo * nf).floor() as u64 + 1).max(1);
+        let last = ((hi * nf).ceil() as u64).saturating_sub(1).min(n - 1);
+        // Every grid point is checked or certified; between them the motion is certified too,
+        // down to an eighth of a step: a motion that grazes an obstacle closer than that is
+        // refused (stricter than the dense check), so that any part of an accepted motion — a
+        // shortcut's piece — passes the dense check as well.
+        let t = if first <= last {
+            (first + (last - first) / 2) as f64 / nf
+        } else if (t1 - t0) * nf > 0.125 {
+            (lo + hi) / 2.0
+        } else {
+            return false;
+        };
+        let mut state = std::mem::take(&mut work.state);
+        for ((s, x), y) in state.iter_mut().zip(a).zip(b) {
+            *s = x + t * (y - x);
+        }
+        *checks += 1;
+        let result = evaluate(world, work, &state, true, (t - t0).max(t1 - t));
+        work.state = state;
+        match result {
+            Err(_) => return false,
+            Ok(r) => {
+                work.queue.push([t0, r0, t, r]);
+                work.queue.push([t, r, t1, r1]);
+            }
+        }
+    }
+    true
+}
+
+impl StateValidity for RobotWorld {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        if q.len() != self.dimension() {
+            return false;
+        }
+        let mut work = self.work.borrow_mut();
+        evaluate(self, &mut work, q, false, 1.0).is_ok()
+    }
+
+    fn why_invalid(&self, q: &[f64]) -> String {
+        match self.violation(q) {
+            Ok(Some(v)) => v.to_string(),
+            Ok(None) => "valid".into(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    fn motion_valid_at(&self, a: &[f64], b: &[f64], step: f64, checks: &mut u64) -> Option<bool> {
+        Some(motion(self, a, b, step, checks))
+    }
+}

@@ -1,0 +1,306 @@
+//! The robot checks on the Panda (franka_description's capsule collision model, from the
+//! example-robot-data fixtures): hand-made colliding and free states, self-collision, the
+//! sphere model against the shapes, batched motions against the dense check, bad input.
+
+use super::*;
+use crate::space::{Discretized, Problem, StateValidity};
+use crate::{PlanOptions, rrt_connect};
+use linkwork_description::urdf::{UrdfOptions, read_urdf_str};
+use linkwork_geometry::random::Rng;
+
+const PANDA: &str = include_str!(
+    "../../../description/tests/fixtures/erd/panda_description/urdf/panda_collision.urdf"
+);
+const READY: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+
+fn panda_model() -> Model {
+    read_urdf_str(PANDA, "panda_collision.urdf", &UrdfOptions::default()).unwrap().model
+}
+
+fn options() -> RobotOptions {
+    RobotOptions {
+        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
+        fixed: vec![("panda_finger_joint1".into(), 0.02), ("panda_finger_joint2".into(), 0.02)],
+        allowed_states: vec![READY.to_vec()],
+        ..RobotOptions::default()
+    }
+}
+
+fn panda(scene: Scene) -> RobotWorld {
+    RobotWorld::new(panda_model(), scene, options()).unwrap()
+}
+
+/// The hand's origin in the world at `q`.
+fn hand(world: &RobotWorld, q: &[f64]) -> Vector3<f64> {
+    let model = &world.robot.model;
+    let frame = model.link_frame("panda_hand").unwrap();
+    model.frame_pose_at(&world.configuration(q).unwrap(), frame).translation
+}
+
+/// A table in front of the robot and a shelf on it.
+fn table_and_shelf() -> Scene {
+    Scene::new()
+        .with_box("table", [0.8, 1.2, 0.04], [0.65, 0.0, -0.02])
+        .unwrap()
+        .with_box("shelf board", [0.3, 0.8, 0.02], [0.6, 0.0, 0.35])
+        .unwrap()
+        .with_box("shelf side", [0.3, 0.02, 0.7], [0.6, 0.4, 0.35])
+        .unwrap()
+        .with_obstacle(
+            "post",
+            Solid::Cylinder { radius: 0.03, length: 0.8 },
+            Pose::from_translation(Vector3::new(-0.4, 0.4, 0.4)),
+        )
+        .unwrap()
+}
+
+#[test]
+fn the_panda_touches_a_box_at_its_hand_and_not_beside_it() {
+    let free = panda(Scene::new());
+    let p = hand(&free, &READY);
+    assert!(free.is_valid(&READY), "{}", free.why_invalid(&READY));
+    // A 10 cm cube on the hand: invalid, and the message names the link and the box.
+    let at = panda(Scene::new().with_box("cube", [0.1; 3], [p.x, p.y, p.z]).unwrap());
+    for model in [CollisionModel::Shapes, CollisionModel::Spheres] {
+        let w = at.clone().with_collision_model(model);
+        assert!(!w.is_valid(&READY));
+        let why = w.why_invalid(&READY);
+        assert!(why.contains("touches obstacle \"cube\"") && why.contains("panda_"), "{why}");
+    }
+    // The same cube 30 cm to the side of the hand (and of the arm): free.
+    let side = panda(Scene::new().with_box("cube", [0.1; 3], [p.x, p.y + 0.4, p.z]).unwrap());
+    for model in [CollisionModel::Shapes, CollisionModel::Spheres] {
+        assert!(side.clone().with_collision_model(model).is_valid(&READY));
+    }
+    // A floor slab just under the robot: touched while its top is above −0.09 (link1's lowest
+    // ball, radius 0.09 about the base), not 1 cm below that.
+    for (z, touching) in [(-0.085 - 0.005, true), (-0.1 - 0.005, false)] {
+        let floor = panda(Scene::new().with_box("floor", [2.0, 2.0, 0.01], [0.0, 0.0, z]).unwrap());
+        for model in [CollisionModel::Shapes, CollisionModel::Spheres] {
+            let w = floor.clone().with_collision_model(model);
+            assert_eq!(
+                !w.is_valid(&READY),
+                touching,
+                "floor at {z} ({model:?}): {}",
+                w.why_invalid(&READY)
+            );
+        }
+    }
+}
+
+#[test]
+fn self_collision_is_found_when_the_arm_folds_into_itself_not_at_home() {
+    let w = panda(Scene::new());
+    assert!(w.acm().adjacent >= 7 && w.acm().checked > 10, "{:?}", w.acm());
+    for model in [CollisionModel::Shapes, CollisionModel::Spheres] {
+        let w = w.clone().with_collision_model(model);
+        assert_eq!(w.violation(&READY).unwrap(), None);
+        // Elbow folded shut and the wrist turned back onto the upper arm.
+        let folded = [0.0, 0.0, 0.0, -3.0, 0.0, 3.7, 0.0];
+        match w.violation(&folded).unwrap() {
+            Some(Violation::SelfCollision { link_a, link_b }) => {
+                assert!(link_a.starts_with("panda_") && link_b.starts_with("panda_"))
+            }
+            other => panic!("{model:?}: {other:?}"),
+        }
+    }
+    // Without self-collision the folded arm is valid.
+    let off = RobotWorld::new(
+        panda_model(),
+        Scene::new(),
+        RobotOptions { self_collision: false, ..options() },
+    )
+    .unwrap();
+    assert!(off.is_valid(&[0.0, 0.0, 0.0, -3.0, 0.0, 3.7, 0.0]));
+    assert_eq!(off.acm().checked, 0);
+}
+
+#[test]
+fn pairs_are_disabled_by_name_and_by_sampling_deterministically() {
+    let base = panda(Scene::new());
+    let pair = base.checked_pairs()[0];
+    let (a, b) = (pair.0.to_string(), pair.1.to_string());
+    let mut o = options();
+    o.disabled_pairs = vec![(b.clone(), a.clone())];
+    let fewer = RobotWorld::new(panda_model(), Scene::new(), o).unwrap();
+    assert_eq!(fewer.acm().by_name, 1);
+    assert_eq!(fewer.acm().checked + 1, base.acm().checked);
+    assert!(!fewer.checked_pairs().contains(&(a.as_str(), b.as_str())));
+    let sampled = |seed| {
+        let o = RobotOptions { acm_samples: 300, acm_seed: seed, ..options() };
+        RobotWorld::new(panda_model(), Scene::new(), o).unwrap().acm().clone()
+    };
+    let r = sampled(1);
+    assert_eq!(r, sampled(1));
+    assert_eq!(r.samples, 300);
+    assert_eq!(r.never + r.always + r.checked, base.acm().checked, "{r:?}");
+    assert!(r.never > 0 && r.checked > 0, "{r:?}");
+    assert_eq!(
+        r.pairs,
+        r.rigid + r.adjacent + r.by_name + r.default_state + r.never + r.always + r.checked
+    );
+    assert!(r.default_state > 0, "{r:?}");
+}
+
+#[test]
+fn spheres_cover_the_links_and_agree_with_the_shapes_on_99_percent_of_states() {
+    let w = panda(table_and_shelf());
+    assert!(w.sphere_count() >= w.link_names().len() && w.sphere_count() < 200);
+    for (link, count, solid, union) in w.sphere_report(20_000, 3) {
+        assert!(count > 0 && union >= solid && union <= 2.5 * solid, "{link}: {solid} {union}");
+    }
+    let shapes = w.clone().with_collision_model(CollisionModel::Shapes);
+    let spheres = w.with_collision_model(CollisionModel::Spheres);
+    let bounds = shapes.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(9);
+    let (mut agree, mut both_free, mut both_hit) = (0, 0, 0);
+    let total = 3000;
+    for _ in 0..total {
+        let q: Vec<f64> =
+            bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect();
+        let (a, b) = (shapes.is_valid(&q), spheres.is_valid(&q));
+        // Conservative: a state the spheres accept, the shapes accept.
+        assert!(a || !b, "spheres free, shapes in collision at {q:?}: {}", shapes.why_invalid(&q));
+        agree += usize::from(a == b);
+        both_free += usize::from(a && b);
+        both_hit += usize::from(!a && !b);
+    }
+    assert!(agree * 100 >= 99 * total, "{agree} of {total} agree");
+    assert!(both_free > 300 && both_hit > 300, "{both_free} free, {both_hit} colliding");
+}
+
+#[test]
+fn batched_motions_never_accept_what_the_dense_check_refuses() {
+    let mut rng = Rng::seed_from_u64(21);
+    for model in [CollisionModel::Spheres, CollisionModel::Shapes] {
+        let w = panda(table_and_shelf()).with_collision_model(model);
+        let bounds = w.bounds().unwrap();
+        let start = READY.to_vec();
+        let goal = READY.to_vec();
+        let batched =
+            Problem::new(bounds.clone(), w.clone(), start.clone(), goal.clone(), 0.002).unwrap();
+        let dense =
+            Problem::new(bounds.clone(), Discretized(w.clone()), start, goal, 0.002).unwrap();
+        let (mut s, mut fast, mut slow) = (vec![0.0; 7], 0u64, 0u64);
+        let (mut free, mut blocked) = (0, 0);
+        let (mut tried, mut stricter) = (0, 0);
+        while free + blocked < 150 {
+            let mut pick = |scale: f64| -> Vec<f64> {
+                bounds
+                    .lo()
+                    .iter()
+                    .zip(bounds.hi())
+                    .zip(&READY)
+                    .map(|((l, h), r)| (r + scale * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
+                    .collect()
+            };
+            let a = pick(0.6);
+            let b = pick(0.6);
+            tried += 1;
+            if !w.is_valid(&a) || !w.is_valid(&b) {
+                continue;
+            }
+            let x = batched.motion_valid(&a, &b, &mut s, &mut fast);
+            let y = dense.motion_valid(&a, &b, &mut s, &mut slow);
+            // Never accepting what the dense check refuses; refusing what it accepts only for
+            // a motion that grazes an obstacle.
+            assert!(y || !x, "{model:?}: batched accepts, dense refuses {a:?} to {b:?}");
+            stricter += usize::from(y && !x);
+            if x { free += 1 } else { blocked += 1 }
+        }
+        assert!(free > 20 && blocked > 20, "{model:?}: {free} free, {blocked} blocked of {tried}");
+        assert!(stricter * 20 <= free + blocked, "{model:?}: {stricter} grazing motions refused");
+        // The certificate saves most of the states of the free motions.
+        assert!(fast * 3 < slow, "{model:?}: {fast} batched checks, {slow} dense");
+    }
+}
+
+#[test]
+fn rrt_connect_plans_for_the_panda_and_the_path_passes_the_dense_check() {
+    // A pillar where the hand passes when the arm turns from one side to the other.
+    let scene = table_and_shelf().with_box("pillar", [0.1, 0.1, 0.3], [0.32, 0.0, 0.5]).unwrap();
+    let w = panda(scene);
+    let (mut start, mut goal) = (READY.to_vec(), READY.to_vec());
+    (start[0], goal[0]) = (-1.2, 1.2);
+    assert!(!w.is_valid(&READY), "the pillar is in the way");
+    let problem =
+        Problem::new(w.bounds().unwrap(), w.clone(), start.clone(), goal.clone(), 0.002).unwrap();
+    let dense =
+        Problem::new(w.bounds().unwrap(), Discretized(w.clone()), start, goal, 0.002).unwrap();
+    for seed in 0..5 {
+        let plan = rrt_connect(&problem, &PlanOptions { seed, ..PlanOptions::default() });
+        assert!(plan.solved, "seed {seed}: {plan:?}");
+        assert!(dense.path_valid(&plan.path), "seed {seed}");
+        assert_eq!(plan, rrt_connect(&problem, &PlanOptions { seed, ..PlanOptions::default() }));
+    }
+}
+
+#[test]
+fn bad_input_gets_typed_errors() {
+    let w = panda(Scene::new());
+    let mut q = READY.to_vec();
+    q[2] = f64::NAN;
+    assert!(!w.is_valid(&q));
+    assert!(matches!(w.violation(&q), Err(Error::NotFinite { .. })));
+    assert!(w.why_invalid(&q).contains("q[2] is not finite"));
+    assert!(!w.is_valid(&READY[..5]));
+    assert!(matches!(
+        w.violation(&READY[..5]),
+        Err(Error::Dimension { expected: 7, found: 5, .. })
+    ));
+    let mut out = READY.to_vec();
+    out[3] = 0.5;
+    assert!(w.why_invalid(&out).contains("panda_joint4") && w.why_invalid(&out).contains("limits"));
+    let err =
+        |o: RobotOptions| RobotWorld::new(panda_model(), Scene::new(), o).unwrap_err().to_string();
+    let mut o = options();
+    o.disabled_pairs = vec![("panda_link1".into(), "nonesuch".into())];
+    assert!(err(o).contains("link \"nonesuch\""));
+    let o = RobotOptions { joints: Some(vec!["elbow".into()]), ..options() };
+    assert!(err(o).contains("joint \"elbow\""));
+    let mut o = options();
+    o.fixed[0].1 = f64::INFINITY;
+    assert!(err(o).contains("not finite"));
+    assert!(Scene::new().with_box("b", [0.1, -1.0, 0.1], [0.0; 3]).is_err());
+    assert!(Scene::new().with_box("b", [0.1; 3], [0.0, f64::NAN, 0.0]).is_err());
+    let twice =
+        Scene::new().with_box("b", [0.1; 3], [0.0; 3]).unwrap().with_box("b", [0.1; 3], [1.0; 3]);
+    assert!(twice.unwrap_err().to_string().contains("used twice"));
+}
+
+#[test]
+fn meshes_become_hulls_and_dae_files_are_skipped_with_a_warning() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../description/tests/fixtures/meshes");
+    let urdf = format!(
+        r#"<robot name="m">
+          <link name="base"/>
+          <link name="arm">
+            <collision><geometry><mesh filename="{dir}/cube_binary.stl" scale="0.1 0.1 0.1"/></geometry></collision>
+          </link>
+          <link name="tip">
+            <collision><geometry><mesh filename="{dir}/model.dae"/></geometry></collision>
+            <collision><origin xyz="0 0 0.3"/><geometry><mesh filename="{dir}/wedge.obj" scale="0.1 0.1 0.1"/></geometry></collision>
+          </link>
+          <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+            <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+          <joint name="j2" type="revolute"><parent link="arm"/><child link="tip"/><origin xyz="0.5 0 0"/>
+            <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+        </robot>"#
+    );
+    let model = read_urdf_str(&urdf, "m.urdf", &UrdfOptions::default()).unwrap().model;
+    let scene = Scene::new().with_box("block", [0.05; 3], [0.5, 0.0, 0.3]).unwrap();
+    let w = RobotWorld::new(model, scene, RobotOptions::default()).unwrap();
+    assert_eq!(w.warnings().len(), 1, "{:?}", w.warnings());
+    assert!(
+        w.warnings()[0].contains("model.dae")
+            && w.warnings()[0].contains("unsupported format, use STL/OBJ")
+    );
+    assert_eq!(w.link_names(), ["arm", "tip"]);
+    // The wedge (a hull 0.3 above the tip joint) is in the block at q = 0, out of it turned away.
+    for model in [CollisionModel::Shapes, CollisionModel::Spheres] {
+        let w = w.clone().with_collision_model(model);
+        assert!(!w.is_valid(&[0.0, 0.0]), "{model:?}");
+        assert!(w.why_invalid(&[0.0, 0.0]).contains("\"tip\" touches obstacle \"block\""));
+        assert!(w.is_valid(&[1.5, 0.0]), "{model:?}: {}", w.why_invalid(&[1.5, 0.0]));
+    }
+}

@@ -491,7 +491,7 @@ impl RobotWorld {
                 let what = format!("link \"{}\" collision {k}", link.name);
                 let Some(solid) = solid_of(&c.geometry, &what, warnings) else { continue };
                 let prepared = solid.prepare(&what)?;
-                let in_joint = &frame.placement * &c.origin.pose();
+                let in_joint = frame.placement * c.origin.pose();
                 for (centre, r) in prepared.sphere_cover() {
                     spheres.push((in_joint.rotation * centre + in_joint.translation, r));
                 }

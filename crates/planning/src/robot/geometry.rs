@@ -425,7 +425,8 @@ mod tests {
             }
             assert!(inside > 500 && boundary == inside, "{solid:?}: {inside} samples inside");
             // Not absurdly many spheres, nor absurdly loose.
-            let union: f64 = cover.iter().map(|(_, r)| 4.0 / 3.0 * 3.14159 * r.powi(3)).sum();
+            let union: f64 =
+                cover.iter().map(|(_, r)| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
             assert!(cover.len() <= 64, "{solid:?}: {} spheres", cover.len());
             assert!(union < 12.0 * p.volume(), "{solid:?}: {union} vs {}", p.volume());
         }

@@ -107,7 +107,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut times, mut samples, mut checks, mut solved, mut length) = (Vec::new(), 0, 0, 0, 0.0);
     for seed in 0..seeds {
         let t = Instant::now();
-        let plan = rrt_connect(&problem, &PlanOptions { seed, ..PlanOptions::default() });
+        let simplify = !args.iter().any(|a| a == "--no-simplify");
+        let plan = rrt_connect(&problem, &PlanOptions { seed, simplify, ..PlanOptions::default() });
         times.push(t.elapsed().as_secs_f64() * 1e3);
         samples += plan.samples;
         checks += plan.checks;

@@ -527,6 +527,8 @@ mod tests {
             samples: 12,
             checks: 345,
             reason,
+            graph: Vec::new(),
+            graph_states: Vec::new(),
         }
     }
 

@@ -1,6 +1,6 @@
-//! Path shortcutting that never returns an invalid path: every new segment is checked at the
-//! problem's resolution before it replaces the stretch it shortcuts, and the caller re-checks
-//! the whole result (OMPL's simplifier was seen returning a path through an obstacle).
+//! Path shortcutting that never returns an invalid path: every new segment (the shortcut and
+//! the two pieces of the segments it cuts) is checked at the problem's resolution before it
+//! replaces the stretch it shortcuts, and the caller re-checks the whole result (OMPL's simplifier was seen returning a path through an obstacle).
 
 use linkwork_geometry::random::Rng;
 
@@ -57,9 +57,16 @@ pub(crate) fn simplify<V: StateValidity>(
         }
         let i1 = point_at(&path, &at, s1, &mut p1);
         let i2 = point_at(&path, &at, s2, &mut p2);
-        // Only a shortcut across a vertex that makes the path shorter is worth a check.
+        // Only a shortcut across a vertex that makes the path shorter is worth a check. The
+        // pieces of the two segments it cuts, kept, are checked too: a state-by-state check
+        // samples a piece at its own grid, which may meet an obstacle corner the whole
+        // segment's grid stepped over (the re-check of the result would then refuse it).
         let gain = (s2 - s1) - distance(&p1, &p2);
-        if i1 == i2 || gain <= 1e-9 * total || !problem.motion_valid(&p1, &p2, &mut scratch, checks)
+        if i1 == i2
+            || gain <= 1e-9 * total
+            || !problem.motion_valid(&p1, &p2, &mut scratch, checks)
+            || !problem.motion_valid(&path[i1], &p1, &mut scratch, checks)
+            || !problem.motion_valid(&p2, &path[i2 + 1], &mut scratch, checks)
         {
             failures += 1;
             continue;

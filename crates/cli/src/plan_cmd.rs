@@ -18,8 +18,8 @@ use serde::{Deserialize, Serialize};
 pub(crate) struct PlanArgs {
     /// The problem (JSON, docs/cli.md): dimension, bounds, start, goal, obstacles, resolution.
     problem: PathBuf,
-    /// visibility | grid | quadtree | trapezoidal | cylindrical | voronoi | potential |
-    /// rrt-connect.
+    /// visibility | grid | quadtree | trapezoidal | cylindrical | voronoi | potential | prm |
+    /// lazy-prm | prm-gaussian | prm-bridge | rrt | rrt-star | rrt-connect.
     #[arg(long, default_value = "rrt-connect")]
     planner: String,
     /// The seed of the sampling planners (the same seed, the same path).
@@ -143,6 +143,7 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
         tree_depth: args.depth,
         smoothness: args.smoothness,
         voronoi_spacing: args.spacing,
+        ..PlannerSettings::default()
     };
     let started = Instant::now();
     let result = plan_box_world(&problem, kind, &settings)?;

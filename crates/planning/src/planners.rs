@@ -10,7 +10,9 @@ use crate::cells::Decomposition;
 use crate::error::{Error, Result};
 use crate::polygon::ConvexPolygon;
 use crate::potential::{DescentOptions, Escape, PotentialField, RandomWalk, plan_potential};
+use crate::prm::{PrmOptions, Sampler, lazy_prm, prm};
 use crate::rrt::{Plan, PlanOptions, rrt_connect};
+use crate::rrt_star::{RrtOptions, rrt, rrt_star};
 use crate::space::{BoxWorld, Problem};
 use crate::trapezoid::ExactDecomposition;
 use crate::visibility::PolygonWorld;
@@ -35,12 +37,24 @@ pub enum PlannerKind {
     /// The potential field, escaping local minima by a navigation function (up to 3
     /// dimensions) or random walks (more).
     Potential,
+    /// A probabilistic roadmap (PRM*, levels coarse to fine) of uniform samples.
+    Prm,
+    /// A probabilistic roadmap whose edges are checked only when a path uses them.
+    LazyPrm,
+    /// A probabilistic roadmap of Gaussian (obstacle-aware) samples.
+    PrmGaussian,
+    /// A probabilistic roadmap of bridge-test samples (narrow passages).
+    PrmBridge,
+    /// RRT: one tree with goal bias.
+    Rrt,
+    /// RRT*: the tree rewired towards the shortest path.
+    RrtStar,
     /// RRT-Connect with shortcutting.
     RrtConnect,
 }
 
 /// The planners by their names in `linkwork plan --planner`.
-pub const PLANNERS: [(&str, PlannerKind); 8] = [
+pub const PLANNERS: [(&str, PlannerKind); 14] = [
     ("visibility", PlannerKind::Visibility),
     ("grid", PlannerKind::Grid),
     ("quadtree", PlannerKind::Quadtree),
@@ -48,6 +62,12 @@ pub const PLANNERS: [(&str, PlannerKind); 8] = [
     ("cylindrical", PlannerKind::Cylindrical),
     ("voronoi", PlannerKind::Voronoi),
     ("potential", PlannerKind::Potential),
+    ("prm", PlannerKind::Prm),
+    ("lazy-prm", PlannerKind::LazyPrm),
+    ("prm-gaussian", PlannerKind::PrmGaussian),
+    ("prm-bridge", PlannerKind::PrmBridge),
+    ("rrt", PlannerKind::Rrt),
+    ("rrt-star", PlannerKind::RrtStar),
     ("rrt-connect", PlannerKind::RrtConnect),
 ];
 
@@ -77,6 +97,10 @@ impl PlannerKind {
 pub struct PlannerSettings {
     /// The sampling planners' options (seed, range, limits, shortcutting).
     pub sampling: PlanOptions,
+    /// RRT's and RRT*'s goal bias, near radius and improvement budget.
+    pub rrt: RrtOptions,
+    /// The Gaussian and bridge samplers' σ, as a fraction of the bounds' diagonal.
+    pub sigma: f64,
     /// Cells per axis of the uniform grid.
     pub grid_cells: usize,
     /// Depth of the 2ᵈ-tree.
@@ -92,6 +116,8 @@ impl Default for PlannerSettings {
     fn default() -> Self {
         PlannerSettings {
             sampling: PlanOptions::default(),
+            rrt: RrtOptions::default(),
+            sigma: 0.01,
             grid_cells: 128,
             tree_depth: 10,
             smoothness: 0.0,
@@ -118,8 +144,33 @@ pub fn plan_box_world(
     settings: &PlannerSettings,
 ) -> Result<Plan> {
     let bounds = problem.bounds();
+    // The obstacle-aware samplers draw a quarter of their candidates uniformly (a hybrid: a
+    // pure bridge test leaves the open space around the start and the goal empty).
+    let roadmap = |sampler: Sampler| PrmOptions {
+        sampler,
+        uniform_share: if sampler == Sampler::Uniform { 0.0 } else { 0.25 },
+        ..PrmOptions::default()
+    };
+    let sigma = settings.sigma;
+    if matches!(kind, PlannerKind::PrmGaussian | PlannerKind::PrmBridge)
+        && !(sigma > 0.0 && sigma <= 1.0)
+    {
+        return Err(Error::Invalid {
+            what: "sampler sigma".into(),
+            reason: format!("must be in (0, 1] (of the diagonal), got {sigma}"),
+        });
+    }
+    let options = &settings.sampling;
     match kind {
-        PlannerKind::RrtConnect => Ok(rrt_connect(problem, &settings.sampling)),
+        PlannerKind::RrtConnect => Ok(rrt_connect(problem, options)),
+        PlannerKind::Rrt => Ok(rrt(problem, options, &settings.rrt)),
+        PlannerKind::RrtStar => Ok(rrt_star(problem, options, &settings.rrt)),
+        PlannerKind::Prm => Ok(prm(problem, options, &roadmap(Sampler::Uniform))),
+        PlannerKind::LazyPrm => Ok(lazy_prm(problem, options, &roadmap(Sampler::Uniform))),
+        PlannerKind::PrmGaussian => {
+            Ok(prm(problem, options, &roadmap(Sampler::Gaussian { sigma })))
+        }
+        PlannerKind::PrmBridge => Ok(prm(problem, options, &roadmap(Sampler::Bridge { sigma }))),
         PlannerKind::Grid => {
             Ok(Decomposition::grid(bounds, problem.validity(), settings.grid_cells)?
                 .plan(problem, settings.smoothness))
@@ -289,7 +340,7 @@ mod tests {
             assert!(*l >= visibility - 1e-9, "{name} {l} shorter than the optimum {visibility}");
         }
         assert!(
-            PlannerKind::from_name("rrt-star")
+            PlannerKind::from_name("rrt-turbo")
                 .unwrap_err()
                 .to_string()
                 .contains("known: visibility, grid")

@@ -18,8 +18,11 @@
 //! - **lazy collision checks**: [`PrmOptions::lazy`] (Bohlin and Kavraki 2000): edges are not
 //!   checked when they are added; A* finds a path on the roadmap, its unchecked edges are
 //!   checked in order, an invalid one is removed from the roadmap (marked, never searched
-//!   again) and A* runs again, until a path is entirely checked or none is left. Milestones are
-//!   always checked (the samplers need their validity), so only edges are lazy.
+//!   again) and A* runs again, until a path is entirely checked or none is left — or, after
+//!   [`LAZY_ROUNDS`] searches, every edge still unchecked is checked (a wall crossed by
+//!   thousands of edges would otherwise cost a search per few of them: 24 s per 7-D plan)
+//!   and A* runs once more. Milestones are always checked (the samplers need their validity),
+//!   so only edges are lazy.
 //!
 //! Every path returned goes through the dense re-check of [`Plan`] (after shortcutting, when
 //! asked); the samplers and the roadmap are seeded: the same seed, the same path, bitwise.
@@ -39,6 +42,10 @@ use crate::space::{Problem, StateValidity, distance};
 
 pub use sampler::Sampler;
 
+/// The searches a lazy query runs, each finding invalid edges on its route, before it checks
+/// every edge left unchecked (as an eager roadmap would have) and searches once more.
+pub const LAZY_ROUNDS: usize = 64;
+
 /// The options of a roadmap, beside the [`PlanOptions`] (seed, limits, shortcutting).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PrmOptions {
@@ -50,11 +57,15 @@ pub struct PrmOptions {
     /// as many as all before (the roadmap doubles). `usize::MAX` (or at least `max_samples`):
     /// a single level, grown to the sample limit, queried once.
     pub first_level: usize,
+    /// The share of candidates drawn uniformly instead of by `sampler` (0 to 1; the hybrid of
+    /// Hsu et al.'s bridge test: the obstacle-aware samplers fill narrow passages and the
+    /// surfaces, uniform ones the open space around the start and the goal). 0: only `sampler`.
+    pub uniform_share: f64,
 }
 
 impl Default for PrmOptions {
     fn default() -> Self {
-        PrmOptions { sampler: Sampler::Uniform, lazy: false, first_level: 256 }
+        PrmOptions { sampler: Sampler::Uniform, lazy: false, first_level: 256, uniform_share: 0.0 }
     }
 }
 
@@ -104,6 +115,7 @@ const NONE: u32 = u32::MAX;
 pub struct Roadmap {
     dim: usize,
     sampler: Sampler,
+    uniform_share: f64,
     lazy: bool,
     rng: Rng,
     nodes: KdTree,
@@ -168,6 +180,7 @@ impl Roadmap {
         Roadmap {
             dim,
             sampler: options.sampler,
+            uniform_share: options.uniform_share,
             lazy: options.lazy,
             rng: Rng::seed_from_u64(seed),
             nodes: KdTree::new(dim),
@@ -238,8 +251,15 @@ impl Roadmap {
                 return "time limit";
             }
             draws += 1;
+            // No random number is drawn for the choice when there is none to make: a pure
+            // sampler's roadmap does not depend on the option.
+            let sampler = if self.uniform_share > 0.0 && self.rng.uniform() < self.uniform_share {
+                Sampler::Uniform
+            } else {
+                self.sampler
+            };
             let (found, drawn, checked) =
-                self.sampler.draw(problem, &mut self.rng, &mut self.sample, &mut self.partner);
+                sampler.draw(problem, &mut self.rng, &mut self.sample, &mut self.partner);
             self.stats.samples += drawn;
             self.stats.checks += checked;
             if found {
@@ -366,7 +386,12 @@ impl Roadmap {
         for &(m, e) in &goal_links {
             search.goal_edge[m as usize] = e;
         }
+        let mut rounds = 0;
         let found = loop {
+            rounds += 1;
+            if rounds == LAZY_ROUNDS {
+                self.check_all(problem, base, start_links.len(), start, goal);
+            }
             let Some(route) = self.astar(&mut search, &start_links, goal) else { break None };
             // The route's unchecked edges (lazily), all of them: each invalid one is removed, and
             // A* runs again (checking all at once needs fewer searches than stopping at the
@@ -410,6 +435,38 @@ impl Roadmap {
         self.search = search;
         self.edges.truncate(base);
         found
+    }
+
+    /// Checks every edge not checked yet (the links from `base` on, the first `start_links`
+    /// of them from the start, the others from the goal): lazy PRM's way out when searches
+    /// keep finding invalid edges (a wall crossed by many of them), bounding a query's work
+    /// by the eager roadmap's.
+    fn check_all<V: StateValidity>(
+        &mut self,
+        problem: &Problem<V>,
+        base: usize,
+        start_links: usize,
+        start: &[f64],
+        goal: &[f64],
+    ) {
+        for e in 0..self.edges.len() {
+            let edge = self.edges[e];
+            if edge.status != Status::Unchecked {
+                continue;
+            }
+            self.stats.motion_checks += 1;
+            self.stats.edges_checked += 1;
+            let pa = self.nodes.point(edge.a as usize);
+            let valid = if edge.b == NONE {
+                let from = if e < base + start_links { start } else { goal };
+                problem.motion_valid(from, pa, &mut self.scratch, &mut self.stats.checks)
+            } else {
+                let pb = self.nodes.point(edge.b as usize);
+                problem.motion_valid(pa, pb, &mut self.scratch, &mut self.stats.checks)
+            };
+            self.edges[e].status = if valid { Status::Valid } else { Status::Invalid };
+            self.stats.edges_invalid += usize::from(!valid);
+        }
     }
 
     /// A* from the start (node n) to the goal (node n + 1) over the edges not known invalid:

@@ -180,3 +180,76 @@ fn every_planner_is_deterministic() {
         assert!(a.path != c.path, "{name}: seeds 7 and 8 gave the same path");
     }
 }
+
+/// Every named planner of `plan_box_world` (what `linkwork plan` runs) on both problems: every
+/// path it returns valid on the dense re-check, and (where it applies) the problem solved.
+/// Seeded planners on several seeds; the planar ones only on the 2-D gap; the grid, whose
+/// cells cannot resolve a 0.05 gap at 128 per axis, must then report "not solved".
+#[test]
+fn every_named_planner_returns_only_valid_paths() {
+    use linkwork_planning::{PLANNERS as NAMED, PlannerKind, PlannerSettings, plan_box_world};
+    let seeded = |kind: PlannerKind| {
+        !matches!(
+            kind,
+            PlannerKind::Visibility
+                | PlannerKind::Grid
+                | PlannerKind::Quadtree
+                | PlannerKind::Trapezoidal
+                | PlannerKind::Cylindrical
+                | PlannerKind::Voronoi
+        )
+    };
+    let mut runs = 0;
+    for (problem, setup, planar) in [
+        ("2-D gap 0.05", narrow_passage(0.05), true),
+        ("7-D window 0.3", hypercube_wall(0.15), false),
+    ] {
+        let (bounds, world, start, goal) = setup;
+        let p = Problem::new(
+            bounds.clone(),
+            world.clone(),
+            start.clone(),
+            goal.clone(),
+            DEFAULT_RESOLUTION,
+        )
+        .unwrap();
+        let fine =
+            Problem::new(bounds, Discretized(world), start, goal, DEFAULT_RESOLUTION / 100.0)
+                .unwrap();
+        for (name, kind) in NAMED {
+            // In 7-D the planar planners refuse, as do the grid and the quadtree (too many cells).
+            if !planar && !seeded(kind) {
+                assert!(plan_box_world(&p, kind, &PlannerSettings::default()).is_err(), "{name}");
+                continue;
+            }
+            let seeds = if seeded(kind) { if planar { 5 } else { 3 } } else { 1 };
+            let (mut solved, started) = (0, std::time::Instant::now());
+            for seed in 0..seeds {
+                let mut settings = PlannerSettings::default();
+                settings.sampling.seed = seed;
+                let plan = plan_box_world(&p, kind, &settings).unwrap();
+                runs += 1;
+                if plan.solved {
+                    assert!(fine.path_valid(&plan.path), "{name} {problem} seed {seed}");
+                    solved += 1;
+                } else {
+                    assert!(plan.path.is_empty() && !plan.reason.is_empty(), "{name}");
+                    println!("  seed {seed}: {}", plan.reason);
+                }
+            }
+            println!(
+                "{name} on {problem}: {solved}/{seeds} solved in {:.0} ms",
+                started.elapsed().as_secs_f64() * 1e3
+            );
+            if kind == PlannerKind::Grid {
+                assert_eq!(solved, 0, "a 128-cell grid cannot see the 0.05 gap");
+            } else if kind == PlannerKind::Potential && !planar {
+                // Incomplete (the notes' disadvantage): in 7-D its random walks do not find the
+                // window off the straight line; it must say so, not return a partial path.
+            } else {
+                assert_eq!(solved, seeds, "{name} on {problem}");
+            }
+        }
+    }
+    assert!(runs > 40, "{runs}");
+}

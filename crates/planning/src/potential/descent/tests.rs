@@ -145,7 +145,11 @@ fn random_walks_escape_the_trap_for_at_least_95_of_100_seeds() {
         let o = DescentOptions { seed, simplify: true, ..DescentOptions::default() };
         let (plan, _) = plan_potential(&p, &field(), &o).unwrap();
         assert!(plan.solved && p.path_valid(&plan.path));
-        assert!(plan.length >= exact - 1e-9 && plan.length < 1.1 * exact, "{} {exact}", plan.length);
+        assert!(
+            plan.length >= exact - 1e-9 && plan.length < 1.1 * exact,
+            "{} {exact}",
+            plan.length
+        );
         assert!(plan.length < plan.raw_length);
     }
 }
@@ -168,7 +172,11 @@ fn the_navigation_function_always_escapes() {
             assert!(report.navigation && report.escapes == 1 && report.navigation_cells > 9000);
             if (sx, sy) == (2.0, 5.0) {
                 // Descent to the stall (3.5), then the grid's route round the trap.
-                assert!(plan.length > exact && plan.length < 3.5 + 1.2 * exact, "{} {exact}", plan.length);
+                assert!(
+                    plan.length > exact && plan.length < 3.5 + 1.2 * exact,
+                    "{} {exact}",
+                    plan.length
+                );
             }
         }
     }

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use linkwork::planning::{
-    AxisBox, BoxWorld, DEFAULT_RESOLUTION, Plan, PlannerKind, PlannerSettings, Problem,
-    plan_box_world,
+    AxisBox, BoxWorld, DEFAULT_RESOLUTION, Occupancy, Plan, PlannerKind, PlannerSettings, Problem,
+    Structure, plan_box_world, planner_structure,
 };
 use serde::{Deserialize, Serialize};
 
@@ -137,6 +137,8 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
         sampling: linkwork::planning::PlanOptions {
             seed: args.seed,
             time_limit,
+            // The roadmap or trees, for the picture.
+            record_graph: args.svg.is_some() && problem.dimension() == 2,
             ..linkwork::planning::PlanOptions::default()
         },
         grid_cells: args.cells,
@@ -150,7 +152,11 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
     let time_ms = started.elapsed().as_secs_f64() * 1e3;
     let valid = result.solved && problem.path_valid(&result.path);
     if let Some(path) = &args.svg {
-        std::fs::write(path, svg(&problem, &result)?)
+        if problem.dimension() != 2 {
+            bail!("--svg draws planar problems; this one has {} dimensions", problem.dimension());
+        }
+        let structure = planner_structure(&problem, kind, &settings, &result)?;
+        std::fs::write(path, svg(&problem, &result, &structure)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if args.json {
@@ -198,8 +204,9 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// A picture of a planar problem: the bounds, the obstacles, the start, the goal and the path.
-fn svg(problem: &Problem<BoxWorld>, plan: &Plan) -> Result<String> {
+/// A picture of a planar problem: the bounds, the planner's cells and graph, the obstacles, the
+/// start, the goal and the path.
+fn svg(problem: &Problem<BoxWorld>, plan: &Plan, structure: &Structure) -> Result<String> {
     use std::fmt::Write as _;
     if problem.dimension() != 2 {
         bail!("--svg draws planar problems; this one has {} dimensions", problem.dimension());
@@ -223,6 +230,34 @@ fn svg(problem: &Problem<BoxWorld>, plan: &Plan) -> Result<String> {
         (hi[0] - lo[0]) * scale,
         (hi[1] - lo[1]) * scale
     )?;
+    for (corners, occupancy) in &structure.cells {
+        let fill = match occupancy {
+            Some(Occupancy::Empty) | None => "#e8f4e8",
+            Some(Occupancy::Mixed) => "#f6e7b4",
+            Some(Occupancy::Full) => "#d8d8d8",
+        };
+        let points: Vec<String> =
+            corners.iter().map(|p| format!("{:.2},{:.2}", x(p[0]), y(p[1]))).collect();
+        writeln!(
+            s,
+            r##"<polygon points="{}" fill="{fill}" stroke="#7a9a7a" stroke-width="0.5"/>"##,
+            points.join(" ")
+        )?;
+    }
+    if !structure.edges.is_empty() {
+        s.push_str(r##"<g stroke="#9bb7d9" stroke-width="0.6">"##);
+        for [a, b] in &structure.edges {
+            write!(
+                s,
+                r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}"/>"#,
+                x(a[0]),
+                y(a[1]),
+                x(b[0]),
+                y(b[1])
+            )?;
+        }
+        s.push_str("</g>\n");
+    }
     for (name, o) in problem.validity().obstacles() {
         writeln!(
             s,

@@ -240,7 +240,22 @@ fn plan_runs_every_planner_on_a_box_problem_and_refuses_bad_input() {
         json(&linkwork(&args))
     };
     let mut lengths = Vec::new();
-    for planner in ["visibility", "grid", "quadtree", "rrt-connect"] {
+    for planner in [
+        "visibility",
+        "grid",
+        "quadtree",
+        "trapezoidal",
+        "cylindrical",
+        "voronoi",
+        "potential",
+        "prm",
+        "lazy-prm",
+        "prm-gaussian",
+        "prm-bridge",
+        "rrt",
+        "rrt-star",
+        "rrt-connect",
+    ] {
         let v = run(&["--planner", planner]);
         assert_eq!(v["solved"], true, "{planner}: {v}");
         assert_eq!(v["valid"], true, "{planner}: {v}");
@@ -264,6 +279,13 @@ fn plan_runs_every_planner_on_a_box_problem_and_refuses_bad_input() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("rrt-connect on"));
     let svg = std::fs::read_to_string(svg_path).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("crate"));
+    // The trees of RRT-Connect drawn; the cells of a decomposition, its graph.
+    assert!(svg.matches("<line").count() > 10, "{svg}");
+    let out = linkwork(&["plan", &room, "--planner", "trapezoidal", "--svg", svg_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    assert_eq!(svg.matches("<polygon").count(), 6, "the room's 6 trapezoids: {svg}");
+    assert!(svg.matches("<line").count() >= 10, "{svg}");
     let _ = std::fs::remove_file(svg_path);
     // Walled off: not solved, exit 0, no path.
     let closed = temp_file(

@@ -29,7 +29,9 @@ pub use brep::BRep;
 pub use cells::{Cell, Classify, Decomposition, Occupancy};
 pub use error::{Error, Result};
 pub use graph::{Graph, Route};
-pub use planners::{PLANNERS, PlannerKind, PlannerSettings, plan_box_world};
+pub use planners::{
+    PLANNERS, PlannerKind, PlannerSettings, Structure, plan_box_world, planner_structure,
+};
 pub use polygon::{ConvexPolygon, convex_hull};
 pub use rrt::{Plan, PlanOptions, rrt_connect};
 pub use space::{AxisBox, BoxWorld, DEFAULT_RESOLUTION, Discretized, Problem, StateValidity};

@@ -6,8 +6,9 @@
 
 use linkwork_geometry::nalgebra::Point2;
 
-use crate::cells::Decomposition;
+use crate::cells::{Decomposition, Occupancy};
 use crate::error::{Error, Result};
+use crate::graph::Graph;
 use crate::polygon::ConvexPolygon;
 use crate::potential::{DescentOptions, Escape, PotentialField, RandomWalk, plan_potential};
 use crate::prm::{PrmOptions, Sampler, lazy_prm, prm};
@@ -279,6 +280,94 @@ fn polygon_world(problem: &Problem<BoxWorld>, planner: &str) -> Result<PolygonWo
         world = world.with_obstacle(name.clone(), rect)?;
     }
     Ok(world)
+}
+
+/// The most graph edges [`planner_structure`] returns (a picture of more is a grey blur).
+pub const MAX_PICTURE_EDGES: usize = 200_000;
+
+/// What a planner built on a planar problem, for pictures: its cells and its graph.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Structure {
+    /// Cells as corner lists (counter-clockwise, in the problem's units) with their occupancy
+    /// (`None` for the exact decompositions' cells, which are all free).
+    pub cells: Vec<(Vec<[f64; 2]>, Option<Occupancy>)>,
+    /// The graph's edges as segments: the visibility graph, a connectivity graph, the Voronoi
+    /// diagram, a roadmap or the trees (at most [`MAX_PICTURE_EDGES`]).
+    pub edges: Vec<[[f64; 2]; 2]>,
+}
+
+/// The cells and graph `kind` builds on the planar `problem` (as [`plan_box_world`] does), or,
+/// for the sampling planners, the graph `plan` recorded ([`PlanOptions::record_graph`]).
+///
+/// # Errors
+/// As [`plan_box_world`]; [`Error::Invalid`] for a problem that is not planar.
+pub fn planner_structure(
+    problem: &Problem<BoxWorld>,
+    kind: PlannerKind,
+    settings: &PlannerSettings,
+    plan: &Plan,
+) -> Result<Structure> {
+    let world = polygon_world(problem, "structure")?;
+    let mut out = Structure::default();
+    let xy = |q: &[f64]| [q.first().copied().unwrap_or(0.0), q.get(1).copied().unwrap_or(0.0)];
+    let from_graph = |graph: &Graph, out: &mut Structure| {
+        'all: for i in 0..graph.len() {
+            for &(j, _) in graph.neighbours(i) {
+                if (j as usize) > i {
+                    if out.edges.len() >= MAX_PICTURE_EDGES {
+                        break 'all;
+                    }
+                    out.edges.push([xy(graph.state(i)), xy(graph.state(j as usize))]);
+                }
+            }
+        }
+    };
+    let bounds = problem.bounds();
+    match kind {
+        PlannerKind::Visibility => {
+            let (s, g) = (problem.start(), problem.goal());
+            let graph =
+                world.visibility_graph(&Point2::new(s[0], s[1]), &Point2::new(g[0], g[1]), true);
+            from_graph(&graph, &mut out);
+        }
+        PlannerKind::Grid | PlannerKind::Quadtree => {
+            let cells = if kind == PlannerKind::Grid {
+                Decomposition::grid(bounds, problem.validity(), settings.grid_cells)?
+            } else {
+                Decomposition::tree(bounds, problem.validity(), settings.tree_depth)?
+            };
+            for c in cells.cells() {
+                let (lo, hi) = (xy(&c.lo), xy(&c.hi));
+                let corners = vec![lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+                out.cells.push((corners, Some(c.occupancy)));
+            }
+            from_graph(cells.graph(), &mut out);
+        }
+        PlannerKind::Trapezoidal | PlannerKind::Cylindrical => {
+            let cells = if kind == PlannerKind::Trapezoidal {
+                ExactDecomposition::trapezoidal(&world)?
+            } else {
+                ExactDecomposition::cylindrical(&world)?
+            };
+            for c in cells.cells() {
+                out.cells.push((c.polygon().iter().map(|p| [p.x, p.y]).collect(), None));
+            }
+            from_graph(cells.graph(), &mut out);
+        }
+        PlannerKind::Voronoi => {
+            let roadmap =
+                VoronoiRoadmap::new(&world, settings.voronoi_spacing * bounds.diagonal())?;
+            from_graph(roadmap.graph(), &mut out);
+        }
+        _ => {
+            for [a, b] in plan.graph.iter().take(MAX_PICTURE_EDGES) {
+                if let (Some(p), Some(q)) = (plan.graph_states.get(*a), plan.graph_states.get(*b)) {
+                    out.edges.push([xy(p), xy(q)]);
+                }
+            }
+        }
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -8,9 +8,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use linkwork::planning::robot::{CollisionModel, RobotOptions, RobotWorld, Scene, Solid};
 use linkwork::planning::{
     AxisBox, BoxWorld, DEFAULT_RESOLUTION, Occupancy, Plan, PlannerKind, PlannerSettings, Problem,
-    Structure, plan_box_world, planner_structure,
+    Structure, plan_box_world, plan_sampling, planner_structure,
 };
 use serde::{Deserialize, Serialize};
 
@@ -78,6 +79,75 @@ struct ProblemSpec {
     resolution: Option<f64>,
 }
 
+/// A pose in the world: translation (m) and roll–pitch–yaw (rad), as URDF origins.
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct PoseSpec {
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+}
+
+/// An obstacle of a robot's scene: exactly one of the shapes, at a pose.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct SolidSpec {
+    #[serde(default)]
+    name: Option<String>,
+    /// Edge lengths (m).
+    #[serde(default, rename = "box")]
+    cuboid: Option<[f64; 3]>,
+    /// Radius (m).
+    #[serde(default)]
+    sphere: Option<f64>,
+    /// `[radius, length]` (m), along the pose's z.
+    #[serde(default)]
+    cylinder: Option<[f64; 2]>,
+    /// `[radius, length]` (m), along the pose's z.
+    #[serde(default)]
+    capsule: Option<[f64; 2]>,
+    /// An STL or OBJ file (relative to the problem file), its convex hull.
+    #[serde(default)]
+    mesh: Option<PathBuf>,
+    #[serde(default)]
+    scale: Option<[f64; 3]>,
+    #[serde(default)]
+    pose: PoseSpec,
+}
+
+/// A robot among obstacles: joint-space start and goal.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RobotSpec {
+    /// A built-in robot's name or a URDF file (relative to the problem file).
+    robot: String,
+    /// The planned joints (default: every moving joint).
+    #[serde(default)]
+    joints: Option<Vec<String>>,
+    /// Positions of joints not planned.
+    #[serde(default)]
+    fixed: std::collections::BTreeMap<String, f64>,
+    #[serde(default)]
+    scene: Vec<SolidSpec>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    #[serde(default)]
+    resolution: Option<f64>,
+    /// "spheres" (default) or "shapes".
+    #[serde(default)]
+    collision: Option<String>,
+    #[serde(default = "yes")]
+    self_collision: bool,
+    /// Configurations whose touching link pairs are not checked (the home pose).
+    #[serde(default)]
+    allowed_states: Vec<Vec<f64>>,
+}
+
+fn yes() -> bool {
+    true
+}
+
 #[derive(Serialize)]
 struct PlanJson<'a> {
     solved: bool,
@@ -120,6 +190,68 @@ fn problem(spec: ProblemSpec) -> Result<Problem<BoxWorld>> {
     Ok(Problem::new(bounds, world, spec.start, spec.goal, resolution)?)
 }
 
+/// The robot problem of `spec`; paths in it are relative to `dir`.
+fn robot_problem(spec: RobotSpec, dir: &std::path::Path) -> Result<Problem<RobotWorld>> {
+    let robot = if dir.join(&spec.robot).is_file() {
+        dir.join(&spec.robot).display().to_string()
+    } else {
+        spec.robot.clone()
+    };
+    let loaded =
+        crate::description_cmd::load_robot(&robot, linkwork::description::RootJoint::Fixed)
+            .with_context(|| format!("robot \"{}\"", spec.robot))?;
+    let mut scene = Scene::new();
+    for (i, o) in spec.scene.into_iter().enumerate() {
+        let name = o.name.clone().unwrap_or_else(|| format!("scene[{i}]"));
+        let given = [
+            o.cuboid.is_some(),
+            o.sphere.is_some(),
+            o.cylinder.is_some(),
+            o.capsule.is_some(),
+            o.mesh.is_some(),
+        ];
+        if given.iter().filter(|g| **g).count() != 1 {
+            bail!(
+                "obstacle \"{name}\": give exactly one of \"box\", \"sphere\", \"cylinder\", \"capsule\", \"mesh\""
+            );
+        }
+        let solid = if let Some(size) = o.cuboid {
+            Solid::Box { size }
+        } else if let Some(radius) = o.sphere {
+            Solid::Sphere { radius }
+        } else if let Some([radius, length]) = o.cylinder {
+            Solid::Cylinder { radius, length }
+        } else if let Some([radius, length]) = o.capsule {
+            Solid::Capsule { radius, length }
+        } else {
+            let file = dir.join(o.mesh.as_deref().unwrap_or(std::path::Path::new("")));
+            let points = linkwork::description::read_mesh_vertices(&file, o.scale)
+                .with_context(|| format!("obstacle \"{name}\""))?;
+            Solid::Convex { points }
+        };
+        let pose = linkwork::geometry::Pose::from_xyz_rpy(o.pose.xyz, o.pose.rpy)
+            .map_err(|e| anyhow::anyhow!("obstacle \"{name}\" pose: {e}"))?;
+        scene = scene.with_obstacle(name, solid, pose)?;
+    }
+    let collision_model = match spec.collision.as_deref() {
+        None | Some("spheres") => CollisionModel::Spheres,
+        Some("shapes") => CollisionModel::Shapes,
+        Some(other) => bail!("collision must be \"spheres\" or \"shapes\", got \"{other}\""),
+    };
+    let options = RobotOptions {
+        joints: spec.joints,
+        fixed: spec.fixed.into_iter().collect(),
+        collision_model,
+        self_collision: spec.self_collision,
+        allowed_states: spec.allowed_states,
+        ..RobotOptions::default()
+    };
+    let world = RobotWorld::new(loaded.model, scene, options)?;
+    let bounds = world.bounds()?;
+    let resolution = spec.resolution.unwrap_or(DEFAULT_RESOLUTION);
+    Ok(Problem::new(bounds, world, spec.start, spec.goal, resolution)?)
+}
+
 pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
     let kind =
         PlannerKind::from_name(&args.planner).map_err(|e| anyhow::anyhow!("--planner: {e}"))?;
@@ -131,7 +263,38 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
     if !(args.smoothness.is_finite() && args.smoothness >= 0.0) {
         bail!("--smoothness must be ≥ 0 and finite, got {}", args.smoothness);
     }
-    let spec: ProblemSpec = crate::input::read_json(&args.problem)?;
+    let value: serde_json::Value = crate::input::read_json(&args.problem)?;
+    if value.get("robot").is_some() {
+        let spec: RobotSpec =
+            serde_json::from_value(value).with_context(|| args.problem.display().to_string())?;
+        let dir = args.problem.parent().unwrap_or(std::path::Path::new("."));
+        let problem =
+            robot_problem(spec, dir).with_context(|| args.problem.display().to_string())?;
+        if args.svg.is_some() {
+            bail!("--svg draws planar problems; a robot's is its joint space");
+        }
+        if !kind.is_sampling() {
+            bail!(
+                "--planner {} plans box worlds only; a robot needs a sampling planner: prm, lazy-prm, prm-gaussian, prm-bridge, rrt, rrt-star, rrt-connect",
+                kind.name()
+            );
+        }
+        let settings = PlannerSettings {
+            sampling: linkwork::planning::PlanOptions {
+                seed: args.seed,
+                time_limit,
+                ..linkwork::planning::PlanOptions::default()
+            },
+            ..PlannerSettings::default()
+        };
+        let started = Instant::now();
+        let result = plan_sampling(&problem, kind, &settings)?;
+        let time_ms = started.elapsed().as_secs_f64() * 1e3;
+        let valid = result.solved && problem.path_valid(&result.path);
+        return report(args, kind, &result, time_ms, valid, out);
+    }
+    let spec: ProblemSpec =
+        serde_json::from_value(value).with_context(|| args.problem.display().to_string())?;
     let problem = problem(spec).with_context(|| args.problem.display().to_string())?;
     let settings = PlannerSettings {
         sampling: linkwork::planning::PlanOptions {
@@ -159,6 +322,18 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
         std::fs::write(path, svg(&problem, &result, &structure)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
+    report(args, kind, &result, time_ms, valid, out)
+}
+
+/// Prints the result as text or JSON.
+fn report(
+    args: &PlanArgs,
+    kind: PlannerKind,
+    result: &Plan,
+    time_ms: f64,
+    valid: bool,
+    out: &mut dyn Write,
+) -> Result<()> {
     if args.json {
         let json = PlanJson {
             solved: result.solved,

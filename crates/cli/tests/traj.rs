@@ -347,3 +347,48 @@ fn plan_runs_every_planner_on_a_box_problem_and_refuses_bad_input() {
     fails(&cube, &["--planner", "visibility"], "plans in the plane");
     fails(&cube, &["--svg", "x.svg"], "--svg draws planar problems");
 }
+
+/// A robot among obstacles: the UR5 swings past a pillar in joint space; bad robot problems
+/// are one-line errors naming what is wrong.
+#[test]
+fn plan_moves_a_robot_around_a_pillar_and_refuses_bad_robot_problems() {
+    let scene = r#"[{"name": "table", "box": [1.0, 1.0, 0.04], "pose": {"xyz": [0, 0, -0.3]}},
+                   {"name": "pillar", "cylinder": [0.05, 2.0], "pose": {"xyz": [-0.4, 0, 0.5]}},
+                   {"name": "ball", "sphere": 0.1, "pose": {"xyz": [0, 0.5, 0.6]}}]"#;
+    let problem = |scene: &str, extra: &str| {
+        format!(
+            r#"{{"robot": "ur5", "scene": {scene}, "start": [0.6, -1.2, 1.0, 0, 0, 0],
+                "goal": [-0.6, -1.2, 1.0, 0, 0, 0],
+                "allowed_states": [[0, -1.5708, 0, -1.5708, 0, 0]]{extra}}}"#
+        )
+    };
+    let file = temp_file("ur5_pillar.json", &problem(scene, ""));
+    let v = json(&linkwork(&["plan", &file, "--json", "--seed", "3"]));
+    assert_eq!((v["solved"].clone(), v["valid"].clone()), (true.into(), true.into()), "{v}");
+    let path = v["path"].as_array().unwrap();
+    // The straight swing hits the pillar: the path has to leave the line.
+    assert!(path.len() > 2, "{v}");
+    assert_eq!(floats(&path[0]), [0.6, -1.2, 1.0, 0.0, 0.0, 0.0]);
+    assert!(v["length"].as_f64().unwrap() > 1.2, "{v}");
+    let fails = |text: &str, extra: &[&str], what: &str| {
+        let file = temp_file("ur5_bad.json", text);
+        let mut args = vec!["plan", file.as_str()];
+        args.extend_from_slice(extra);
+        fails_with(&args, what);
+    };
+    fails(&problem(scene, ""), &["--planner", "grid"], "plans box worlds only");
+    fails(&problem(scene, ""), &["--svg", "x.svg"], "--svg draws planar problems");
+    fails(&problem(scene, r#", "speed": 2"#), &[], "unknown field `speed`");
+    fails(&problem(scene, r#", "collision": "voxels""#), &[], "collision must be");
+    fails(&problem(r#"[{"box": [1, 1, 1], "sphere": 1}]"#, ""), &[], "give exactly one of");
+    fails(&problem(r#"[{"sphere": -1}]"#, ""), &[], "scene[0]");
+    fails(&problem(r#"[{"mesh": "missing.stl"}]"#, ""), &[], "missing.stl");
+    fails(
+        &problem(r#"[{"name": "block", "box": [0.2, 0.2, 0.2], "pose": {"xyz": [0, 0, 0]}}]"#, ""),
+        &[],
+        "touches obstacle \"block\"",
+    );
+    let wrong = problem(scene, "").replace("[0.6, -1.2, 1.0, 0, 0, 0]", "[0.6, -1.2]");
+    fails(&wrong, &[], "start");
+    fails(r#"{"robot": "no_such_robot", "start": [0], "goal": [0]}"#, &[], "no_such_robot");
+}

@@ -30,7 +30,8 @@ pub use cells::{Cell, Classify, Decomposition, Occupancy};
 pub use error::{Error, Result};
 pub use graph::{Graph, Route};
 pub use planners::{
-    PLANNERS, PlannerKind, PlannerSettings, Structure, plan_box_world, planner_structure,
+    PLANNERS, PlannerKind, PlannerSettings, Structure, plan_box_world, plan_sampling,
+    planner_structure,
 };
 pub use polygon::{ConvexPolygon, convex_hull};
 pub use rrt::{Plan, PlanOptions, rrt_connect};

@@ -14,7 +14,7 @@ use crate::potential::{DescentOptions, Escape, PotentialField, RandomWalk, plan_
 use crate::prm::{PrmOptions, Sampler, lazy_prm, prm};
 use crate::rrt::{Plan, PlanOptions, rrt_connect};
 use crate::rrt_star::{RrtOptions, rrt, rrt_star};
-use crate::space::{BoxWorld, Problem};
+use crate::space::{BoxWorld, Problem, StateValidity};
 use crate::trapezoid::ExactDecomposition;
 use crate::visibility::PolygonWorld;
 use crate::voronoi::VoronoiRoadmap;
@@ -87,6 +87,21 @@ impl PlannerKind {
         })
     }
 
+    /// Whether it is a sampling planner (PRM, RRT and their kin), which plans any
+    /// [`StateValidity`] ([`plan_sampling`]); the others plan box worlds.
+    pub fn is_sampling(self) -> bool {
+        matches!(
+            self,
+            PlannerKind::Prm
+                | PlannerKind::LazyPrm
+                | PlannerKind::PrmGaussian
+                | PlannerKind::PrmBridge
+                | PlannerKind::Rrt
+                | PlannerKind::RrtStar
+                | PlannerKind::RrtConnect
+        )
+    }
+
     /// The planner's name.
     pub fn name(self) -> &'static str {
         PLANNERS.iter().find(|(_, k)| *k == self).map_or("?", |(n, _)| n)
@@ -147,31 +162,10 @@ pub fn plan_box_world(
     let bounds = problem.bounds();
     // The obstacle-aware samplers draw a quarter of their candidates uniformly (a hybrid: a
     // pure bridge test leaves the open space around the start and the goal empty).
-    let roadmap = |sampler: Sampler| PrmOptions {
-        sampler,
-        uniform_share: if sampler == Sampler::Uniform { 0.0 } else { 0.25 },
-        ..PrmOptions::default()
-    };
-    let sigma = settings.sigma;
-    if matches!(kind, PlannerKind::PrmGaussian | PlannerKind::PrmBridge)
-        && !(sigma > 0.0 && sigma <= 1.0)
-    {
-        return Err(Error::Invalid {
-            what: "sampler sigma".into(),
-            reason: format!("must be in (0, 1] (of the diagonal), got {sigma}"),
-        });
+    if kind.is_sampling() {
+        return plan_sampling(problem, kind, settings);
     }
-    let options = &settings.sampling;
     match kind {
-        PlannerKind::RrtConnect => Ok(rrt_connect(problem, options)),
-        PlannerKind::Rrt => Ok(rrt(problem, options, &settings.rrt)),
-        PlannerKind::RrtStar => Ok(rrt_star(problem, options, &settings.rrt)),
-        PlannerKind::Prm => Ok(prm(problem, options, &roadmap(Sampler::Uniform))),
-        PlannerKind::LazyPrm => Ok(lazy_prm(problem, options, &roadmap(Sampler::Uniform))),
-        PlannerKind::PrmGaussian => {
-            Ok(prm(problem, options, &roadmap(Sampler::Gaussian { sigma })))
-        }
-        PlannerKind::PrmBridge => Ok(prm(problem, options, &roadmap(Sampler::Bridge { sigma }))),
         PlannerKind::Grid => {
             Ok(Decomposition::grid(bounds, problem.validity(), settings.grid_cells)?
                 .plan(problem, settings.smoothness))
@@ -248,6 +242,50 @@ pub fn plan_box_world(
             };
             Ok(plan_potential(problem, &field, &options)?.0)
         }
+        _ => plan_sampling(problem, kind, settings),
+    }
+}
+
+/// Plans `problem` (any [`StateValidity`]: a box world, a robot among obstacles, …) with one
+/// of the sampling planners (see [`PlannerKind::is_sampling`]).
+///
+/// # Errors
+/// [`Error::Invalid`] for a planner that is not a sampling one (it needs a box world:
+/// [`plan_box_world`]), or a Gaussian or bridge σ outside (0, 1].
+pub fn plan_sampling<V: StateValidity>(
+    problem: &Problem<V>,
+    kind: PlannerKind,
+    settings: &PlannerSettings,
+) -> Result<Plan> {
+    let roadmap = |sampler: Sampler| PrmOptions {
+        sampler,
+        uniform_share: if sampler == Sampler::Uniform { 0.0 } else { 0.25 },
+        ..PrmOptions::default()
+    };
+    let sigma = settings.sigma;
+    if matches!(kind, PlannerKind::PrmGaussian | PlannerKind::PrmBridge)
+        && !(sigma > 0.0 && sigma <= 1.0)
+    {
+        return Err(Error::Invalid {
+            what: "sampler sigma".into(),
+            reason: format!("must be in (0, 1] (of the diagonal), got {sigma}"),
+        });
+    }
+    let options = &settings.sampling;
+    match kind {
+        PlannerKind::RrtConnect => Ok(rrt_connect(problem, options)),
+        PlannerKind::Rrt => Ok(rrt(problem, options, &settings.rrt)),
+        PlannerKind::RrtStar => Ok(rrt_star(problem, options, &settings.rrt)),
+        PlannerKind::Prm => Ok(prm(problem, options, &roadmap(Sampler::Uniform))),
+        PlannerKind::LazyPrm => Ok(lazy_prm(problem, options, &roadmap(Sampler::Uniform))),
+        PlannerKind::PrmGaussian => {
+            Ok(prm(problem, options, &roadmap(Sampler::Gaussian { sigma })))
+        }
+        PlannerKind::PrmBridge => Ok(prm(problem, options, &roadmap(Sampler::Bridge { sigma }))),
+        _ => Err(Error::Invalid {
+            what: format!("planner {}", kind.name()),
+            reason: "plans box worlds only; the sampling planners plan any problem: prm, lazy-prm, prm-gaussian, prm-bridge, rrt, rrt-star, rrt-connect".into(),
+        }),
     }
 }
 

@@ -4,9 +4,12 @@
 //! the median and longest time per plan, the samples and the collision checks; every path is
 //! re-checked state by state at the problem's resolution.
 //!
-//! `cargo run -p linkwork-planning --release --example panda_table [SEEDS] [--shapes]`
-//! (default: 100 seeds in a release build, 10 in a debug build; `--shapes` checks the links'
-//! capsules with parry instead of the sphere model).
+//! Then times single state checks on random states (the cost behind the counts).
+//!
+//! `cargo run -p linkwork-planning --release --example panda_table [SEEDS] [--shapes]
+//! [--no-simplify]` (default: 100 seeds in a release build, 10 in a debug build; `--shapes`
+//! checks the links' capsules with parry instead of the sphere model; `--no-simplify`: the
+//! search alone, no shortcutting).
 #![allow(clippy::print_stdout)]
 
 use std::time::Instant;
@@ -134,6 +137,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         length / (solved.max(1) as f64)
     );
     println!("  every solved path passed the dense re-check");
+    // Single state checks on random states of the joint box.
+    use linkwork_planning::StateValidity;
+    let mut rng = linkwork_geometry::random::Rng::seed_from_u64(7);
+    let (lo, hi) = (problem.bounds().lo(), problem.bounds().hi());
+    let states: Vec<Vec<f64>> = (0..20_000)
+        .map(|_| lo.iter().zip(hi).map(|(l, h)| rng.uniform_range(*l, *h)).collect())
+        .collect();
+    let t = Instant::now();
+    let free = states.iter().filter(|q| world.is_valid(q)).count();
+    let per = t.elapsed().as_secs_f64() * 1e9 / states.len() as f64;
+    println!("  state check: {per:.0} ns on random states ({free} of {} free)", states.len());
+    assert!(free > 0 && free < states.len(), "the random states are all free or all blocked");
     // A seed whose shortcut splices a piece of an earlier motion that its own check would
     // refuse (a motion grazing an obstacle) is reported unsolved by the re-check, never
     // returned invalid; most seeds are solved.

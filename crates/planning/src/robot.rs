@@ -56,12 +56,60 @@ pub(crate) struct Obstacle {
     /// The world bounding box (lo, hi), m.
     pub(crate) lo: Vector3<f64>,
     pub(crate) hi: Vector3<f64>,
+    /// The solid is a box with the world's axes: its distance to a point is the world box's.
+    pub(crate) exact_box: bool,
+}
+
+/// A node of a scene's box tree: the box around its obstacles, and its two children or (a leaf)
+/// its range of [`Scene::order`].
+#[derive(Debug, Clone)]
+pub(crate) struct Node {
+    pub(crate) lo: Vector3<f64>,
+    pub(crate) hi: Vector3<f64>,
+    /// Leaf: `(start, end)` in `order`; inner: `(left, right)` node indices.
+    pub(crate) span: (usize, usize),
+    pub(crate) leaf: bool,
 }
 
 /// The obstacles around a robot, each a named [`Solid`] at a pose in the world frame.
 #[derive(Debug, Clone, Default)]
 pub struct Scene {
     pub(crate) obstacles: Vec<Obstacle>,
+    /// A box tree over the obstacles (root first; empty without obstacles): the broad phase.
+    pub(crate) tree: Vec<Node>,
+    /// The obstacles' indices in the tree's leaf order.
+    pub(crate) order: Vec<usize>,
+}
+
+/// Builds the tree node over `order[start..end]` (split at the median of the longer axis of
+/// the box of the obstacles' centres), appending it and its children; returns its index.
+fn build(obstacles: &[Obstacle], order: &mut [usize], start: usize, tree: &mut Vec<Node>) -> usize {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for &o in order.iter() {
+        lo = lo.inf(&obstacles[o].lo);
+        hi = hi.sup(&obstacles[o].hi);
+    }
+    let index = tree.len();
+    tree.push(Node { lo, hi, span: (start, start + order.len()), leaf: true });
+    if order.len() <= 2 {
+        return index;
+    }
+    let centre = |o: usize| (obstacles[o].lo + obstacles[o].hi) / 2.0;
+    let (mut clo, mut chi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    for &o in order.iter() {
+        clo = clo.inf(&centre(o));
+        chi = chi.sup(&centre(o));
+    }
+    let axis = (chi - clo).imax();
+    order.sort_by(|&a, &b| centre(a)[axis].total_cmp(&centre(b)[axis]).then(a.cmp(&b)));
+    let half = order.len() / 2;
+    let (left_part, right_part) = order.split_at_mut(half);
+    let left = build(obstacles, left_part, start, tree);
+    let right = build(obstacles, right_part, start + half, tree);
+    tree[index].span = (left, right);
+    tree[index].leaf = false;
+    index
 }
 
 impl Scene {
@@ -98,7 +146,20 @@ impl Scene {
         };
         let lo = Vector3::new(-extreme(-DVec3::X), -extreme(-DVec3::Y), -extreme(-DVec3::Z));
         let hi = Vector3::new(extreme(DVec3::X), extreme(DVec3::Y), extreme(DVec3::Z));
-        self.obstacles.push(Obstacle { name, solid, inverse: pose.inverse(), parry_pose, lo, hi });
+        let exact_box = matches!(solid.solid, Solid::Box { .. })
+            && pose.rotation.matrix() == &linkwork_geometry::Matrix3::identity();
+        self.obstacles.push(Obstacle {
+            name,
+            solid,
+            inverse: pose.inverse(),
+            parry_pose,
+            lo,
+            hi,
+            exact_box,
+        });
+        self.order = (0..self.obstacles.len()).collect();
+        self.tree.clear();
+        build(&self.obstacles, &mut self.order, 0, &mut self.tree);
         Ok(self)
     }
 
@@ -622,6 +683,8 @@ impl RobotWorld {
     pub fn violation(&self, q: &[f64]) -> Result<Option<Violation>> {
         self.check_state(q)?;
         let mut work = self.work.borrow_mut();
+        // The first item in order, not the one that hit last.
+        work.forget_hint();
         Ok(match check::evaluate(self, &mut work, q, false, 1.0) {
             Ok(_) => None,
             Err(hit) => Some(self.describe(hit, q)),

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use linkwork_geometry::random::Rng;
 
 use crate::kdtree::KdTree;
-use crate::simplify::simplify;
+use crate::simplify::{checks_pieces, simplify_with};
 use crate::space::{Problem, StateValidity, distance, path_length};
 
 /// Options of a sampling planner.
@@ -283,7 +283,20 @@ pub(crate) fn finish<V: StateValidity>(
     plan.raw_length = path_length(&plan.path);
     let mut path = std::mem::take(&mut plan.path);
     if options.simplify {
-        path = simplify(problem, path, rng, &mut plan.checks);
+        // Shortcut without checking the pieces of the segments cut when the world checks
+        // whole motions; should the result fail the re-check, again from the path found with
+        // them checked (see `simplify`).
+        let pieces = checks_pieces(problem);
+        let raw = if pieces { Vec::new() } else { path.clone() };
+        path = simplify_with(problem, path, rng, &mut plan.checks, pieces);
+        if !pieces {
+            let mut plan = plan.checked(problem, path);
+            if plan.solved {
+                return plan;
+            }
+            path = simplify_with(problem, raw, rng, &mut plan.checks, true);
+            return plan.checked(problem, path);
+        }
     }
     // The dense re-check every returned path passes; a path that fails it is not returned.
     plan.checked(problem, path)

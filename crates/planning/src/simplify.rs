@@ -1,6 +1,7 @@
-//! Path shortcutting that never returns an invalid path: every new segment (the shortcut and
-//! the two pieces of the segments it cuts) is checked at the problem's resolution before it
-//! replaces the stretch it shortcuts, and the caller re-checks the whole result (OMPL's simplifier was seen returning a path through an obstacle).
+//! Path shortcutting that never returns an invalid path: every new segment is checked at the
+//! problem's resolution before it replaces the stretch it shortcuts (the pieces of the segments
+//! it cuts too, for a world checked state by state), and the whole result is re-checked (OMPL's
+//! simplifier was seen returning a path through an obstacle).
 
 use linkwork_geometry::random::Rng;
 
@@ -30,23 +31,59 @@ fn cumulative(path: &[Vec<f64>]) -> Vec<f64> {
 }
 
 /// `path` shortened: each vertex joined to the farthest later one it reaches in a valid
-/// straight motion; then random shortcuts between two points along it, kept when their motion
-/// is valid and shortens the path (until 50 in a row fail, at most 1000 tries); then the vertex
-/// pass again; repeated states dropped. Counts the states checked in `checks`.
+/// straight motion (found by doubling, then bisection: `O(log n)` motions per vertex kept); then
+/// random shortcuts between two points along it, kept when their motion is valid and shortens
+/// the path (until `10 + 2·vertices` in a row fail, at most `100 + 20·vertices` tries and 1000);
+/// then the vertex pass again; repeated states dropped. Counts the states checked in `checks`.
+///
+/// When the world checks whole motions ([`StateValidity::motion_valid_at`] answers, e.g. a
+/// [`RobotWorld`](crate::robot::RobotWorld)'s certified check or a [`BoxWorld`](crate::BoxWorld)'s
+/// exact one), the pieces of the segments a shortcut cuts lie on motions already found free
+/// and are not checked again; the result is then re-checked here and, should it fail, the
+/// shortcutting is redone from `path` checking the pieces too (a state-by-state check samples a
+/// piece at its own grid, which may meet an obstacle corner the whole segment's grid stepped
+/// over).
 pub(crate) fn simplify<V: StateValidity>(
+    problem: &Problem<V>,
+    path: Vec<Vec<f64>>,
+    rng: &mut Rng,
+    checks: &mut u64,
+) -> Vec<Vec<f64>> {
+    let pieces = checks_pieces(problem);
+    if pieces {
+        return simplify_with(problem, path, rng, checks, true);
+    }
+    let out = simplify_with(problem, path.clone(), rng, checks, false);
+    if problem.path_valid(&out) {
+        return out;
+    }
+    simplify_with(problem, path, rng, checks, true)
+}
+
+/// Whether the pieces of cut segments need a check of their own: the world checks motions
+/// state by state (its batched check declines even a motion of no length).
+pub(crate) fn checks_pieces<V: StateValidity>(problem: &Problem<V>) -> bool {
+    let q = problem.start();
+    problem.validity().motion_valid_at(q, q, problem.step(), &mut 0).is_none()
+}
+
+/// [`simplify`] with the pieces of cut segments checked (`pieces`) or not, and no re-check.
+pub(crate) fn simplify_with<V: StateValidity>(
     problem: &Problem<V>,
     mut path: Vec<Vec<f64>>,
     rng: &mut Rng,
     checks: &mut u64,
+    pieces: bool,
 ) -> Vec<Vec<f64>> {
     let dim = problem.dimension();
     let mut scratch = vec![0.0; dim];
     let (mut p1, mut p2) = (vec![0.0; dim], vec![0.0; dim]);
     path.dedup();
     path = reduce_vertices(problem, path, &mut scratch, checks);
+    let budget = (100 + 20 * path.len()).min(1000);
     let mut failures = 0;
-    for _ in 0..1000 {
-        if path.len() < 3 || failures >= 50 {
+    for _ in 0..budget {
+        if path.len() < 3 || failures >= 10 + 2 * path.len() {
             break;
         }
         let at = cumulative(&path);
@@ -58,15 +95,15 @@ pub(crate) fn simplify<V: StateValidity>(
         let i1 = point_at(&path, &at, s1, &mut p1);
         let i2 = point_at(&path, &at, s2, &mut p2);
         // Only a shortcut across a vertex that makes the path shorter is worth a check. The
-        // pieces of the two segments it cuts, kept, are checked too: a state-by-state check
-        // samples a piece at its own grid, which may meet an obstacle corner the whole
-        // segment's grid stepped over (the re-check of the result would then refuse it).
+        // pieces of the two segments it cuts, kept, are checked too when the world checks
+        // state by state (see `simplify`).
         let gain = (s2 - s1) - distance(&p1, &p2);
         if i1 == i2
             || gain <= 1e-9 * total
             || !problem.motion_valid(&p1, &p2, &mut scratch, checks)
-            || !problem.motion_valid(&path[i1], &p1, &mut scratch, checks)
-            || !problem.motion_valid(&p2, &path[i2 + 1], &mut scratch, checks)
+            || (pieces
+                && (!problem.motion_valid(&path[i1], &p1, &mut scratch, checks)
+                    || !problem.motion_valid(&p2, &path[i2 + 1], &mut scratch, checks)))
         {
             failures += 1;
             continue;
@@ -83,7 +120,9 @@ pub(crate) fn simplify<V: StateValidity>(
     reduce_vertices(problem, path, &mut scratch, checks)
 }
 
-/// Each vertex joined to the farthest later vertex it reaches in a valid straight motion.
+/// Each vertex joined to a far later vertex it reaches in a valid straight motion: the
+/// farthest of `i + 2, i + 4, i + 8, …` (and the last) that it reaches, then bisection toward
+/// the first of them it does not.
 fn reduce_vertices<V: StateValidity>(
     problem: &Problem<V>,
     path: Vec<Vec<f64>>,
@@ -91,18 +130,98 @@ fn reduce_vertices<V: StateValidity>(
     checks: &mut u64,
 ) -> Vec<Vec<f64>> {
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(path.len());
+    let last = path.len().saturating_sub(1);
     let mut i = 0;
-    while i + 1 < path.len() {
+    while i < last {
         out.push(path[i].clone());
-        let mut j = path.len() - 1;
-        while j > i + 1 && !problem.motion_valid(&path[i], &path[j], scratch, checks) {
-            j -= 1;
+        // `good`: reached; `bad`: not reached (or past the end). The last vertex first.
+        if i + 1 < last && problem.motion_valid(&path[i], &path[last], scratch, checks) {
+            out.push(path[last].clone());
+            break;
         }
-        i = j;
+        let (mut good, mut bad) = (i + 1, last);
+        let mut step = 2;
+        while good + 1 < bad {
+            let j = (i + step).min(bad - 1);
+            if problem.motion_valid(&path[i], &path[j], scratch, checks) {
+                good = j;
+                step *= 2;
+            } else {
+                bad = j;
+                break;
+            }
+        }
+        while bad - good > 1 {
+            let j = good + (bad - good) / 2;
+            if problem.motion_valid(&path[i], &path[j], scratch, checks) {
+                good = j;
+            } else {
+                bad = j;
+            }
+        }
+        i = good;
     }
-    if let Some(last) = path.last() {
-        out.push(last.clone());
+    if let Some(q) = path.last() {
+        out.push(q.clone());
     }
     out.dedup();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::AxisBox;
+
+    /// Free outside the disk of radius `r` about the origin.
+    struct Disk(f64);
+
+    impl StateValidity for Disk {
+        fn is_valid(&self, q: &[f64]) -> bool {
+            q[0] * q[0] + q[1] * q[1] > self.0 * self.0
+        }
+    }
+
+    fn problem(r: f64, path: &[Vec<f64>]) -> Problem<Disk> {
+        let bounds = AxisBox::new("bounds", vec![-2.0, -2.0], vec![2.0, 2.0]).unwrap();
+        let (start, goal) = (path[0].clone(), path[path.len() - 1].clone());
+        Problem::new(bounds, Disk(r), start, goal, 0.001).unwrap()
+    }
+
+    #[test]
+    fn vertex_reduction_is_proportionate_and_keeps_what_cannot_go() {
+        // Half a regular 80-gon of radius 1 about a disk that every chord skipping a vertex
+        // meets (its distance from the centre is cos(2π/80) < r < cos(π/80)): nothing goes.
+        let n = 80.0;
+        let arc: Vec<Vec<f64>> = (0..=40)
+            .map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i) / n;
+                vec![a.cos(), a.sin()]
+            })
+            .collect();
+        let r = (std::f64::consts::PI / n).cos() - 1e-4;
+        let p = problem(r, &arc);
+        let mut scratch = vec![0.0; 2];
+        let mut checks = 0;
+        let out = reduce_vertices(&p, arc.clone(), &mut scratch, &mut checks);
+        assert_eq!(out, arc);
+        // Refused motions to the last vertex (from vertices 0..=38) and to the next but one
+        // (from 0..=37), 2 states each (the end, then the midpoint inside the disk). The
+        // farthest-first search would refuse 39·40/2 motions.
+        assert_eq!(checks, 2 * 39 + 2 * 38, "{checks} checks");
+        // A free straight line of 65 vertices: one motion.
+        let line: Vec<Vec<f64>> =
+            (0..=64).map(|i| vec![-1.5, -1.5 + 3.0 * f64::from(i) / 64.0]).collect();
+        let p = problem(0.5, &line);
+        checks = 0;
+        let out = reduce_vertices(&p, line.clone(), &mut scratch, &mut checks);
+        assert_eq!(out, vec![line[0].clone(), line[64].clone()]);
+        assert!(p.path_valid(&out));
+        // A hook around the disk: the first vertex reaches the middle ones, not the last.
+        let hook =
+            vec![vec![-1.0, 0.0], vec![-1.0, 1.0], vec![0.0, 1.0], vec![1.0, 1.0], vec![1.0, 0.0]];
+        let p = problem(0.9, &hook);
+        let out = reduce_vertices(&p, hook.clone(), &mut scratch, &mut checks);
+        assert!(p.path_valid(&out) && out.len() >= 3 && out.len() < hook.len(), "{out:?}");
+    }
 }

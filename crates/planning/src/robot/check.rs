@@ -37,6 +37,13 @@ pub(crate) struct Work {
     pub(crate) pair_speed: Vec<f64>,
     queue: Vec<[f64; 4]>,
     state: Vec<f64>,
+    /// The item (see [`evaluate`]) that hit or limited the clearance last.
+    hint: usize,
+    /// Sphere indices of a pair's narrow phase.
+    near: Vec<usize>,
+    /// The state last placed by [`place`], if any.
+    state_placed: Vec<f64>,
+    placed: bool,
 }
 
 impl Work {
@@ -52,7 +59,20 @@ impl Work {
             pair_speed: vec![0.0; robot.pairs.len().max(robot.links.len() * robot.links.len())],
             queue: Vec::new(),
             state: vec![0.0; robot.active.len()],
+            hint: usize::MAX,
+            state_placed: vec![0.0; robot.active.len()],
+            near: Vec::with_capacity(
+                robot.links.iter().map(|l| l.spheres.len()).max().unwrap_or(0),
+            ),
+            placed: false,
         }
+    }
+}
+
+impl Work {
+    /// Tests the items in their order at the next check.
+    pub(crate) fn forget_hint(&mut self) {
+        self.hint = usize::MAX;
     }
 }
 
@@ -135,16 +155,31 @@ pub(crate) fn rates(robot: &mut Robot) {
     robot.pair_rate = pair_rate;
 }
 
-/// The distance from `p` to the box `[lo, hi]` (0 inside).
+/// The squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
-fn box_distance(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
-    let d = (lo - p).sup(&(p - hi)).sup(&Vector3::zeros());
-    d.norm()
+fn box_distance2(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+    let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
+    let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
+    let dz = (lo.z - p.z).max(p.z - hi.z).max(0.0);
+    dx * dx + dy * dy + dz * dz
+}
+
+/// Whether the lower bound `sqrt(d2) − r` exceeds `limit` (`limit ≥ 0`), without the root.
+#[inline]
+fn beyond(d2: f64, r: f64, limit: f64) -> bool {
+    let reach = r + limit;
+    d2 > reach * reach
 }
 
 /// Checks `q` (len = planned joints); `Ok(ρ)`: valid, and free for every t within `ρ` (≤ `cap`)
 /// of this state along a motion whose clearance speeds are in `work` (when `moving`; else
 /// `ρ = cap` and the speeds are not read); `Err`: what it hits.
+///
+/// The items — each link against each obstacle, then each checked pair — are tested on their
+/// bounding spheres first and exactly only when these come within `v·ρ + MARGIN` (`v`: the
+/// item's clearance speed, 0 for a state alone): an item farther away neither touches nor
+/// lowers `ρ`. The item that hit or limited `ρ` last is tested first, so the next state of a
+/// motion (or the next colliding sample) settles early.
 pub(crate) fn evaluate(
     world: &RobotWorld,
     work: &mut Work,
@@ -154,58 +189,146 @@ pub(crate) fn evaluate(
 ) -> Result<f64, Hit> {
     place(world, work, q)?;
     let robot = &*world.robot;
+    let obstacles = &world.scene.obstacles;
+    let nobs = obstacles.len();
+    let nlo = robot.links.len() * nobs;
     let mut rho = cap;
-    let spheres = world.model == CollisionModel::Spheres;
-    for (k, link) in robot.links.iter().enumerate() {
+    let mut limiter = usize::MAX;
+    // The item that hit or limited last, first.
+    let hint = work.hint;
+    if hint < nlo + robot.pairs.len() {
+        let (v, d) = if hint < nlo {
+            let k = hint / nobs;
+            let v = if moving { work.link_speed[k] } else { 0.0 };
+            (v, obstacle_distance(world, work, k, hint % nobs, v * rho + MARGIN, v > 0.0))
+        } else {
+            let (a, b) = robot.pairs[hint - nlo];
+            let v = if moving { work.pair_speed[hint - nlo] } else { 0.0 };
+            (v, pair_within(world, work, a, b, v * rho + MARGIN, v > 0.0))
+        };
+        if d <= 0.0 {
+            return Err(hit_of(robot, nobs, hint));
+        }
+        if v > 0.0 && d.is_finite() {
+            rho = rho.min((d - MARGIN) / v);
+            limiter = hint;
+        }
+    }
+    let (tree, order) = (&world.scene.tree, &world.scene.order);
+    // The tree is balanced: 2 entries per level, 2^24 obstacles at most.
+    let mut stack = [0usize; 48];
+    for k in 0..robot.links.len() {
         let v = if moving { work.link_speed[k] } else { 0.0 };
-        for (o, obstacle) in world.scene.obstacles.iter().enumerate() {
-            let lb = box_distance(&work.bound[k], &obstacle.lo, &obstacle.hi) - link.bound.1;
-            if lb > 0.0 && lb > v * rho {
+        let (centre, radius) = (work.bound[k], robot.links[k].bound.1);
+        // The obstacles' box tree, depth first.
+        stack[0] = 0;
+        let mut top = usize::from(!tree.is_empty());
+        while top > 0 {
+            top -= 1;
+            let Some(node) = tree.get(stack[top]) else { continue };
+            if beyond(box_distance2(&centre, &node.lo, &node.hi), radius, v * rho + MARGIN) {
                 continue;
             }
-            let d = if spheres {
-                let centres = world_spheres(world, work, k);
-                let mut d = f64::INFINITY;
-                for (c, (_, r)) in centres.iter().zip(&link.spheres) {
-                    let lb = box_distance(c, &obstacle.lo, &obstacle.hi) - r;
-                    if lb > 0.0 && (lb >= d || lb > v * rho) {
-                        continue;
-                    }
-                    let local = obstacle.inverse.rotation * c + obstacle.inverse.translation;
-                    d = d.min(obstacle.solid.point_distance(&local) - r);
-                    if d <= 0.0 {
-                        break;
-                    }
+            if !node.leaf {
+                if top + 2 <= stack.len() {
+                    stack[top] = node.span.1;
+                    stack[top + 1] = node.span.0;
+                    top += 2;
                 }
-                d
-            } else {
-                shapes_distance(world, work, k, None, Some(o), v > 0.0)
-            };
-            if d <= 0.0 {
-                return Err(Hit::Obstacle(k, o));
+                continue;
             }
-            if v > 0.0 {
-                rho = rho.min((d - MARGIN) / v);
+            for &o in order.get(node.span.0..node.span.1).unwrap_or(&[]) {
+                let Some(obstacle) = obstacles.get(o) else { continue };
+                let limit = v * rho + MARGIN;
+                // The broad phase inline; the narrow one only for what comes within the limit.
+                if beyond(box_distance2(&centre, &obstacle.lo, &obstacle.hi), radius, limit)
+                    || k * nobs + o == hint
+                {
+                    continue;
+                }
+                let d = obstacle_distance(world, work, k, o, limit, v > 0.0);
+                if d <= 0.0 {
+                    work.hint = k * nobs + o;
+                    return Err(Hit::Obstacle(k, o));
+                }
+                if v > 0.0 && d.is_finite() && (d - MARGIN) / v < rho {
+                    rho = (d - MARGIN) / v;
+                    limiter = k * nobs + o;
+                }
             }
         }
     }
     for (p, &(a, b)) in robot.pairs.iter().enumerate() {
         let v = if moving { work.pair_speed[p] } else { 0.0 };
-        let lb = (work.bound[a] - work.bound[b]).norm()
-            - robot.links[a].bound.1
-            - robot.links[b].bound.1;
-        if lb > 0.0 && lb > v * rho {
+        let limit = v * rho + MARGIN;
+        let gap2 = (work.bound[a] - work.bound[b]).norm_squared();
+        if beyond(gap2, robot.links[a].bound.1 + robot.links[b].bound.1, limit) || nlo + p == hint {
             continue;
         }
-        let d = pair_distance(world, work, a, b, v > 0.0);
+        let d = pair_within(world, work, a, b, limit, v > 0.0);
         if d <= 0.0 {
+            work.hint = nlo + p;
             return Err(Hit::Pair(a, b));
         }
-        if v > 0.0 {
-            rho = rho.min((d - MARGIN) / v);
+        if v > 0.0 && d.is_finite() && (d - MARGIN) / v < rho {
+            rho = (d - MARGIN) / v;
+            limiter = nlo + p;
         }
     }
+    if limiter != usize::MAX {
+        work.hint = limiter;
+    }
     Ok(rho.max(0.0) * (1.0 - 1e-12))
+}
+
+/// The hit of item `item` (see [`evaluate`]).
+fn hit_of(robot: &Robot, nobs: usize, item: usize) -> Hit {
+    let nlo = robot.links.len() * nobs;
+    match robot.pairs.get(item.wrapping_sub(nlo)) {
+        Some(&(a, b)) if item >= nlo => Hit::Pair(a, b),
+        _ => Hit::Obstacle(item / nobs.max(1), item % nobs.max(1)),
+    }
+}
+
+/// The distance from link `k` to obstacle `o` (≤ 0: touching) when it is at most `limit`
+/// (m, > 0); else a lower bound of it greater than `limit` or ∞. `exact`: for the shapes
+/// model, the distance (else 0 or ∞).
+fn obstacle_distance(
+    world: &RobotWorld,
+    work: &mut Work,
+    k: usize,
+    o: usize,
+    limit: f64,
+    exact: bool,
+) -> f64 {
+    let link = &world.robot.links[k];
+    let Some(obstacle) = world.scene.obstacles.get(o) else { return f64::INFINITY };
+    if beyond(box_distance2(&work.bound[k], &obstacle.lo, &obstacle.hi), link.bound.1, limit) {
+        return f64::INFINITY;
+    }
+    if world.model == CollisionModel::Shapes {
+        return shapes_distance(world, work, k, None, Some(o), exact);
+    }
+    let centres = world_spheres(world, work, k);
+    let mut d = f64::INFINITY;
+    for (c, (_, r)) in centres.iter().zip(&link.spheres) {
+        let d2 = box_distance2(c, &obstacle.lo, &obstacle.hi);
+        if beyond(d2, *r, limit.min(d.max(0.0))) {
+            continue;
+        }
+        let this = if obstacle.exact_box {
+            d2.sqrt() - r
+        } else {
+            let local = obstacle.inverse.rotation * c + obstacle.inverse.translation;
+            obstacle.solid.point_distance(&local) - r
+        };
+        d = d.min(this);
+        if d <= 0.0 {
+            return d;
+        }
+    }
+    // A sphere skipped as farther than `limit` may be nearer than `d`.
+    d.min(limit)
 }
 
 /// Checks the limits of `q`, writes it into the full configuration and places the links.
@@ -219,8 +342,16 @@ pub(crate) fn place(world: &RobotWorld, work: &mut Work, q: &[f64]) -> Result<()
         if !(a.lower <= *x && *x <= a.upper) {
             return Err(Hit::Limit(i));
         }
+    }
+    // The same state as the last one placed (a motion's end, checked alone first): as placed.
+    if work.placed && work.state_placed.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits()) {
+        return Ok(());
+    }
+    for (a, x) in robot.active.iter().zip(q) {
         write_joint(&a.kind, &mut work.q[a.idx_q..], *x);
     }
+    work.state_placed.copy_from_slice(q);
+    work.placed = true;
     forward_kinematics(&robot.model, &mut work.data, &work.q);
     work.now += 1;
     for (k, link) in robot.links.iter().enumerate() {
@@ -239,22 +370,63 @@ pub(crate) fn pair_distance(
     b: usize,
     exact: bool,
 ) -> f64 {
+    pair_within(world, work, a, b, f64::INFINITY, exact)
+}
+
+/// The distance between links `a` and `b` (≤ 0: touching) when it is at most `limit`
+/// (m, positive); else a lower bound of it greater than `limit` or ∞. `exact`: for the shapes model,
+/// the distance (else 0 or ∞).
+fn pair_within(
+    world: &RobotWorld,
+    work: &mut Work,
+    a: usize,
+    b: usize,
+    limit: f64,
+    exact: bool,
+) -> f64 {
+    let (la, lb) = (&world.robot.links[a], &world.robot.links[b]);
+    let gap2 = (work.bound[a] - work.bound[b]).norm_squared();
+    if beyond(gap2, la.bound.1 + lb.bound.1, limit) {
+        return f64::INFINITY;
+    }
     if world.model == CollisionModel::Shapes {
         return shapes_distance(world, work, a, Some(b), None, exact);
     }
-    let (la, lb) = (&world.robot.links[a], &world.robot.links[b]);
     world_spheres(world, work, a);
     world_spheres(world, work, b);
+    let Work { spheres, bound, near, .. } = work;
+    let (centre_a, centre_b) = (bound[a], bound[b]);
+    let (sa, sb) = (&spheres[a], &spheres[b]);
+    // Link b's spheres that come within the limit of link a's bounding sphere.
+    near.clear();
+    for (j, (cb, (_, rb))) in sb.iter().zip(&lb.spheres).enumerate() {
+        if !beyond((cb - centre_a).norm_squared(), rb + la.bound.1, limit) {
+            near.push(j);
+        }
+    }
     let mut d = f64::INFINITY;
-    for (ca, (_, ra)) in work.spheres[a].iter().zip(&la.spheres) {
-        for (cb, (_, rb)) in work.spheres[b].iter().zip(&lb.spheres) {
-            d = d.min((ca - cb).norm() - ra - rb);
+    if near.is_empty() {
+        return d;
+    }
+    for (ca, (_, ra)) in sa.iter().zip(&la.spheres) {
+        // The sphere against link b's bounding sphere first.
+        if beyond((ca - centre_b).norm_squared(), ra + lb.bound.1, limit.min(d.max(0.0))) {
+            continue;
+        }
+        for &j in near.iter() {
+            let (Some(cb), Some((_, rb))) = (sb.get(j), lb.spheres.get(j)) else { continue };
+            let d2 = (ca - cb).norm_squared();
+            if beyond(d2, ra + rb, limit.min(d.max(0.0))) {
+                continue;
+            }
+            d = d.min(d2.sqrt() - ra - rb);
             if d <= 0.0 {
                 return d;
             }
         }
     }
-    d
+    // A sphere skipped as farther than `limit` may be nearer than `d`.
+    d.min(limit)
 }
 
 /// Link `k`'s sphere centres in the world for the current FK.
@@ -319,6 +491,72 @@ fn shapes_distance(
     d
 }
 
+/// The clearance speeds of the motion from `a` to `b` (len: the planned joints) into `work`.
+pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
+    let dim = robot.active.len();
+    for (k, speed) in work.link_speed.iter_mut().enumerate() {
+        let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
+        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+    }
+    for (p, speed) in work.pair_speed.iter_mut().enumerate().take(robot.pairs.len()) {
+        let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
+        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+    }
+}
+
+/// [`evaluate`] by brute force, for the tests: every item's exact distance (every sphere
+/// against every obstacle by its solid's distance, every pair of spheres), no broad phase.
+#[cfg(test)]
+pub(crate) fn brute_force(
+    world: &RobotWorld,
+    work: &mut Work,
+    q: &[f64],
+    moving: bool,
+    cap: f64,
+) -> Result<f64, ()> {
+    place(world, work, q).map_err(|_| ())?;
+    let robot = &*world.robot;
+    let mut rho = cap;
+    let mut valid = true;
+    for (k, link) in robot.links.iter().enumerate() {
+        let x = work.data.joint_in_world[link.body];
+        let centres: Vec<_> =
+            link.spheres.iter().map(|(c, r)| (x.rotation * c + x.translation, *r)).collect();
+        work.spheres[k] = centres.iter().map(|c| c.0).collect();
+        let v = if moving { work.link_speed[k] } else { 0.0 };
+        for obstacle in &world.scene.obstacles {
+            let d = centres
+                .iter()
+                .map(|(c, r)| {
+                    let local = obstacle.inverse.rotation * c + obstacle.inverse.translation;
+                    obstacle.solid.point_distance(&local) - r
+                })
+                .fold(f64::INFINITY, f64::min);
+            valid &= d > 0.0;
+            if v > 0.0 {
+                rho = rho.min((d - MARGIN) / v);
+            }
+        }
+    }
+    for (p, &(a, b)) in robot.pairs.iter().enumerate() {
+        let (la, lb) = (&robot.links[a], &robot.links[b]);
+        let mut d = f64::INFINITY;
+        for (ca, (_, ra)) in work.spheres[a].iter().zip(&la.spheres) {
+            for (cb, (_, rb)) in work.spheres[b].iter().zip(&lb.spheres) {
+                d = d.min((ca - cb).norm() - ra - rb);
+            }
+        }
+        valid &= d > 0.0;
+        let v = if moving { work.pair_speed[p] } else { 0.0 };
+        if v > 0.0 {
+            rho = rho.min((d - MARGIN) / v);
+        }
+    }
+    // The next `place` transforms the spheres again.
+    work.placed = false;
+    if valid { Ok(rho.max(0.0) * (1.0 - 1e-12)) } else { Err(()) }
+}
+
 /// The motion from `a` to `b` as the dense check at `step` sees it: `b` is taken as checked
 /// (the problem checks it first), the states `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are
 /// checked coarse to fine, and a checked state certifies the states within its free radius.
@@ -351,27 +589,16 @@ pub(crate) fn motion(
     let n = segments as u64;
     let mut work = world.work.borrow_mut();
     let work = &mut *work;
-    // The speeds of this motion.
-    for (k, speed) in work.link_speed.iter_mut().enumerate() {
-        let rates = &robot.link_rate[k * dim..(k + 1) * dim];
-        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
-    }
-    for p in 0..robot.pairs.len() {
-        let rates = &robot.pair_rate[p * dim..(p + 1) * dim];
-        work.pair_speed[p] =
-            rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
-    }
+    set_speeds(robot, work, a, b);
     *checks += 1;
     // `a` is taken as valid by the dense check; a shortcut may start between the checked
     // states of an earlier motion, in collision: refuse it rather than add it to a path.
-    let Ok(ra) = evaluate(world, work, a, true, 1.0) else { return false };
-    if ra >= 1.0 {
+    // `b` first: the problem has just placed it.
+    let Ok(rb) = evaluate(world, work, b, true, 1.0) else { return false };
+    if rb >= 1.0 {
         return true;
     }
-    let rb = match evaluate(world, work, b, true, 1.0 - ra) {
-        Ok(r) => r,
-        Err(_) => return false,
-    };
+    let Ok(ra) = evaluate(world, work, a, true, 1.0 - rb) else { return false };
     work.queue.clear();
     work.queue.push([0.0, ra, 1.0, rb]);
     let nf = n as f64;

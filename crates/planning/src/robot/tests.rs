@@ -304,3 +304,50 @@ fn meshes_become_hulls_and_dae_files_are_skipped_with_a_warning() {
         assert!(w.is_valid(&[1.5, 0.0]), "{model:?}: {}", w.why_invalid(&[1.5, 0.0]));
     }
 }
+
+#[test]
+fn pruned_checks_give_the_brute_force_validity_and_clearance() {
+    // A rotated box and a cylinder too: obstacles whose distance is not their world box's.
+    let scene = table_and_shelf()
+        .with_obstacle(
+            "tilted",
+            Solid::Box { size: [0.2, 0.3, 0.1] },
+            Pose::new(
+                linkwork_geometry::Rotation3::from_euler_angles(0.3, -0.2, 0.7),
+                Vector3::new(0.3, -0.4, 0.5),
+            ),
+        )
+        .unwrap();
+    let world = panda(scene);
+    let reference = world.clone();
+    let bounds = world.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(11);
+    let mut sample = || -> Vec<f64> {
+        bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect()
+    };
+    let (mut valid, mut invalid, mut limited) = (0, 0, 0);
+    for _ in 0..400 {
+        let (q, to) = (sample(), sample());
+        // A motion of a tenth of the way: speeds of both small and large clearances.
+        let b: Vec<f64> = q.iter().zip(&to).map(|(x, y)| x + 0.1 * (y - x)).collect();
+        for moving in [false, true] {
+            let mut work = world.work.borrow_mut();
+            let mut brute = reference.work.borrow_mut();
+            check::set_speeds(&world.robot, &mut work, &q, &b);
+            check::set_speeds(&reference.robot, &mut brute, &q, &b);
+            let fast = check::evaluate(&world, &mut work, &q, moving, 0.75);
+            let slow = check::brute_force(&reference, &mut brute, &q, moving, 0.75);
+            match (fast, slow) {
+                (Ok(r), Ok(s)) => {
+                    assert!((r - s).abs() <= 1e-9 * s.max(1e-3), "{q:?}: ρ {r} vs {s}");
+                    valid += 1;
+                    limited += usize::from(moving && s < 0.74);
+                }
+                (Err(_), Err(())) => invalid += 1,
+                (f, s) => panic!("{q:?} (moving {moving}): pruned {f:?}, brute force {s:?}"),
+            }
+        }
+    }
+    assert!(valid >= 100 && invalid >= 100, "{valid} valid, {invalid} invalid");
+    assert!(limited >= 50, "only {limited} clearances below the cap");
+}

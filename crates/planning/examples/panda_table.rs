@@ -141,7 +141,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     use linkwork_planning::StateValidity;
     let mut rng = linkwork_geometry::random::Rng::seed_from_u64(7);
     let (lo, hi) = (problem.bounds().lo(), problem.bounds().hi());
-    let states: Vec<Vec<f64>> = (0..20_000)
+    let n = if cfg!(debug_assertions) { 2_000 } else { 20_000 };
+    let states: Vec<Vec<f64>> = (0..n)
         .map(|_| lo.iter().zip(hi).map(|(l, h)| rng.uniform_range(*l, *h)).collect())
         .collect();
     let t = Instant::now();

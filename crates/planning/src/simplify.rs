@@ -98,9 +98,12 @@ pub(crate) fn simplify_with<V: StateValidity>(
         // pieces of the two segments it cuts, kept, are checked too when the world checks
         // state by state (see `simplify`).
         let gain = (s2 - s1) - distance(&p1, &p2);
-        if i1 == i2
-            || gain <= 1e-9 * total
-            || !problem.motion_valid(&p1, &p2, &mut scratch, checks)
+        // A shortcut that gains less than a thousandth of the path costs no check and is not
+        // counted as failed.
+        if i1 == i2 || gain <= 1e-3 * total {
+            continue;
+        }
+        if !problem.motion_valid(&p1, &p2, &mut scratch, checks)
             || (pieces
                 && (!problem.motion_valid(&path[i1], &p1, &mut scratch, checks)
                     || !problem.motion_valid(&p2, &path[i2 + 1], &mut scratch, checks)))

@@ -376,7 +376,9 @@ impl<V: StateValidity> Problem<V> {
         let mut checks = 0;
         path.first().is_some_and(|s| s.as_slice() == self.start.as_slice())
             && path.last().is_some_and(|g| g.as_slice() == self.goal.as_slice())
-            && path.iter().all(|q| q.len() == self.dimension() && self.state_valid(q))
+            && path.iter().all(|q| q.len() == self.dimension())
+            // The other states are checked as the ends of their motions.
+            && self.state_valid(&path[0])
             && path.windows(2).all(|w| self.motion_valid(&w[0], &w[1], &mut scratch, &mut checks))
     }
 }

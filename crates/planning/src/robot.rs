@@ -317,6 +317,8 @@ pub(crate) struct Robot {
     pub(crate) base_q: Vec<f64>,
     /// Link pairs checked against each other.
     pub(crate) pairs: Vec<(usize, usize)>,
+    /// Per pair, the sum of its links' bounding radii, m.
+    pub(crate) pair_reach: Vec<f64>,
     /// For each link, per planned joint: how fast (m per unit of that joint) any point of the
     /// link can move, `links × active`.
     pub(crate) link_rate: Vec<f64>,
@@ -517,6 +519,7 @@ impl RobotWorld {
             link_rate: Vec::new(),
             pair_rate: Vec::new(),
             pairs: Vec::new(),
+            pair_reach: Vec::new(),
             acm: AcmReport::default(),
             model,
             links,

@@ -153,6 +153,9 @@ pub(crate) fn rates(robot: &mut Robot) {
     }
     robot.link_rate = link_rate;
     robot.pair_rate = pair_rate;
+    let links = &robot.links;
+    robot.pair_reach =
+        robot.pairs.iter().map(|&(a, b)| links[a].bound.1 + links[b].bound.1).collect();
 }
 
 /// The squared distance from `p` to the box `[lo, hi]` (0 inside).
@@ -258,11 +261,11 @@ pub(crate) fn evaluate(
             }
         }
     }
-    for (p, &(a, b)) in robot.pairs.iter().enumerate() {
+    for (p, (&(a, b), &reach)) in robot.pairs.iter().zip(&robot.pair_reach).enumerate() {
         let v = if moving { work.pair_speed[p] } else { 0.0 };
         let limit = v * rho + MARGIN;
-        let gap2 = (work.bound[a] - work.bound[b]).norm_squared();
-        if beyond(gap2, robot.links[a].bound.1 + robot.links[b].bound.1, limit) || nlo + p == hint {
+        let (Some(ca), Some(cb)) = (work.bound.get(a), work.bound.get(b)) else { continue };
+        if beyond((ca - cb).norm_squared(), reach, limit) || nlo + p == hint {
             continue;
         }
         let d = pair_within(world, work, a, b, limit, v > 0.0);

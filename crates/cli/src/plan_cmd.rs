@@ -15,6 +15,8 @@ use linkwork::planning::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::scene::PoseSpec;
+
 #[derive(Args, Debug)]
 pub(crate) struct PlanArgs {
     /// The problem (JSON, docs/cli.md): dimension, bounds, start, goal, obstacles, resolution.
@@ -77,16 +79,6 @@ struct ProblemSpec {
     obstacles: Vec<ObstacleSpec>,
     #[serde(default)]
     resolution: Option<f64>,
-}
-
-/// A pose in the world: translation (m) and roll–pitch–yaw (rad), as URDF origins.
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-struct PoseSpec {
-    #[serde(default)]
-    xyz: [f64; 3],
-    #[serde(default)]
-    rpy: [f64; 3],
 }
 
 /// An obstacle of a robot's scene: exactly one of the shapes, at a pose.
@@ -229,8 +221,7 @@ fn robot_problem(spec: RobotSpec, dir: &std::path::Path) -> Result<Problem<Robot
                 .with_context(|| format!("obstacle \"{name}\""))?;
             Solid::Convex { points }
         };
-        let pose = linkwork::geometry::Pose::from_xyz_rpy(o.pose.xyz, o.pose.rpy)
-            .map_err(|e| anyhow::anyhow!("obstacle \"{name}\" pose: {e}"))?;
+        let pose = o.pose.pose(&format!("obstacle \"{name}\" pose"))?;
         scene = scene.with_obstacle(name, solid, pose)?;
     }
     let collision_model = match spec.collision.as_deref() {

@@ -10,9 +10,11 @@ use linkwork::geometry::{Pose, Vector3};
 use linkwork::sim::{Ground, SceneObject, Shape, Surface};
 use serde::Deserialize;
 
+/// A pose in a JSON file: translation `xyz` (m) and roll–pitch–yaw `rpy` (rad), as URDF
+/// origins; both default to zero.
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
-struct PoseSpec {
+pub(crate) struct PoseSpec {
     #[serde(default)]
     xyz: [f64; 3],
     #[serde(default)]
@@ -20,7 +22,8 @@ struct PoseSpec {
 }
 
 impl PoseSpec {
-    fn pose(&self, what: &str) -> Result<Pose> {
+    /// The pose; an error naming `what` for a non-finite value.
+    pub(crate) fn pose(&self, what: &str) -> Result<Pose> {
         for x in self.xyz.iter().chain(&self.rpy) {
             if !x.is_finite() {
                 bail!("{what}: xyz and rpy must be finite, got {x}");

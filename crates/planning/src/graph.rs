@@ -37,12 +37,17 @@ pub struct Route {
     pub expanded: usize,
 }
 
+/// An entry of an A* open list (here, the C-space maps' and the roadmaps' searches): popped
+/// least `f` first, ties to the larger `g` (deeper first), then the smaller key — a total
+/// order, so every search is deterministic.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    g: f64,
-    /// Node (no smoothness) or directed edge index (with smoothness).
-    key: u32,
+pub(crate) struct Open {
+    /// `g + h`.
+    pub(crate) f: f64,
+    /// The cost so far.
+    pub(crate) g: f64,
+    /// What is searched: a node, a directed edge, a cell.
+    pub(crate) key: u32,
 }
 
 impl Eq for Open {}

@@ -29,13 +29,13 @@
 
 mod sampler;
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use linkwork_geometry::random::Rng;
 
 use crate::error::{Error, Result};
+use crate::graph::Open;
 use crate::kdtree::KdTree;
 use crate::rrt::{Plan, PlanOptions, finish};
 use crate::space::{Problem, StateValidity, distance};
@@ -140,27 +140,6 @@ struct Search {
     /// Per milestone: the edge to the query's goal, or NONE.
     goal_edge: Vec<u32>,
     open: BinaryHeap<Open>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    node: u32,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // A min-heap on f, ties to the smaller node: a total, deterministic order.
-        other.f.total_cmp(&self.f).then(other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
 }
 
 /// PRM*'s number of neighbours of a milestone among `n`, in `dim` dimensions:
@@ -499,13 +478,13 @@ impl Roadmap {
             if gt < s.g[to as usize] {
                 s.g[to as usize] = gt;
                 s.parent[to as usize] = (from, e);
-                s.open.push(Open { f: gt + h(to), node: to });
+                s.open.push(Open { f: gt + h(to), g: 0.0, key: to });
             }
         };
         for &(m, e) in start_links {
             relax(s, n as u32, m, e, 0.0);
         }
-        while let Some(Open { node, .. }) = s.open.pop() {
+        while let Some(Open { key: node, .. }) = s.open.pop() {
             let v = node as usize;
             if s.closed[v] {
                 continue;

@@ -141,15 +141,21 @@ impl Tree {
 
     /// The states from the root to `node`.
     fn path_to(&self, node: usize) -> Vec<Vec<f64>> {
-        let mut out = Vec::new();
-        let mut n = node as u32;
-        while n != u32::MAX {
-            out.push(self.nodes.point(n as usize).to_vec());
-            n = self.parent[n as usize];
-        }
-        out.reverse();
-        out
+        path_to(&self.nodes, &self.parent, node)
     }
+}
+
+/// The states of a tree (`nodes`, each node's `parent`, `u32::MAX` at the root) from the root
+/// to `node`.
+pub(crate) fn path_to(nodes: &KdTree, parent: &[u32], node: usize) -> Vec<Vec<f64>> {
+    let mut out = Vec::new();
+    let mut n = node as u32;
+    while let Some(&up) = parent.get(n as usize) {
+        out.push(nodes.point(n as usize).to_vec());
+        n = up;
+    }
+    out.reverse();
+    out
 }
 
 enum Extension {

@@ -87,14 +87,7 @@ impl Tree {
     }
 
     fn path_to(&self, node: usize) -> Vec<Vec<f64>> {
-        let mut out = Vec::new();
-        let mut n = node as u32;
-        while n != u32::MAX {
-            out.push(self.nodes.point(n as usize).to_vec());
-            n = self.parent[n as usize];
-        }
-        out.reverse();
-        out
+        crate::rrt::path_to(&self.nodes, &self.parent, node)
     }
 
     fn record(&self, plan: &mut Plan) {

@@ -1,10 +1,10 @@
 //! A* over the free cells of a map: 3ᵈ − 1 neighbours (8 in 2-D, 26 in 3-D), wrapping round on
 //! the axes of continuous revolute joints.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::grid::{CSpaceMap, JointGrid, MAX_AXES, occupied_bit};
+use crate::graph::Open;
 
 /// A route of cells found by [`CSpaceMap::search`].
 #[derive(Debug, Clone, PartialEq)]
@@ -18,29 +18,6 @@ pub struct CellRoute {
     pub cost: f64,
     /// Cells taken off the open list.
     pub expanded: usize,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    g: f64,
-    cell: u32,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // A min-heap on f, ties to the larger g, then the smaller cell: a total order, so the
-        // search is deterministic.
-        other.f.total_cmp(&self.f).then(self.g.total_cmp(&other.g)).then(other.cell.cmp(&self.cell))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
 }
 
 /// The steps to the 3ᵈ − 1 neighbours, with their lengths, in a fixed order.
@@ -108,9 +85,9 @@ pub(crate) fn astar(
     let mut open = BinaryHeap::new();
     grid.multi_index(start, &mut here[..d]);
     g[start] = 0.0;
-    open.push(Open { f: heuristic(grid, &here[..d], &target[..d]), g: 0.0, cell: start as u32 });
+    open.push(Open { f: heuristic(grid, &here[..d], &target[..d]), g: 0.0, key: start as u32 });
     let mut expanded = 0;
-    while let Some(Open { g: gq, cell, .. }) = open.pop() {
+    while let Some(Open { g: gq, key: cell, .. }) = open.pop() {
         let q = cell as usize;
         if occupied_bit(&closed, q) {
             continue;
@@ -149,7 +126,7 @@ pub(crate) fn astar(
                 g[r] = gr;
                 parent[r] = q as u32;
                 let f = gr + heuristic(grid, &there[..d], &target[..d]);
-                open.push(Open { f, g: gr, cell: r as u32 });
+                open.push(Open { f, g: gr, key: r as u32 });
             }
         }
     }

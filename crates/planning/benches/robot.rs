@@ -7,23 +7,17 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_str};
-use linkwork_planning::robot::{CollisionModel, RobotOptions, RobotWorld};
+use linkwork_planning::robot::{CollisionModel, RobotWorld};
 use linkwork_planning::{DEFAULT_RESOLUTION, PlanOptions, Problem, StateValidity, rrt_connect};
 
 #[path = "common/panda_table.rs"]
 mod panda_table;
-use panda_table::{GOAL, PANDA, START, scene};
+use panda_table::{GOAL, PANDA, START, options, scene};
 
 fn world(model: CollisionModel) -> RobotWorld {
     let panda =
         read_urdf_str(PANDA, "panda_collision.urdf", &UrdfOptions::default()).unwrap().model;
-    let options = RobotOptions {
-        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
-        fixed: vec![("panda_finger_joint1".into(), 0.02), ("panda_finger_joint2".into(), 0.02)],
-        collision_model: model,
-        allowed_states: vec![vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]],
-        ..RobotOptions::default()
-    };
+    let options = options(model);
     RobotWorld::new(panda, scene().unwrap(), options).unwrap()
 }
 

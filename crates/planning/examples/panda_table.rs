@@ -15,12 +15,12 @@
 use std::time::Instant;
 
 use linkwork_description::urdf::{UrdfOptions, read_urdf_str};
-use linkwork_planning::robot::{CollisionModel, RobotOptions, RobotWorld};
+use linkwork_planning::robot::{CollisionModel, RobotWorld};
 use linkwork_planning::{DEFAULT_RESOLUTION, Discretized, PlanOptions, Problem, rrt_connect};
 
 #[path = "../benches/common/panda_table.rs"]
 mod panda_table;
-use panda_table::{GOAL, PANDA, START, scene};
+use panda_table::{GOAL, PANDA, START, options, scene};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -35,14 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         CollisionModel::Spheres
     };
     let panda = read_urdf_str(PANDA, "panda_collision.urdf", &UrdfOptions::default())?.model;
-    let options = RobotOptions {
-        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
-        fixed: vec![("panda_finger_joint1".into(), 0.02), ("panda_finger_joint2".into(), 0.02)],
-        collision_model: model,
-        // The capsules of neighbouring links overlap at the home pose by design.
-        allowed_states: vec![vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]],
-        ..RobotOptions::default()
-    };
+    let options = options(model);
     let world = RobotWorld::new(panda, scene()?, options)?;
     println!(
         "Panda ({} links with geometry, {} spheres, {} of {} link pairs checked) among {} obstacles, {model:?}",

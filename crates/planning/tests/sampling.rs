@@ -53,6 +53,23 @@ fn hypercube_wall(half: f64) -> Setup {
 
 type Planner = fn(&Problem<BoxWorld>, u64) -> Plan;
 
+/// The problem of `setup`, and its re-check: states along each motion 100 times denser than
+/// the planner's resolution, the world's exact segment test hidden.
+fn problems(setup: Setup) -> (Problem<BoxWorld>, Problem<Discretized<BoxWorld>>) {
+    let (bounds, world, start, goal) = setup;
+    let problem = Problem::new(
+        bounds.clone(),
+        world.clone(),
+        start.clone(),
+        goal.clone(),
+        DEFAULT_RESOLUTION,
+    )
+    .unwrap();
+    let fine =
+        Problem::new(bounds, Discretized(world), start, goal, DEFAULT_RESOLUTION / 100.0).unwrap();
+    (problem, fine)
+}
+
 fn options(seed: u64) -> PlanOptions {
     PlanOptions { seed, ..PlanOptions::default() }
 }
@@ -84,19 +101,7 @@ fn solve_all(setup: Setup, seeds: u64, name: &str) -> usize {
 /// Plans `seeds` times with `planner`; returns how many were solved, each solved path checked
 /// densely.
 fn solve_all_with(setup: Setup, seeds: u64, name: &str, planner: Planner) -> usize {
-    let (bounds, world, start, goal) = setup;
-    let problem = Problem::new(
-        bounds.clone(),
-        world.clone(),
-        start.clone(),
-        goal.clone(),
-        DEFAULT_RESOLUTION,
-    )
-    .unwrap();
-    // The re-check: states along each motion 100 times denser than the planner's resolution,
-    // the world's exact segment test hidden.
-    let fine =
-        Problem::new(bounds, Discretized(world), start, goal, DEFAULT_RESOLUTION / 100.0).unwrap();
+    let (problem, fine) = problems(setup);
     let (mut solved, mut samples, mut lengths) = (0, Vec::new(), Vec::new());
     for seed in 0..seeds {
         let plan = planner(&problem, seed);
@@ -204,18 +209,7 @@ fn every_named_planner_returns_only_valid_paths() {
         ("2-D gap 0.05", narrow_passage(0.05), true),
         ("7-D window 0.3", hypercube_wall(0.15), false),
     ] {
-        let (bounds, world, start, goal) = setup;
-        let p = Problem::new(
-            bounds.clone(),
-            world.clone(),
-            start.clone(),
-            goal.clone(),
-            DEFAULT_RESOLUTION,
-        )
-        .unwrap();
-        let fine =
-            Problem::new(bounds, Discretized(world), start, goal, DEFAULT_RESOLUTION / 100.0)
-                .unwrap();
+        let (p, fine) = problems(setup);
         for (name, kind) in NAMED {
             // In 7-D the planar planners refuse, as do the grid and the quadtree (too many cells).
             if !planar && !seeded(kind) {

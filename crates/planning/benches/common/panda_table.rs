@@ -2,7 +2,7 @@
 //! collision model, the start and the goal, the table with its shelf.
 
 use linkwork_geometry::{Pose, Vector3};
-use linkwork_planning::robot::{Scene, Solid};
+use linkwork_planning::robot::{CollisionModel, RobotOptions, Scene, Solid};
 
 /// franka_description's collision model (capsules as cylinders with end balls), from the
 /// example-robot-data fixtures.
@@ -38,4 +38,17 @@ pub(crate) fn scene() -> Result<Scene, linkwork_planning::Error> {
         Solid::Cylinder { radius: 0.04, length: 1.5 },
         Pose::from_translation(Vector3::new(-0.45, 0.35, 0.4)),
     )
+}
+
+/// The planned joints (panda_joint1 … 7), the fingers fixed half open, `model`'s geometry, and
+/// the home pose's touching pairs not checked (the capsules of neighbouring links overlap there
+/// by design).
+pub(crate) fn options(model: CollisionModel) -> RobotOptions {
+    RobotOptions {
+        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
+        fixed: vec![("panda_finger_joint1".into(), 0.02), ("panda_finger_joint2".into(), 0.02)],
+        collision_model: model,
+        allowed_states: vec![vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]],
+        ..RobotOptions::default()
+    }
 }

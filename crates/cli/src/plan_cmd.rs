@@ -238,6 +238,9 @@ fn robot_problem(spec: RobotSpec, dir: &std::path::Path) -> Result<Problem<Robot
         ..RobotOptions::default()
     };
     let world = RobotWorld::new(loaded.model, scene, options)?;
+    if world.dimension() == 0 {
+        bail!("robot \"{}\" has no moving joints to plan", spec.robot);
+    }
     let bounds = world.bounds()?;
     let resolution = spec.resolution.unwrap_or(DEFAULT_RESOLUTION);
     Ok(Problem::new(bounds, world, spec.start, spec.goal, resolution)?)

@@ -391,4 +391,13 @@ fn plan_moves_a_robot_around_a_pillar_and_refuses_bad_robot_problems() {
     let wrong = problem(scene, "").replace("[0.6, -1.2, 1.0, 0, 0, 0]", "[0.6, -1.2]");
     fails(&wrong, &[], "start");
     fails(r#"{"robot": "no_such_robot", "start": [0], "goal": [0]}"#, &[], "no_such_robot");
+    let huge =
+        problem(scene, "").replace("[0.6, -1.2, 1.0, 0, 0, 0]", "[1e300, -1.2, 1.0, 0, 0, 0]");
+    fails(&huge, &[], "coordinate 0 = 1e300 is outside the bounds");
+    let rock = temp_file(
+        "rock.urdf",
+        r#"<robot name="rock"><link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>"#,
+    );
+    let still = format!(r#"{{"robot": "{}", "start": [], "goal": []}}"#, rock.replace('\\', "/"));
+    fails(&still, &[], "has no moving joints to plan");
 }

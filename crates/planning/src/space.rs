@@ -215,6 +215,11 @@ pub struct Problem<V> {
     step: f64,
 }
 
+/// `x` as Rust prints it, or in exponent form when that is long (1e300, not 301 digits).
+fn short(x: f64) -> String {
+    if x.abs() < 1e15 { format!("{x}") } else { format!("{x:e}") }
+}
+
 impl<V: StateValidity> Problem<V> {
     /// The problem of going from `start` to `goal` inside `bounds` through states `validity`
     /// accepts, motions checked every `resolution` × the bounds' diagonal
@@ -260,9 +265,10 @@ impl<V: StateValidity> Problem<V> {
                     which,
                     state: q.clone(),
                     reason: format!(
-                        "coordinate {i} = {x} is outside the bounds [{}, {}]",
-                        bounds.lo()[i],
-                        bounds.hi()[i]
+                        "coordinate {i} = {} is outside the bounds [{}, {}]",
+                        short(x),
+                        short(bounds.lo()[i]),
+                        short(bounds.hi()[i])
                     ),
                 });
             }

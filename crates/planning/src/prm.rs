@@ -377,26 +377,8 @@ impl Roadmap {
             // first invalid edge).
             let mut all_valid = true;
             for &(_, e) in &route {
-                let edge = self.edges[e as usize];
-                if edge.status != Status::Unchecked {
-                    continue;
-                }
-                self.stats.motion_checks += 1;
-                self.stats.edges_checked += 1;
-                let pa = self.nodes.point(edge.a as usize);
-                let valid = if edge.b == NONE {
-                    // A link: from the start or the goal (whichever it joins) to the milestone.
-                    let from = if (e as usize) < base + start_links.len() { start } else { goal };
-                    problem.motion_valid(from, pa, &mut self.scratch, &mut self.stats.checks)
-                } else {
-                    let pb = self.nodes.point(edge.b as usize);
-                    problem.motion_valid(pa, pb, &mut self.scratch, &mut self.stats.checks)
-                };
-                if valid {
-                    self.edges[e as usize].status = Status::Valid;
-                } else {
-                    self.edges[e as usize].status = Status::Invalid;
-                    self.stats.edges_invalid += 1;
+                let from_start = (e as usize) < base + start_links.len();
+                if !self.check_edge(problem, e as usize, from_start, start, goal) {
                     all_valid = false;
                 }
             }
@@ -429,23 +411,38 @@ impl Roadmap {
         goal: &[f64],
     ) {
         for e in 0..self.edges.len() {
-            let edge = self.edges[e];
-            if edge.status != Status::Unchecked {
-                continue;
-            }
-            self.stats.motion_checks += 1;
-            self.stats.edges_checked += 1;
-            let pa = self.nodes.point(edge.a as usize);
-            let valid = if edge.b == NONE {
-                let from = if e < base + start_links { start } else { goal };
-                problem.motion_valid(from, pa, &mut self.scratch, &mut self.stats.checks)
-            } else {
-                let pb = self.nodes.point(edge.b as usize);
-                problem.motion_valid(pa, pb, &mut self.scratch, &mut self.stats.checks)
-            };
-            self.edges[e].status = if valid { Status::Valid } else { Status::Invalid };
-            self.stats.edges_invalid += usize::from(!valid);
+            self.check_edge(problem, e, e < base + start_links, start, goal);
         }
+    }
+
+    /// Checks edge `e` if it is not checked yet and records the result; whether it is not
+    /// invalid. A link (`b == NONE`) runs from the start (`from_start`) or the goal to its
+    /// milestone.
+    fn check_edge<V: StateValidity>(
+        &mut self,
+        problem: &Problem<V>,
+        e: usize,
+        from_start: bool,
+        start: &[f64],
+        goal: &[f64],
+    ) -> bool {
+        let edge = self.edges[e];
+        if edge.status != Status::Unchecked {
+            return edge.status != Status::Invalid;
+        }
+        self.stats.motion_checks += 1;
+        self.stats.edges_checked += 1;
+        let pa = self.nodes.point(edge.a as usize);
+        let valid = if edge.b == NONE {
+            let from = if from_start { start } else { goal };
+            problem.motion_valid(from, pa, &mut self.scratch, &mut self.stats.checks)
+        } else {
+            let pb = self.nodes.point(edge.b as usize);
+            problem.motion_valid(pa, pb, &mut self.scratch, &mut self.stats.checks)
+        };
+        self.edges[e].status = if valid { Status::Valid } else { Status::Invalid };
+        self.stats.edges_invalid += usize::from(!valid);
+        valid
     }
 
     /// A* from the start (node n) to the goal (node n + 1) over the edges not known invalid:

@@ -155,7 +155,7 @@ const SEEDS: [(&str, u64, u64); 6] = [
 /// 7 minutes in the unoptimised test profile on a loaded machine): `cargo test --release
 /// --test sampling -- --ignored`.
 #[test]
-#[ignore = "slow: run with --ignored in release"]
+#[ignore = "slow (minutes: 100 seeds of every sampling planner), so CI skips it; every_named_planner_returns_only_valid_paths covers all planners on fewer seeds. Run: cargo test --release -p linkwork-planning --test sampling -- --ignored"]
 fn every_sampling_planner_solves_both_problems() {
     for (name, planner) in &PLANNERS[1..] {
         let (_, seeds_2d, seeds_7d) = SEEDS.iter().find(|s| s.0 == *name).copied().unwrap();

@@ -72,7 +72,9 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     for p in &unpublished {
         args.extend(["--exclude", p.as_str()]);
     }
-    run_command(root, &cargo, &args, &[])?;
+    // A packaged crate is built as its own workspace, without the workspace's profiles: without
+    // this its verification would write full debug info for every crate, ~4 GB of disk.
+    run_command(root, &cargo, &args, &[("CARGO_PROFILE_DEV_DEBUG", "false")])?;
 
     step("docs, warnings and broken intra-doc links denied");
     run_command(

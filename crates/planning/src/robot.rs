@@ -324,6 +324,10 @@ pub(crate) struct Robot {
     pub(crate) link_rate: Vec<f64>,
     /// The same for the distance of each checked pair, `pairs × active`.
     pub(crate) pair_rate: Vec<f64>,
+    /// For each link, the planned joints that move it (indices into `active`), root first.
+    pub(crate) link_chain: Vec<Vec<usize>>,
+    /// Each planned joint's axis in its joint frame (unit; zero for a prismatic joint).
+    pub(crate) axes: Vec<Vector3<f64>>,
     pub(crate) acm: AcmReport,
     pub(crate) warnings: Vec<String>,
 }
@@ -518,6 +522,8 @@ impl RobotWorld {
         let mut robot = Robot {
             link_rate: Vec::new(),
             pair_rate: Vec::new(),
+            link_chain: Vec::new(),
+            axes: Vec::new(),
             pairs: Vec::new(),
             pair_reach: Vec::new(),
             acm: AcmReport::default(),

@@ -13,6 +13,47 @@ use crate::space::StateValidity;
 /// touching pair into a free one.
 const MARGIN: f64 = 1e-9;
 
+/// How fast an item's clearance (m) can fall along a motion, per unit of its parameter t: within
+/// `|τ|` of a checked state it falls at most `min(v·|τ|, a·|τ| + b·τ²/2)`. `v` holds anywhere
+/// (the links' largest distances from the joint axes over all configurations); `a` is the same
+/// sum with the distances at the checked state, and `b` bounds how fast these distances grow as
+/// the joints between the axis and the link move.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Speed {
+    pub(crate) v: f64,
+    pub(crate) a: f64,
+    pub(crate) b: f64,
+}
+
+impl Speed {
+    /// Not moving at all (a state alone).
+    const STILL: Speed = Speed { v: 0.0, a: 0.0, b: 0.0 };
+
+    /// The global bound alone: `v·|τ|`.
+    fn linear(v: f64) -> Speed {
+        Speed { v, a: v, b: 0.0 }
+    }
+
+    /// The largest fall of the clearance within `|τ| ≤ t` (m).
+    #[inline]
+    pub(crate) fn fall(&self, t: f64) -> f64 {
+        (self.v * t).min(self.a * t + 0.5 * self.b * t * t)
+    }
+
+    /// The largest `t` with `fall(t) ≤ x` (`x ≥ 0`; ∞ when it never falls).
+    #[inline]
+    fn radius(&self, x: f64) -> f64 {
+        let linear = if self.v > 0.0 { x / self.v } else { f64::INFINITY };
+        let root = self.a + (self.a * self.a + 2.0 * self.b * x).sqrt();
+        let local = if root > 0.0 { 2.0 * x / root } else { f64::INFINITY };
+        linear.max(local)
+    }
+
+    fn moving(&self) -> bool {
+        self.v > 0.0
+    }
+}
+
 /// What makes a state invalid (indices into the planned joints, links and obstacles).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Hit {
@@ -32,9 +73,21 @@ pub(crate) struct Work {
     spheres: Vec<Vec<Vector3<f64>>>,
     stamp: Vec<u64>,
     now: u64,
-    /// Per link and per pair: how fast its clearance can fall per unit of the motion's t.
-    pub(crate) link_speed: Vec<f64>,
-    pub(crate) pair_speed: Vec<f64>,
+    /// Per link and per pair, for the motion set by [`set_speeds`]: how fast its clearance can
+    /// fall per unit of the motion's t anywhere (`v`), and the growth term `b` of the bound
+    /// that also uses each state's own geometry (see [`Speed`]).
+    pub(crate) link_speed: Vec<Speed>,
+    pub(crate) pair_speed: Vec<Speed>,
+    /// The motion's `|Δq|` (len: planned joints).
+    step: Vec<f64>,
+    /// Per link and planned joint, at the state placed: `|Δq_i|` times the largest distance of
+    /// the link's bounding sphere from joint i's axis (valid when `local_stamp[link] == now`).
+    local: Vec<f64>,
+    local_stamp: Vec<u64>,
+    /// Each planned revolute joint's axis in the world at the state placed (origin, unit
+    /// direction), valid when `axes_stamp == now`.
+    axes: Vec<(Vector3<f64>, Vector3<f64>)>,
+    axes_stamp: u64,
     queue: Vec<[f64; 4]>,
     state: Vec<f64>,
     /// The item (see [`evaluate`]) that hit or limited the clearance last.
@@ -55,8 +108,13 @@ impl Work {
             spheres: robot.links.iter().map(|l| vec![Vector3::zeros(); l.spheres.len()]).collect(),
             stamp: vec![0; robot.links.len()],
             now: 0,
-            link_speed: vec![0.0; robot.links.len()],
-            pair_speed: vec![0.0; robot.pairs.len().max(robot.links.len() * robot.links.len())],
+            link_speed: vec![Speed::default(); robot.links.len()],
+            pair_speed: vec![Speed::default(); robot.pairs.len()],
+            step: vec![0.0; robot.active.len()],
+            local: vec![0.0; robot.links.len() * robot.active.len()],
+            local_stamp: vec![0; robot.links.len()],
+            axes: vec![(Vector3::zeros(), Vector3::zeros()); robot.active.len()],
+            axes_stamp: 0,
             queue: Vec::new(),
             state: vec![0.0; robot.active.len()],
             hint: usize::MAX,
@@ -70,6 +128,12 @@ impl Work {
 }
 
 impl Work {
+    /// The world pose of model joint `body` at the state placed.
+    #[cfg(test)]
+    pub(crate) fn data_pose(&self, body: usize) -> linkwork_geometry::Pose {
+        self.data.joint_in_world[body]
+    }
+
     /// Tests the items in their order at the next check.
     pub(crate) fn forget_hint(&mut self) {
         self.hint = usize::MAX;
@@ -115,17 +179,25 @@ pub(crate) fn rates(robot: &mut Robot) {
     let upper = model.upper_limits();
     let mut link_rate = vec![0.0; robot.links.len() * n];
     let supports: Vec<Vec<usize>> = robot.links.iter().map(|l| support(robot, l.body)).collect();
+    let mut link_chain = vec![Vec::new(); robot.links.len()];
     for (k, link) in robot.links.iter().enumerate() {
         let reach = link.spheres.iter().map(|(c, r)| c.norm() + r).fold(0.0, f64::max);
         for (i, a) in robot.active.iter().enumerate() {
             let Some(pos) = supports[k].iter().position(|&j| j == a.joint) else { continue };
-            link_rate[k * n + i] = match a.kind {
-                JointKind::Prismatic(_) => 1.0,
-                _ => {
-                    // The joints after `a` down to the body: their offsets and strokes.
+            link_chain[k].push((pos, i));
+            link_rate[k * n + i] = match &a.kind {
+                JointKind::Revolute(axis) | JointKind::Continuous(axis) => {
+                    let axis = axis.unit().into_inner();
+                    // The distance from the axis, in the joint's frame, of what it carries
+                    // rigidly: the next joint's origin, or the link's spheres.
+                    let off_axis = |p: &Vector3<f64>| (p - axis * axis.dot(p)).norm();
+                    // The joints after `a` down to the body: their offsets and strokes, the
+                    // first of them fixed in `a`'s frame (only its distance from the axis).
                     let chain: f64 = supports[k][..pos]
                         .iter()
-                        .map(|&j| {
+                        .rev()
+                        .enumerate()
+                        .map(|(nth, &j)| {
                             let jm = model.joint(j);
                             let stroke = match jm.kind {
                                 JointKind::Prismatic(_) => {
@@ -133,14 +205,33 @@ pub(crate) fn rates(robot: &mut Robot) {
                                 }
                                 _ => 0.0,
                             };
-                            jm.placement.translation.norm() + stroke
+                            let t = &jm.placement.translation;
+                            let offset = if nth == 0 { off_axis(t) } else { t.norm() };
+                            offset + stroke
                         })
                         .sum();
-                    chain + reach
+                    if pos == 0 {
+                        link.spheres.iter().map(|(c, r)| off_axis(c) + r).fold(0.0, f64::max)
+                    } else {
+                        chain + reach
+                    }
                 }
+                _ => 1.0,
             };
         }
+        // Root first.
+        link_chain[k].sort_by_key(|b| std::cmp::Reverse(b.0));
     }
+    robot.axes = robot
+        .active
+        .iter()
+        .map(|a| match &a.kind {
+            JointKind::Revolute(axis) | JointKind::Continuous(axis) => axis.unit().into_inner(),
+            _ => Vector3::zeros(),
+        })
+        .collect();
+    robot.link_chain =
+        link_chain.into_iter().map(|c| c.into_iter().map(|(_, i)| i).collect()).collect();
     let mut pair_rate = vec![0.0; robot.pairs.len() * n];
     for (p, &(a, b)) in robot.pairs.iter().enumerate() {
         for (i, act) in robot.active.iter().enumerate() {
@@ -202,18 +293,19 @@ pub(crate) fn evaluate(
     if hint < nlo + robot.pairs.len() {
         let (v, d) = if hint < nlo {
             let k = hint / nobs;
-            let v = if moving { work.link_speed[k] } else { 0.0 };
-            (v, obstacle_distance(world, work, k, hint % nobs, v * rho + MARGIN, v > 0.0))
+            let v = if moving { link_speed_here(world, work, k) } else { Speed::STILL };
+            let limit = v.fall(rho) + MARGIN;
+            (v, obstacle_distance(world, work, k, hint % nobs, limit, v.moving()))
         } else {
             let (a, b) = robot.pairs[hint - nlo];
-            let v = if moving { work.pair_speed[hint - nlo] } else { 0.0 };
-            (v, pair_within(world, work, a, b, v * rho + MARGIN, v > 0.0))
+            let v = if moving { pair_speed_here(world, work, hint - nlo) } else { Speed::STILL };
+            (v, pair_within(world, work, a, b, v.fall(rho) + MARGIN, v.moving()))
         };
         if d <= 0.0 {
             return Err(hit_of(robot, nobs, hint));
         }
-        if v > 0.0 && d.is_finite() {
-            rho = rho.min((d - MARGIN) / v);
+        if v.moving() && d.is_finite() {
+            rho = rho.min(v.radius((d - MARGIN).max(0.0)));
             limiter = hint;
         }
     }
@@ -221,7 +313,9 @@ pub(crate) fn evaluate(
     // The tree is balanced: 2 entries per level, 2^24 obstacles at most.
     let mut stack = [0usize; 48];
     for k in 0..robot.links.len() {
-        let v = if moving { work.link_speed[k] } else { 0.0 };
+        // The global bound culls first; the state's own, tighter, for what it lets through.
+        let mut v = if moving { Speed::linear(work.link_speed[k].v) } else { Speed::STILL };
+        let mut local = !moving;
         let (centre, radius) = (work.bound[k], robot.links[k].bound.1);
         // The obstacles' box tree, depth first.
         stack[0] = 0;
@@ -229,7 +323,7 @@ pub(crate) fn evaluate(
         while top > 0 {
             top -= 1;
             let Some(node) = tree.get(stack[top]) else { continue };
-            if beyond(box_distance2(&centre, &node.lo, &node.hi), radius, v * rho + MARGIN) {
+            if beyond(box_distance2(&centre, &node.lo, &node.hi), radius, v.fall(rho) + MARGIN) {
                 continue;
             }
             if !node.leaf {
@@ -242,40 +336,58 @@ pub(crate) fn evaluate(
             }
             for &o in order.get(node.span.0..node.span.1).unwrap_or(&[]) {
                 let Some(obstacle) = obstacles.get(o) else { continue };
-                let limit = v * rho + MARGIN;
+                let limit = v.fall(rho) + MARGIN;
                 // The broad phase inline; the narrow one only for what comes within the limit.
-                if beyond(box_distance2(&centre, &obstacle.lo, &obstacle.hi), radius, limit)
-                    || k * nobs + o == hint
-                {
+                let d2 = box_distance2(&centre, &obstacle.lo, &obstacle.hi);
+                if beyond(d2, radius, limit) || k * nobs + o == hint {
                     continue;
                 }
-                let d = obstacle_distance(world, work, k, o, limit, v > 0.0);
+                if !local {
+                    v = link_speed_here(world, work, k);
+                    local = true;
+                    if beyond(d2, radius, v.fall(rho) + MARGIN) {
+                        continue;
+                    }
+                }
+                let limit = v.fall(rho) + MARGIN;
+                let d = obstacle_distance(world, work, k, o, limit, v.moving());
                 if d <= 0.0 {
                     work.hint = k * nobs + o;
                     return Err(Hit::Obstacle(k, o));
                 }
-                if v > 0.0 && d.is_finite() && (d - MARGIN) / v < rho {
-                    rho = (d - MARGIN) / v;
-                    limiter = k * nobs + o;
+                if v.moving() && d.is_finite() {
+                    let r = v.radius((d - MARGIN).max(0.0));
+                    if r < rho {
+                        rho = r;
+                        limiter = k * nobs + o;
+                    }
                 }
             }
         }
     }
     for (p, (&(a, b), &reach)) in robot.pairs.iter().zip(&robot.pair_reach).enumerate() {
-        let v = if moving { work.pair_speed[p] } else { 0.0 };
-        let limit = v * rho + MARGIN;
+        let global = if moving { work.pair_speed[p].v } else { 0.0 };
         let (Some(ca), Some(cb)) = (work.bound.get(a), work.bound.get(b)) else { continue };
-        if beyond((ca - cb).norm_squared(), reach, limit) || nlo + p == hint {
+        let gap2 = (ca - cb).norm_squared();
+        if beyond(gap2, reach, global * rho + MARGIN) || nlo + p == hint {
             continue;
         }
-        let d = pair_within(world, work, a, b, limit, v > 0.0);
+        let v = if moving { pair_speed_here(world, work, p) } else { Speed::STILL };
+        let limit = v.fall(rho) + MARGIN;
+        if beyond(gap2, reach, limit) {
+            continue;
+        }
+        let d = pair_within(world, work, a, b, limit, v.moving());
         if d <= 0.0 {
             work.hint = nlo + p;
             return Err(Hit::Pair(a, b));
         }
-        if v > 0.0 && d.is_finite() && (d - MARGIN) / v < rho {
-            rho = (d - MARGIN) / v;
-            limiter = nlo + p;
+        if v.moving() && d.is_finite() {
+            let r = v.radius((d - MARGIN).max(0.0));
+            if r < rho {
+                rho = r;
+                limiter = nlo + p;
+            }
         }
     }
     if limiter != usize::MAX {
@@ -494,17 +606,107 @@ fn shapes_distance(
     d
 }
 
-/// The clearance speeds of the motion from `a` to `b` (len: the planned joints) into `work`.
+/// The clearance speeds of the motion from `a` to `b` (len: the planned joints) into `work`:
+/// the global `v` and the growth `b` of each link and pair (`a` is found at each state).
+///
+/// Link k's point p moves at `|ṗ| ≤ Σ_i |Δq_i| · dist(p, axis_i)` per unit of t, and
+/// `dist(p, axis_i)` changes only with the joints between axis i and the link, at most by
+/// `W_ki = Σ_{j after i} rate_kj |Δq_j|` per unit of t: hence `b_k = Σ_i |Δq_i| W_ki`.
 pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
     let dim = robot.active.len();
-    for (k, speed) in work.link_speed.iter_mut().enumerate() {
+    let nl = robot.links.len();
+    work.link_speed.resize(nl, Speed::default());
+    work.pair_speed.resize(robot.pairs.len(), Speed::default());
+    work.step.clear();
+    work.step.extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
+    work.step.resize(dim, 0.0);
+    work.local_stamp.iter_mut().for_each(|s| *s = 0);
+    work.axes_stamp = 0;
+    // `growth[k·dim + i] = |Δq_i| W_ki`, kept in `local` until the first state fills it.
+    let Work { step, local, link_speed, pair_speed, .. } = work;
+    local.resize(nl * dim, 0.0);
+    for k in 0..nl {
         let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
-        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+        let chain = robot.link_chain.get(k).map_or(&[][..], Vec::as_slice);
+        // From the link up to the root: the joints after each one are those already passed.
+        let mut after = 0.0;
+        for &i in chain.iter().rev() {
+            let revolute = !matches!(robot.active[i].kind, JointKind::Prismatic(_));
+            local[k * dim + i] = if revolute { step[i] * after } else { 0.0 };
+            after += rates[i] * step[i];
+        }
+        let growth = &local[k * dim..(k + 1) * dim];
+        link_speed[k] = Speed {
+            v: rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum(),
+            a: 0.0,
+            b: growth.iter().sum(),
+        };
     }
-    for (p, speed) in work.pair_speed.iter_mut().enumerate().take(robot.pairs.len()) {
+    for (p, &(la, lb)) in robot.pairs.iter().enumerate() {
         let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
-        *speed = rates.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (y - x).abs()).sum();
+        let mut speed = Speed::default();
+        for (i, r) in rates.iter().enumerate() {
+            if *r > 0.0 {
+                speed.v += r * step[i];
+                speed.b += local[la * dim + i] + local[lb * dim + i];
+            }
+        }
+        pair_speed[p] = speed;
     }
+}
+
+/// Link `k`'s speed at the state placed: its motion's `v` and `b`, and `a` from the distances
+/// of its bounding sphere to the planned joints' axes there (`work.local`'s row filled).
+pub(crate) fn link_speed_here(world: &RobotWorld, work: &mut Work, k: usize) -> Speed {
+    let robot = &*world.robot;
+    let dim = robot.active.len();
+    if work.local_stamp[k] != work.now {
+        if work.axes_stamp != work.now {
+            for (slot, (active, axis)) in
+                work.axes.iter_mut().zip(robot.active.iter().zip(&robot.axes))
+            {
+                let x = &work.data.joint_in_world[active.joint];
+                *slot = (x.translation, x.rotation * axis);
+            }
+            work.axes_stamp = work.now;
+        }
+        let (centre, radius) = (work.bound[k], robot.links[k].bound.1);
+        let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
+        let chain = robot.link_chain.get(k).map_or(&[][..], Vec::as_slice);
+        let mut a = 0.0;
+        for &i in chain {
+            let (origin, axis) = &work.axes[i];
+            // Prismatic joints: no axis (their points move at 1 m per m).
+            let here = if axis.x == 0.0 && axis.y == 0.0 && axis.z == 0.0 {
+                1.0
+            } else {
+                ((centre - origin).cross(axis).norm() + radius).min(rates[i])
+            };
+            let term = work.step[i] * here;
+            work.local[k * dim + i] = term;
+            a += term;
+        }
+        work.link_speed[k].a = a;
+        work.local_stamp[k] = work.now;
+    }
+    work.link_speed[k]
+}
+
+/// Pair `p`'s speed at the state placed (see [`link_speed_here`]).
+pub(crate) fn pair_speed_here(world: &RobotWorld, work: &mut Work, p: usize) -> Speed {
+    let robot = &*world.robot;
+    let dim = robot.active.len();
+    let (la, lb) = robot.pairs[p];
+    link_speed_here(world, work, la);
+    link_speed_here(world, work, lb);
+    let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
+    let mut a = 0.0;
+    for (i, r) in rates.iter().enumerate() {
+        if *r > 0.0 {
+            a += work.local[la * dim + i] + work.local[lb * dim + i];
+        }
+    }
+    Speed { a, ..work.pair_speed[p] }
 }
 
 /// [`evaluate`] by brute force, for the tests: every item's exact distance (every sphere
@@ -526,7 +728,7 @@ pub(crate) fn brute_force(
         let centres: Vec<_> =
             link.spheres.iter().map(|(c, r)| (x.rotation * c + x.translation, *r)).collect();
         work.spheres[k] = centres.iter().map(|c| c.0).collect();
-        let v = if moving { work.link_speed[k] } else { 0.0 };
+        let v = if moving { link_speed_here(world, work, k) } else { Speed::STILL };
         for obstacle in &world.scene.obstacles {
             let d = centres
                 .iter()
@@ -536,8 +738,8 @@ pub(crate) fn brute_force(
                 })
                 .fold(f64::INFINITY, f64::min);
             valid &= d > 0.0;
-            if v > 0.0 {
-                rho = rho.min((d - MARGIN) / v);
+            if v.moving() {
+                rho = rho.min(v.radius((d - MARGIN).max(0.0)));
             }
         }
     }
@@ -550,9 +752,9 @@ pub(crate) fn brute_force(
             }
         }
         valid &= d > 0.0;
-        let v = if moving { work.pair_speed[p] } else { 0.0 };
-        if v > 0.0 {
-            rho = rho.min((d - MARGIN) / v);
+        let v = if moving { pair_speed_here(world, work, p) } else { Speed::STILL };
+        if v.moving() {
+            rho = rho.min(v.radius((d - MARGIN).max(0.0)));
         }
     }
     // The next `place` transforms the spheres again.

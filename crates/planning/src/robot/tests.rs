@@ -351,3 +351,87 @@ fn pruned_checks_give_the_brute_force_validity_and_clearance() {
     assert!(valid >= 100 && invalid >= 100, "{valid} valid, {invalid} invalid");
     assert!(limited >= 50, "only {limited} clearances below the cap");
 }
+
+#[test]
+fn clearance_speeds_bound_every_sphere_of_real_motions() {
+    // Along random motions of the Panda, no sphere centre moves farther from where it was, and
+    // no distance between two spheres of a checked pair changes more, than the speeds (global
+    // and the state's own) allow.
+    let world = panda(Scene::new());
+    let robot = world.robot.clone();
+    let bounds = world.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(5);
+    let centres = |work: &check::Work| -> Vec<Vec<Vector3<f64>>> {
+        robot
+            .links
+            .iter()
+            .map(|l| {
+                let x = work.data_pose(l.body);
+                l.spheres.iter().map(|(c, _)| x.rotation * c + x.translation).collect()
+            })
+            .collect()
+    };
+    let (mut compared, mut worst, mut tighter) = (0usize, 0.0f64, 0usize);
+    for n in 0..300 {
+        // The first: the arm upright, swung down at the shoulder while turning about the base
+        // (the hand starts near the base axis and ends far from it: the growth term matters).
+        let (q, to): (Vec<f64>, Vec<f64>) = if n == 0 {
+            (vec![0.0, 0.0, 0.0, -0.07, 0.0, 1.5, 0.0], vec![2.5, 1.7, 0.0, -0.07, 0.0, 1.5, 0.0])
+        } else {
+            (
+                bounds
+                    .lo()
+                    .iter()
+                    .zip(bounds.hi())
+                    .map(|(l, h)| rng.uniform_range(*l, *h))
+                    .collect(),
+                bounds
+                    .lo()
+                    .iter()
+                    .zip(bounds.hi())
+                    .map(|(l, h)| rng.uniform_range(*l, *h))
+                    .collect(),
+            )
+        };
+        let b = to;
+        let mut work = world.work.borrow_mut();
+        check::set_speeds(&robot, &mut work, &q, &b);
+        check::place(&world, &mut work, &q).unwrap();
+        let links: Vec<check::Speed> =
+            (0..robot.links.len()).map(|k| check::link_speed_here(&world, &mut work, k)).collect();
+        let pairs: Vec<check::Speed> =
+            (0..robot.pairs.len()).map(|p| check::pair_speed_here(&world, &mut work, p)).collect();
+        tighter += links.iter().filter(|s| s.a < s.v).count();
+        let at0 = centres(&work);
+        for t in [-0.3, -0.1, 0.01, 0.05, 0.2, 0.5, 1.0] {
+            let state: Vec<f64> = q.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            if check::place(&world, &mut work, &state).is_err() {
+                continue; // beyond a joint limit
+            }
+            let at = centres(&work);
+            for (k, speed) in links.iter().enumerate() {
+                let fall = speed.fall(f64::abs(t));
+                for (p0, p) in at0[k].iter().zip(&at[k]) {
+                    let moved = (p - p0).norm();
+                    assert!(moved <= fall + 1e-12, "link {k}, t {t}: {moved} > {fall}");
+                    worst = worst.max(moved / fall);
+                    compared += 1;
+                }
+            }
+            for (p, &(la, lb)) in robot.pairs.iter().enumerate() {
+                let fall = pairs[p].fall(f64::abs(t));
+                for (a0, a) in at0[la].iter().zip(&at[la]) {
+                    for (b0, b) in at0[lb].iter().zip(&at[lb]) {
+                        let change = ((a - b).norm() - (a0 - b0).norm()).abs();
+                        assert!(change <= fall + 1e-12, "pair {p}, t {t}: {change} > {fall}");
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared > 10_000, "only {compared} sphere motions compared");
+    // The bounds are not vacuous: some sphere comes within half of its bound, and the state's
+    // own distances are tighter than the global ones for most links.
+    assert!(worst > 0.5, "every sphere moved less than {worst} of its bound");
+    assert!(tighter > 300 * robot.links.len() / 2, "the local bound was tighter {tighter} times");
+}

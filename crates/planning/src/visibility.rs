@@ -190,6 +190,12 @@ impl PolygonWorld {
                 });
             }
         }
+        // The start is the goal: no motion (the tangent graph joins no point to itself).
+        if start == goal {
+            let route =
+                Route { nodes: vec![0, 1], length: 0.0, turning: 0.0, cost: 0.0, expanded: 0 };
+            return Ok(Some((vec![*start, *goal], route)));
+        }
         let graph = self.visibility_graph(start, goal, true);
         Ok(graph.astar(0, 1, 0.0, true).map(|route| {
             let points = route
@@ -337,6 +343,11 @@ mod tests {
             around.length
         );
         assert!(world.shortest_path(&p(0.5, 0.5), &p(2.0, 0.5)).is_err());
+        // The start is the goal, at a corner too: a path of no length, not a detour.
+        for q in [p(2.0, 0.5), p(1.0, 1.0)] {
+            let (path, route) = world.shortest_path(&q, &q).unwrap().unwrap();
+            assert_eq!((path, route.length), (vec![q, q], 0.0));
+        }
         assert!(PolygonWorld::new().with_obstacle("seg", poly(&[(0.0, 0.0), (1.0, 0.0)])).is_err());
     }
 }

@@ -10,8 +10,9 @@
 //! in one call ([`StateValidity::motion_valid_at`](crate::StateValidity::motion_valid_at)):
 //! states at the problem's resolution, coarse to fine, except those a clearance certificate
 //! proves free — the distance to the obstacles at a checked state, against a bound on how far
-//! any point of a link can move per unit of joint motion — so a long free motion costs a few
-//! checks, and the answer is always the dense check's.
+//! any point of a link can move along the motion from there (its distances to the joint axes at
+//! that state, and how fast the joints in between can change them) — so a long free motion
+//! costs a few checks, and the answer is always the dense check's.
 
 mod acm;
 mod check;

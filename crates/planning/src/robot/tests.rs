@@ -372,26 +372,16 @@ fn clearance_speeds_bound_every_sphere_of_real_motions() {
             .collect()
     };
     let (mut compared, mut worst, mut tighter) = (0usize, 0.0f64, 0usize);
+    let mut sample = || -> Vec<f64> {
+        bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect()
+    };
     for n in 0..300 {
         // The first: the arm upright, swung down at the shoulder while turning about the base
-        // (the hand starts near the base axis and ends far from it: the growth term matters).
-        let (q, to): (Vec<f64>, Vec<f64>) = if n == 0 {
+        // (the hand starts near the base axis and ends far from it).
+        let (q, to) = if n == 0 {
             (vec![0.0, 0.0, 0.0, -0.07, 0.0, 1.5, 0.0], vec![2.5, 1.7, 0.0, -0.07, 0.0, 1.5, 0.0])
         } else {
-            (
-                bounds
-                    .lo()
-                    .iter()
-                    .zip(bounds.hi())
-                    .map(|(l, h)| rng.uniform_range(*l, *h))
-                    .collect(),
-                bounds
-                    .lo()
-                    .iter()
-                    .zip(bounds.hi())
-                    .map(|(l, h)| rng.uniform_range(*l, *h))
-                    .collect(),
-            )
+            (sample(), sample())
         };
         let b = to;
         let mut work = world.work.borrow_mut();

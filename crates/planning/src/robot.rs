@@ -17,6 +17,7 @@
 mod acm;
 mod check;
 mod geometry;
+mod speed;
 #[cfg(test)]
 mod tests;
 
@@ -534,7 +535,7 @@ impl RobotWorld {
             base_q,
             warnings,
         };
-        check::rates(&mut robot);
+        speed::rates(&mut robot);
         let mut world = RobotWorld {
             work: RefCell::new(check::Work::new(&robot)),
             robot: Arc::new(robot),

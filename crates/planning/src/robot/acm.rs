@@ -89,7 +89,7 @@ pub(super) fn build(world: &mut RobotWorld, options: &RobotOptions) -> Result<()
         }
     }
     robot.pairs = pairs;
-    check::rates(robot);
+    super::speed::rates(robot);
     world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
     for (k, q) in options.allowed_states.iter().enumerate() {
         world.check_state(q).map_err(|e| crate::Error::Invalid {
@@ -109,7 +109,7 @@ pub(super) fn build(world: &mut RobotWorld, options: &RobotOptions) -> Result<()
         drop(work);
         if let Some(robot) = Arc::get_mut(&mut world.robot) {
             robot.pairs = keep;
-            check::rates(robot);
+            super::speed::rates(robot);
         }
         world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
     }
@@ -159,7 +159,7 @@ fn sample(world: &mut RobotWorld, samples: usize, seed: u64, report: &mut AcmRep
     report.samples = samples;
     if let Some(robot) = Arc::get_mut(&mut world.robot) {
         robot.pairs = keep;
-        check::rates(robot);
+        super::speed::rates(robot);
     }
     world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
     Ok(())

@@ -16,6 +16,9 @@ use crate::space::StateValidity;
 #[derive(Debug, Clone, Default)]
 pub struct PolygonWorld {
     obstacles: Vec<(String, ConvexPolygon)>,
+    /// Each obstacle's bounding box `[min x, min y, max x, max y]` (m): a segment apart from it
+    /// cannot cross the obstacle; and its tolerances' scale ([`scale_of`]).
+    boxes: Vec<([f64; 4], f64)>,
     /// Corners outside these bounds (lower, upper corner) are not nodes of the graph.
     bounds: Option<(Point2<f64>, Point2<f64>)>,
 }
@@ -30,11 +33,26 @@ fn turn(o: &Point2<f64>, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
 /// Whether the open segment `p q` passes through the interior of `polygon` (Cyrus–Beck
 /// clipping against its edges' half-planes; touching an edge or a corner does not count).
 pub(crate) fn crosses_interior(polygon: &ConvexPolygon, p: &Point2<f64>, q: &Point2<f64>) -> bool {
+    crosses_interior_scaled(polygon, scale_of(polygon), p, q)
+}
+
+/// The largest coordinate magnitude of `polygon`'s corners, at least 1 (the tolerances' scale).
+fn scale_of(polygon: &ConvexPolygon) -> f64 {
+    polygon.vertices().iter().map(|x| x.coords.amax()).fold(1.0, f64::max)
+}
+
+/// [`crosses_interior`] with the polygon's [`scale_of`] given.
+fn crosses_interior_scaled(
+    polygon: &ConvexPolygon,
+    scale: f64,
+    p: &Point2<f64>,
+    q: &Point2<f64>,
+) -> bool {
     let v = polygon.vertices();
     if v.len() < 3 {
         return false;
     }
-    let scale = v.iter().chain([p, q]).map(|x| x.coords.amax()).fold(1.0, f64::max);
+    let scale = scale.max(p.coords.amax()).max(q.coords.amax());
     let tol = 1e-12 * scale * scale;
     // Each edge a → b (counter-clockwise): inside where turn(a, b, x) > 0; along the segment
     // turn(a, b, p + t (q − p)) = α + β t.
@@ -101,6 +119,17 @@ impl PolygonWorld {
                 ),
             });
         }
+        let v = polygon.vertices();
+        let fold = |f: fn(f64, f64) -> f64, start: f64, pick: fn(&Point2<f64>) -> f64| {
+            v.iter().map(pick).fold(start, f)
+        };
+        let bounding = [
+            fold(f64::min, f64::INFINITY, |p| p.x),
+            fold(f64::min, f64::INFINITY, |p| p.y),
+            fold(f64::max, f64::NEG_INFINITY, |p| p.x),
+            fold(f64::max, f64::NEG_INFINITY, |p| p.y),
+        ];
+        self.boxes.push((bounding, scale_of(&polygon)));
         self.obstacles.push((name, polygon));
         Ok(self)
     }
@@ -117,7 +146,13 @@ impl PolygonWorld {
 
     /// Whether the segment `p q` crosses no obstacle's interior.
     pub fn sees(&self, p: &Point2<f64>, q: &Point2<f64>) -> bool {
-        !self.obstacles.iter().any(|(_, o)| crosses_interior(o, p, q))
+        let (lo_x, hi_x) = (p.x.min(q.x), p.x.max(q.x));
+        let (lo_y, hi_y) = (p.y.min(q.y), p.y.max(q.y));
+        !self.obstacles.iter().zip(&self.boxes).any(|((_, o), (b, scale))| {
+            // Bounding boxes apart (or only touching): no interior crossed.
+            !(hi_x <= b[0] || lo_x >= b[2] || hi_y <= b[1] || lo_y >= b[3])
+                && crosses_interior_scaled(o, *scale, p, q)
+        })
     }
 
     /// The visibility graph of `start` and `goal` (nodes 0 and 1), then every corner not
@@ -148,10 +183,12 @@ impl PolygonWorld {
         for i in 0..nodes.len() {
             for j in i + 1..nodes.len() {
                 let (p, q) = (&nodes[i].0, &nodes[j].0);
-                if p == q || !self.sees(p, q) {
-                    continue;
-                }
-                if tangent && !(self.tangent_at(nodes[i].1, q) && self.tangent_at(nodes[j].1, p)) {
+                // The tangent test first: it costs two turns, the sight one a test per obstacle.
+                if p == q
+                    || (tangent
+                        && !(self.tangent_at(nodes[i].1, q) && self.tangent_at(nodes[j].1, p)))
+                    || !self.sees(p, q)
+                {
                     continue;
                 }
                 graph.connect(i, j);
@@ -323,6 +360,40 @@ mod tests {
         // Most cases needed a detour round an obstacle (the check is not of straight lines).
         println!("visibility graph: {detours} of 60 optimal paths detour round an obstacle");
         assert!(detours >= 15, "{detours} detours in 60 cases");
+    }
+
+    #[test]
+    fn the_bounding_box_reject_never_changes_what_a_segment_sees() {
+        let mut rng = Rng::seed_from_u64(8);
+        let mut world = PolygonWorld::new();
+        for k in 0..30 {
+            let (cx, cy) = (rng.uniform_range(0.0, 10.0), rng.uniform_range(0.0, 10.0));
+            let pts: Vec<(f64, f64)> = (0..4)
+                .map(|_| (cx + rng.uniform_range(-1.0, 1.0), cy + rng.uniform_range(-1.0, 1.0)))
+                .collect();
+            world = world.with_obstacle(format!("o{k}"), poly(&pts)).unwrap();
+        }
+        // Random segments, and segments between corners (which touch boxes at their edges).
+        let corners: Vec<Point2<f64>> =
+            world.obstacles().iter().flat_map(|(_, o)| o.vertices().to_vec()).collect();
+        let (mut blocked, mut free) = (0, 0);
+        for i in 0..4000 {
+            let (p, q) = if i % 2 == 0 {
+                let mut r =
+                    || Point2::new(rng.uniform_range(-1.0, 11.0), rng.uniform_range(-1.0, 11.0));
+                (r(), r())
+            } else {
+                let mut c = || {
+                    corners[(rng.uniform_range(0.0, 1.0) * corners.len() as f64) as usize
+                        % corners.len()]
+                };
+                (c(), c())
+            };
+            let every = !world.obstacles().iter().any(|(_, o)| crosses_interior(o, &p, &q));
+            assert_eq!(world.sees(&p, &q), every, "{p} → {q}");
+            if every { free += 1 } else { blocked += 1 }
+        }
+        assert!(blocked > 500 && free > 500, "{blocked} blocked, {free} free");
     }
 
     #[test]

@@ -189,6 +189,21 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         // Per-seed solves on both sides, not criterion: a suite of its own.
         return planning::run(root, rounds, &extra);
     }
+    if name == "kdtree" {
+        // kiddo in a package of its own (not a dependency of the workspace).
+        println!("load before: {}", load_average());
+        let rounds = (rounds.max(1) * 11).to_string();
+        let manifest = root.join("xtask/compare/kdtree/Cargo.toml");
+        let manifest = manifest.to_string_lossy().into_owned();
+        let target = root.join("target/compare/kdtree").to_string_lossy().into_owned();
+        let args =
+            ["run", "-q", "--release", "--manifest-path", &manifest, "--target-dir", &target, "--"];
+        let mut args = args.to_vec();
+        args.push(&rounds);
+        crate::run_command(root, &crate::cargo(), &args, &[])?;
+        println!("load after: {}", load_average());
+        return Ok(());
+    }
 
     println!("load before: {}", load_average());
     let python = oracle::python_with(root, &[oracle::ORACLE_REQUIREMENTS, REQUIREMENTS])?;
@@ -198,7 +213,7 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         "trajectory" => Suite::trajectory(root),
         "sim" => Suite::sim(root),
         other => bail!(
-            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory, sim, planning"
+            "bench-compare: unknown suite \"{other}\"; known: kinematics, dynamics, trajectory, sim, planning, kdtree"
         ),
     };
     let timer = match suite.timer {

@@ -1,16 +1,38 @@
 //! A kd-tree for the nearest-neighbour queries of sampling planners: points are inserted one at
 //! a time (a tree grows as it samples), queried for the nearest one, the `k` nearest or those
-//! within a radius. Insertion follows the splitting planes down to a leaf (no rebalancing:
-//! random samples arrive in random order, so the expected depth is logarithmic); every walk is
-//! iterative, so even a degenerate tree cannot overflow the stack.
+//! within a radius. Points live in buckets of up to [`BUCKET`], their coordinates contiguous; a
+//! full bucket splits at the median of its widest axis (so the tree stays balanced whatever the
+//! insertion order), and a query scans whole buckets. Against a tree of one point per node
+//! (this module before) it made RRT-Connect on the narrow passage 1.6–2.3× faster; kiddo 5
+//! (whose dimension is a compile-time constant, where a planner's is a run-time one) is still
+//! 1.2–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
+//! docs/benchmarks.md). Every walk is iterative.
 
-/// No child.
-const NONE: u32 = u32::MAX;
+/// The most points of a leaf before it splits (a leaf of points equal on every axis grows on).
+pub const BUCKET: usize = 32;
 
+/// A leaf (`axis == LEAF`: `a` is its bucket) or a split at `split` along `axis` (`a`: the
+/// points below it, `b`: the rest).
 #[derive(Debug, Clone, Copy)]
 struct Node {
-    left: u32,
-    right: u32,
+    axis: u32,
+    split: f64,
+    a: u32,
+    b: u32,
+}
+
+const LEAF: u32 = u32::MAX;
+
+/// A pending step of a search (a depth-first walk, as recursion would take it).
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    /// Search `node`, whose region is at squared distance `region`.
+    Visit { node: u32, region: f64 },
+    /// Then the far side `node` of a split along `axis`, the query `offset` from it, its region
+    /// at `region`, unless the bound has come below that.
+    Far { node: u32, region: f64, axis: u32, offset: f64 },
+    /// Then put back `axis`' offset as it was before a far side.
+    Restore { axis: u32, offset: f64 },
 }
 
 /// Points of dimension `dim` (flat, point `i` at `i·dim..(i+1)·dim`), indexed by insertion
@@ -20,11 +42,16 @@ struct Node {
 pub struct KdTree {
     dim: usize,
     points: Vec<f64>,
+    /// The root first.
     nodes: Vec<Node>,
-    /// The search's pending nodes: (node, depth, squared distance to its region).
-    stack: Vec<(u32, u32, f64)>,
-    /// Per pending node, the offsets (per axis) from the query to its region: `dim` each.
+    /// Each leaf's points: indices (increasing) and their coordinates, contiguous (`dim` each).
+    buckets: Vec<(Vec<u32>, Vec<f64>)>,
+    /// The search's pending steps.
+    stack: Vec<Step>,
+    /// The offsets (per axis) from the query to the region of the node being searched.
     offsets: Vec<f64>,
+    /// A splitting leaf's coordinates along its axis.
+    scratch: Vec<f64>,
 }
 
 fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
@@ -38,19 +65,21 @@ impl KdTree {
             dim: dim.max(1),
             points: Vec::new(),
             nodes: Vec::new(),
+            buckets: Vec::new(),
             stack: Vec::new(),
             offsets: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 
     /// The number of points.
     pub fn len(&self) -> usize {
-        self.nodes.len()
+        self.points.len() / self.dim
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+        self.points.is_empty()
     }
 
     /// Point `i` (in insertion order).
@@ -61,41 +90,98 @@ impl KdTree {
     /// Inserts `p` (len `dim`) and returns its index.
     pub fn insert(&mut self, p: &[f64]) -> usize {
         assert_eq!(p.len(), self.dim, "a point of the kd-tree has {} coordinates", self.dim);
-        let index = self.nodes.len();
+        let index = self.len();
         self.points.extend_from_slice(p);
-        self.nodes.push(Node { left: NONE, right: NONE });
-        if index == 0 {
-            return 0;
+        if self.nodes.is_empty() {
+            let mut coords = Vec::with_capacity((BUCKET + 1) * self.dim);
+            coords.extend_from_slice(p);
+            let mut items = Vec::with_capacity(BUCKET + 1);
+            items.push(index as u32);
+            self.buckets.push((items, coords));
+            self.nodes.push(Node { axis: LEAF, split: 0.0, a: 0, b: 0 });
+            return index;
         }
         let mut node = 0usize;
-        let mut axis = 0usize;
-        loop {
-            let split = self.points[node * self.dim + axis];
-            let child = if p[axis] < split {
-                &mut self.nodes[node].left
-            } else {
-                &mut self.nodes[node].right
-            };
-            if *child == NONE {
-                *child = index as u32;
-                return index;
-            }
-            node = *child as usize;
-            axis = (axis + 1) % self.dim;
+        while self.nodes[node].axis != LEAF {
+            let n = self.nodes[node];
+            node = if p[n.axis as usize] < n.split { n.a } else { n.b } as usize;
         }
+        let bucket = self.nodes[node].a as usize;
+        let (items, coords) = &mut self.buckets[bucket];
+        items.push(index as u32);
+        coords.extend_from_slice(p);
+        if items.len() > BUCKET {
+            self.split(node);
+        }
+        index
+    }
+
+    /// Splits leaf `node` at the median of its points' widest axis, when they differ at all.
+    fn split(&mut self, node: usize) {
+        let dim = self.dim;
+        let bucket = self.nodes[node].a as usize;
+        let (items, coords) = &mut self.buckets[bucket];
+        let mut widest = (0usize, 0.0f64);
+        for axis in 0..dim {
+            let (lo, hi) = coords
+                .iter()
+                .skip(axis)
+                .step_by(dim)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+            if hi - lo > widest.1 {
+                widest = (axis, hi - lo);
+            }
+        }
+        // Equal on every axis (or NaN): the leaf grows on.
+        if widest.1 <= 0.0 {
+            return;
+        }
+        let axis = widest.0;
+        let scratch = &mut self.scratch;
+        scratch.clear();
+        scratch.extend(coords.iter().skip(axis).step_by(dim));
+        // The median, or the first value above the lowest when that many equal it: both sides
+        // get points.
+        let middle = scratch.len() / 2;
+        let lowest = scratch.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut split = *scratch.select_nth_unstable_by(middle, f64::total_cmp).1;
+        if split <= lowest {
+            split = scratch.iter().copied().filter(|&x| x > lowest).fold(f64::INFINITY, f64::min);
+        }
+        // The points at or above the split move to a new leaf; the others close up in place,
+        // both in increasing index order.
+        let mut high = (Vec::with_capacity(BUCKET + 1), Vec::with_capacity((BUCKET + 1) * dim));
+        let mut kept = 0;
+        for k in 0..items.len() {
+            if coords[k * dim + axis] < split {
+                items[kept] = items[k];
+                coords.copy_within(k * dim..(k + 1) * dim, kept * dim);
+                kept += 1;
+            } else {
+                high.0.push(items[k]);
+                high.1.extend_from_slice(&coords[k * dim..(k + 1) * dim]);
+            }
+        }
+        items.truncate(kept);
+        coords.truncate(kept * dim);
+        self.buckets.push(high);
+        let (left, right) = (self.nodes.len() as u32, self.nodes.len() as u32 + 1);
+        self.nodes.push(Node { axis: LEAF, split: 0.0, a: bucket as u32, b: 0 });
+        self.nodes.push(Node { axis: LEAF, split: 0.0, a: self.buckets.len() as u32 - 1, b: 0 });
+        self.nodes[node] = Node { axis: axis as u32, split, a: left, b: right };
     }
 
     /// The nearest point to `q` and its squared distance, `None` when empty; ties go to the
     /// earliest inserted.
     pub fn nearest(&mut self, q: &[f64]) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
+        let mut best = (usize::MAX, f64::INFINITY);
         self.search(q, |i, d2| {
-            if best.is_none_or(|(b, bd)| d2 < bd || (d2 == bd && i < b)) {
-                best = Some((i, d2));
+            if d2 < best.1 || (d2 == best.1 && i < best.0) {
+                best = (i, d2);
             }
-            best.map_or(f64::INFINITY, |(_, bd)| bd)
+            best.1
         });
-        best
+        (best.0 != usize::MAX).then_some(best)
     }
 
     /// The indices of the points within distance `radius` of `q` (boundary included), in
@@ -132,64 +218,92 @@ impl KdTree {
 
     /// Visits every point that may be within the bound `visit` returns (a squared distance,
     /// updated as points are visited), pruning subtrees farther than it.
-    fn search(&mut self, q: &[f64], mut visit: impl FnMut(usize, f64) -> f64) {
+    fn search(&mut self, q: &[f64], visit: impl FnMut(usize, f64) -> f64) {
         assert_eq!(q.len(), self.dim, "a query of the kd-tree has {} coordinates", self.dim);
+        // The planners' usual dimensions compiled with their length known (unrolled distances).
+        match self.dim {
+            1 => self.search_in::<1>(q, visit),
+            2 => self.search_in::<2>(q, visit),
+            3 => self.search_in::<3>(q, visit),
+            4 => self.search_in::<4>(q, visit),
+            6 => self.search_in::<6>(q, visit),
+            7 => self.search_in::<7>(q, visit),
+            _ => self.search_in::<0>(q, visit),
+        }
+    }
+
+    /// [`search`](Self::search) in `D` dimensions (0: any, `self.dim`).
+    fn search_in<const D: usize>(&mut self, q: &[f64], mut visit: impl FnMut(usize, f64) -> f64) {
         if self.nodes.is_empty() {
             return;
         }
-        let dim = self.dim;
+        let dim = if D == 0 { self.dim } else { D };
         let mut bound = f64::INFINITY;
         let mut stack = std::mem::take(&mut self.stack);
         let mut offsets = std::mem::take(&mut self.offsets);
         stack.clear();
         offsets.clear();
-        // (node, its depth — its splitting axis is depth mod dim —, the squared distance from
-        // q to the node's region), and the region's offsets from q per axis (Arya and Mount's
-        // incremental distance: crossing a split replaces one axis' offset).
-        stack.push((0, 0, 0.0));
+        // The region's offsets from q per axis (Arya and Mount's incremental distance: crossing
+        // a split replaces one axis' offset), changed in place and put back after a far side.
         offsets.resize(dim, 0.0);
-        while let Some((node, depth, region)) = stack.pop() {
-            let base = offsets.len() - dim;
+        stack.push(Step::Visit { node: 0, region: 0.0 });
+        while let Some(step) = stack.pop() {
+            let (node, region) = match step {
+                Step::Visit { node, region } => (node, region),
+                Step::Far { node, region, axis, offset } => {
+                    if region > bound {
+                        continue;
+                    }
+                    let slot = &mut offsets[axis as usize];
+                    stack.push(Step::Restore { axis, offset: *slot });
+                    *slot = offset;
+                    (node, region)
+                }
+                Step::Restore { axis, offset } => {
+                    offsets[axis as usize] = offset;
+                    continue;
+                }
+            };
             if region > bound {
-                offsets.truncate(base);
                 continue;
             }
-            let i = node as usize;
-            let p = &self.points[i * dim..(i + 1) * dim];
-            bound = visit(i, squared_distance(p, q));
-            let axis = depth as usize % dim;
-            let diff = q[axis] - p[axis];
-            let (near, far) = if diff < 0.0 {
-                (self.nodes[i].left, self.nodes[i].right)
-            } else {
-                (self.nodes[i].right, self.nodes[i].left)
-            };
-            // Children reuse this entry's offsets; the far side's differ along the axis. It is
-            // pushed first, so the near side is searched first.
-            let old = offsets[base + axis];
-            let far_region = region - old * old + diff * diff;
-            let mut pushed = 0;
-            if far != NONE && far_region <= bound {
-                stack.push((far, depth + 1, far_region));
-                pushed += 1;
-            }
-            if near != NONE {
-                stack.push((near, depth + 1, region));
-                pushed += 1;
-            }
-            // Lay out the offsets of what was pushed (far then near) in place of this entry's.
-            match pushed {
-                0 => offsets.truncate(base),
-                1 if near != NONE => {}
-                1 => offsets[base + axis] = diff,
-                _ => {
-                    offsets.extend_from_within(base..base + dim);
-                    offsets[base + axis] = diff;
+            let n = self.nodes[node as usize];
+            if n.axis == LEAF {
+                let (items, coords) = &self.buckets[n.a as usize];
+                for (&i, p) in items.iter().zip(coords.chunks_exact(dim)) {
+                    bound = visit(i as usize, distance2::<D>(p, q));
                 }
+                continue;
             }
+            let axis = n.axis as usize;
+            let diff = q[axis] - n.split;
+            let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
+            // The far side after the near one (pushed first); its region differs along the axis.
+            let old = offsets[axis];
+            let far_region = region - old * old + diff * diff;
+            if far_region <= bound {
+                stack.push(Step::Far { node: far, region: far_region, axis: n.axis, offset: diff });
+            }
+            stack.push(Step::Visit { node: near, region });
         }
         self.offsets = offsets;
         self.stack = stack;
+    }
+}
+
+/// The squared distance of `p` and `q`, their length `D` known (0: any).
+#[inline(always)]
+fn distance2<const D: usize>(p: &[f64], q: &[f64]) -> f64 {
+    match (<&[f64; D]>::try_from(p), <&[f64; D]>::try_from(q)) {
+        (Ok(p), Ok(q)) if D > 0 => {
+            let mut sum = 0.0;
+            for k in 0..D {
+                let d = p[k] - q[k];
+                sum += d * d;
+            }
+            sum
+        }
+        _ => squared_distance(p, q),
     }
 }
 
@@ -231,6 +345,24 @@ mod tests {
             // The radius queries found points (the comparison is not of empty sets).
             assert!(counted > 100, "dim {dim}: {counted}");
         }
+    }
+
+    #[test]
+    fn equal_points_share_a_leaf_and_ties_go_to_the_earliest() {
+        // 200 copies of one point among others: the leaf of the copies cannot split and grows.
+        let mut tree = KdTree::new(2);
+        for i in 0..400 {
+            let p = if i % 2 == 0 { [0.25, 0.75] } else { [f64::from(i) / 400.0, 0.5] };
+            tree.insert(&p);
+        }
+        assert_eq!(tree.len(), 400);
+        assert_eq!(tree.nearest(&[0.25, 0.75]), Some((0, 0.0)));
+        let mut near = Vec::new();
+        tree.within(&[0.25, 0.75], 0.0, &mut near);
+        assert_eq!(near, (0..400).step_by(2).collect::<Vec<_>>());
+        let mut knn = Vec::new();
+        tree.k_nearest(&[0.25, 0.76], 3, &mut knn);
+        assert_eq!(knn.iter().map(|e| e.0).collect::<Vec<_>>(), vec![0, 2, 4]);
     }
 
     #[test]

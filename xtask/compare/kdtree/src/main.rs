@@ -1,0 +1,69 @@
+//! Times linkwork-planning's `KdTree` against kiddo's `KdTree` on what a tree-growing sampling
+//! planner asks of it: for each of `n` uniform random samples in the unit cube, the nearest
+//! point already in the tree, then the sample inserted. Dimensions 2, 3 and 7 (the box
+//! problems and the Panda), `n` = 1 000 and 10 000; each case `ROUNDS` times, the median per
+//! query + insert printed with the ratio. Both trees must give the same nearest distance for
+//! every query (to 1e-12 relative, NaN failing; a disagreement aborts).
+//!
+//! `cargo run --release --manifest-path xtask/compare/kdtree/Cargo.toml [-- ROUNDS]`.
+
+use std::time::Instant;
+
+use kiddo::{KdTree, SquaredEuclidean};
+use linkwork_geometry::random::Rng;
+
+fn case<const K: usize>(n: usize, rounds: usize) -> (f64, f64) {
+    let mut rng = Rng::seed_from_u64(K as u64 * 1000 + n as u64);
+    let samples: Vec<[f64; K]> =
+        (0..n).map(|_| std::array::from_fn(|_| rng.uniform_range(0.0, 1.0))).collect();
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let mut tree = linkwork_planning::kdtree::KdTree::new(K);
+        let mut found = Vec::with_capacity(n);
+        let t = Instant::now();
+        tree.insert(&[0.5; K]);
+        for s in &samples {
+            let (_, d2) = tree.nearest(s).expect("the tree has its root");
+            found.push(d2);
+            tree.insert(s);
+        }
+        ours.push(t.elapsed().as_secs_f64() * 1e9 / n as f64);
+
+        let mut kd: KdTree<f64, K> = KdTree::new();
+        let mut check = Vec::with_capacity(n);
+        let t = Instant::now();
+        kd.add(&[0.5; K], 0);
+        for (i, s) in samples.iter().enumerate() {
+            check.push(kd.nearest_one::<SquaredEuclidean>(s).distance);
+            kd.add(s, i as u64 + 1);
+        }
+        theirs.push(t.elapsed().as_secs_f64() * 1e9 / n as f64);
+        // The same nearest distance (to rounding: the sums may run in another order).
+        let differ = found
+            .iter()
+            .zip(&check)
+            .filter(|(a, b)| !((*a - *b).abs() <= 1e-12 * a.abs().max(1e-300)))
+            .count();
+        assert!(differ == 0 && found.len() == n, "{differ} of {n} nearest distances differ");
+    }
+    (median(ours), median(theirs))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let rounds: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(11);
+    println!("kd-tree, nearest then insert, per sample (median of {rounds} rounds)");
+    println!("| dim | n | linkwork | kiddo 5 | linkwork / kiddo |");
+    println!("| --- | --- | --- | --- | --- |");
+    for n in [1_000, 10_000] {
+        for (dim, (a, b)) in
+            [(2, case::<2>(n, rounds)), (3, case::<3>(n, rounds)), (7, case::<7>(n, rounds))]
+        {
+            println!("| {dim} | {n} | {a:.0} ns | {b:.0} ns | {:.2} |", a / b);
+        }
+    }
+}

@@ -26,12 +26,12 @@ pub(crate) enum Hit {
 #[derive(Debug)]
 pub(crate) struct Work {
     pub(super) data: Data,
-    pub(super) q: Vec<f64>,
+    q: Vec<f64>,
     /// Each link's bounding-sphere centre in the world.
     pub(super) bound: Vec<Vector3<f64>>,
     /// Each link's sphere centres in the world (valid when `stamp[link] == now`).
-    pub(super) spheres: Vec<Vec<Vector3<f64>>>,
-    pub(super) stamp: Vec<u64>,
+    spheres: Vec<Vec<Vector3<f64>>>,
+    stamp: Vec<u64>,
     pub(super) now: u64,
     /// Per link and per pair, for the motion set by [`set_speeds`]: how fast its clearance can
     /// fall per unit of the motion's t anywhere (`v`), and the growth term `b` of the bound
@@ -48,15 +48,15 @@ pub(crate) struct Work {
     /// direction), valid when `axes_stamp == now`.
     pub(super) axes: Vec<(Vector3<f64>, Vector3<f64>)>,
     pub(super) axes_stamp: u64,
-    pub(super) queue: Vec<[f64; 4]>,
-    pub(super) state: Vec<f64>,
+    queue: Vec<[f64; 4]>,
+    state: Vec<f64>,
     /// The item (see [`evaluate`]) that hit or limited the clearance last.
-    pub(super) hint: usize,
+    hint: usize,
     /// Sphere indices of a pair's narrow phase.
-    pub(super) near: Vec<usize>,
+    near: Vec<usize>,
     /// The state last placed by [`place`], if any.
-    pub(super) state_placed: Vec<f64>,
-    pub(super) placed: bool,
+    state_placed: Vec<f64>,
+    placed: bool,
 }
 
 impl Work {

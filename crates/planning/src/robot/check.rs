@@ -44,6 +44,9 @@ pub(crate) struct Work {
     /// the link's bounding sphere from joint i's axis (valid when `local_stamp[link] == now`).
     pub(super) local: Vec<f64>,
     pub(super) local_stamp: Vec<u64>,
+    /// Per link and planned joint, for the motion: `|Δq_i|` times how fast link k's distance
+    /// from joint i's axis can grow (`links × planned joints`, see [`set_speeds`]).
+    pub(super) growth: Vec<f64>,
     /// Each planned revolute joint's axis in the world at the state placed (origin, unit
     /// direction), valid when `axes_stamp == now`.
     pub(super) axes: Vec<(Vector3<f64>, Vector3<f64>)>,
@@ -73,6 +76,7 @@ impl Work {
             step: vec![0.0; robot.active.len()],
             local: vec![0.0; robot.links.len() * robot.active.len()],
             local_stamp: vec![0; robot.links.len()],
+            growth: vec![0.0; robot.links.len() * robot.active.len()],
             axes: vec![(Vector3::zeros(), Vector3::zeros()); robot.active.len()],
             axes_stamp: 0,
             queue: Vec::new(),

@@ -156,11 +156,13 @@ pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
     work.step.clear();
     work.step.extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
     work.step.resize(dim, 0.0);
+    work.local.resize(nl * dim, 0.0);
     work.local_stamp.iter_mut().for_each(|s| *s = 0);
     work.axes_stamp = 0;
-    // `growth[k·dim + i] = |Δq_i| W_ki`, kept in `local` until the first state fills it.
-    let Work { step, local, link_speed, pair_speed, .. } = work;
-    local.resize(nl * dim, 0.0);
+    // `growth[k·dim + i] = |Δq_i| W_ki` (0 for the joints that do not move link k).
+    let Work { step, growth, link_speed, pair_speed, .. } = work;
+    growth.clear();
+    growth.resize(nl * dim, 0.0);
     for k in 0..nl {
         let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
         let chain = robot.link_chain.get(k).map_or(&[][..], Vec::as_slice);
@@ -168,14 +170,13 @@ pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
         let mut after = 0.0;
         for &i in chain.iter().rev() {
             let revolute = !matches!(robot.active[i].kind, JointKind::Prismatic(_));
-            local[k * dim + i] = if revolute { step[i] * after } else { 0.0 };
+            growth[k * dim + i] = if revolute { step[i] * after } else { 0.0 };
             after += rates[i] * step[i];
         }
-        let growth = &local[k * dim..(k + 1) * dim];
         link_speed[k] = Speed {
             v: rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum(),
             a: 0.0,
-            b: growth.iter().sum(),
+            b: growth[k * dim..(k + 1) * dim].iter().sum(),
         };
     }
     for (p, &(la, lb)) in robot.pairs.iter().enumerate() {
@@ -184,7 +185,7 @@ pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
         for (i, r) in rates.iter().enumerate() {
             if *r > 0.0 {
                 speed.v += r * step[i];
-                speed.b += local[la * dim + i] + local[lb * dim + i];
+                speed.b += growth[la * dim + i] + growth[lb * dim + i];
             }
         }
         pair_speed[p] = speed;

@@ -366,6 +366,23 @@ mod tests {
     }
 
     #[test]
+    fn huge_and_tiny_coordinates_give_an_answer_not_a_panic() {
+        // Squared distances of 1e300 overflow to ∞: the earliest such point is still nearest.
+        let mut tree = KdTree::new(2);
+        for i in 0..100 {
+            let x = if i % 2 == 0 { 1e300 } else { -1e300 };
+            tree.insert(&[x * f64::from(i + 1), 1e-300 * f64::from(i)]);
+        }
+        assert_eq!(tree.nearest(&[0.0, 0.0]).map(|(i, _)| i), Some(0));
+        let mut near = Vec::new();
+        tree.within(&[1e300, 0.0], 1.0, &mut near);
+        assert_eq!(near, vec![0]);
+        let mut knn = Vec::new();
+        tree.k_nearest(&[-2e300, 1e-300], 2, &mut knn);
+        assert_eq!(knn.first().map(|e| e.0), Some(1));
+    }
+
+    #[test]
     fn a_degenerate_chain_of_sorted_points_does_not_overflow_the_stack() {
         let mut tree = KdTree::new(1);
         // 30 000 deep: a recursive walk would need some 3 MB of stack (a test thread has 2).

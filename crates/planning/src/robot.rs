@@ -17,6 +17,8 @@
 mod acm;
 mod check;
 mod geometry;
+mod lanes;
+mod motion;
 mod speed;
 #[cfg(test)]
 mod tests;
@@ -342,6 +344,8 @@ pub struct RobotWorld {
     pub(crate) robot: Arc<Robot>,
     pub(crate) scene: Arc<Scene>,
     pub(crate) model: CollisionModel,
+    /// The robot and scene for the batched sphere checks (none when f32 cannot serve them).
+    pub(crate) lanes: Option<Arc<lanes::LaneModel>>,
     pub(crate) work: RefCell<check::Work>,
 }
 
@@ -351,7 +355,8 @@ impl Clone for RobotWorld {
             robot: self.robot.clone(),
             scene: self.scene.clone(),
             model: self.model,
-            work: RefCell::new(check::Work::new(&self.robot)),
+            lanes: self.lanes.clone(),
+            work: RefCell::new(check::Work::new(&self.robot, self.lanes.as_deref())),
         }
     }
 }
@@ -536,11 +541,13 @@ impl RobotWorld {
             warnings,
         };
         speed::rates(&mut robot);
+        let lanes = lanes::LaneModel::new(&robot, &scene, check::MARGIN).map(Arc::new);
         let mut world = RobotWorld {
-            work: RefCell::new(check::Work::new(&robot)),
+            work: RefCell::new(check::Work::new(&robot, lanes.as_deref())),
             robot: Arc::new(robot),
             scene: Arc::new(scene),
             model: options.collision_model,
+            lanes,
         };
         acm::build(&mut world, &options)?;
         Ok(world)

@@ -90,7 +90,7 @@ pub(super) fn build(world: &mut RobotWorld, options: &RobotOptions) -> Result<()
     }
     robot.pairs = pairs;
     super::speed::rates(robot);
-    world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
+    world.work = std::cell::RefCell::new(check::Work::new(&world.robot, world.lanes.as_deref()));
     for (k, q) in options.allowed_states.iter().enumerate() {
         world.check_state(q).map_err(|e| crate::Error::Invalid {
             what: format!("allowed state {k}"),
@@ -111,7 +111,8 @@ pub(super) fn build(world: &mut RobotWorld, options: &RobotOptions) -> Result<()
             robot.pairs = keep;
             super::speed::rates(robot);
         }
-        world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
+        world.work =
+            std::cell::RefCell::new(check::Work::new(&world.robot, world.lanes.as_deref()));
     }
     if options.acm_samples > 0 && !world.robot.pairs.is_empty() {
         sample(world, options.acm_samples, options.acm_seed, &mut report)?;
@@ -161,6 +162,6 @@ fn sample(world: &mut RobotWorld, samples: usize, seed: u64, report: &mut AcmRep
         robot.pairs = keep;
         super::speed::rates(robot);
     }
-    world.work = std::cell::RefCell::new(check::Work::new(&world.robot));
+    world.work = std::cell::RefCell::new(check::Work::new(&world.robot, world.lanes.as_deref()));
     Ok(())
 }

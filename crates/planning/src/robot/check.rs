@@ -6,13 +6,14 @@ use linkwork_description::JointKind;
 use linkwork_geometry::Vector3;
 use linkwork_kinematics::{Data, forward_kinematics};
 
+use super::lanes::{Item, LaneModel, LaneWork};
 pub(crate) use super::speed::{Speed, link_speed_here, pair_speed_here, set_speeds};
 use super::{CollisionModel, Robot, RobotWorld};
 use crate::space::StateValidity;
 
 /// Subtracted from every clearance (m) before it certifies a motion: rounding can never turn a
 /// touching pair into a free one.
-const MARGIN: f64 = 1e-9;
+pub(crate) const MARGIN: f64 = 1e-9;
 
 /// What makes a state invalid (indices into the planned joints, links and obstacles).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,8 +52,8 @@ pub(crate) struct Work {
     /// direction), valid when `axes_stamp == now`.
     pub(super) axes: Vec<(Vector3<f64>, Vector3<f64>)>,
     pub(super) axes_stamp: u64,
-    queue: Vec<[f64; 4]>,
-    state: Vec<f64>,
+    pub(super) queue: Vec<[f64; 4]>,
+    pub(super) state: Vec<f64>,
     /// The item (see [`evaluate`]) that hit or limited the clearance last.
     hint: usize,
     /// Sphere indices of a pair's narrow phase.
@@ -60,10 +61,15 @@ pub(crate) struct Work {
     /// The state last placed by [`place`], if any.
     state_placed: Vec<f64>,
     placed: bool,
+    /// The batched checks' buffers (with a [`LaneModel`]), the items a motion's broad phase
+    /// kept, and the bounding-sphere centres at the motion's end.
+    pub(super) lanes: Option<LaneWork>,
+    pub(super) items: Vec<Item>,
+    pub(super) bound_end: Vec<Vector3<f64>>,
 }
 
 impl Work {
-    pub(crate) fn new(robot: &Robot) -> Self {
+    pub(crate) fn new(robot: &Robot, lanes: Option<&LaneModel>) -> Self {
         Work {
             data: Data::new(&robot.model),
             q: robot.base_q.clone(),
@@ -87,6 +93,9 @@ impl Work {
                 robot.links.iter().map(|l| l.spheres.len()).max().unwrap_or(0),
             ),
             placed: false,
+            lanes: lanes.map(|l| LaneWork::new(l, robot.active.len())),
+            items: Vec::new(),
+            bound_end: Vec::with_capacity(robot.links.len()),
         }
     }
 }
@@ -122,7 +131,7 @@ pub(crate) fn write_joint(kind: &JointKind, q: &mut [f64], x: f64) {
 
 /// The squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
-fn box_distance2(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+pub(super) fn box_distance2(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
     let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
     let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
     let dz = (lo.z - p.z).max(p.z - hi.z).max(0.0);
@@ -530,91 +539,6 @@ pub(crate) fn brute_force(
     if valid { Ok(rho.max(0.0) * (1.0 - 1e-12)) } else { Err(()) }
 }
 
-/// The motion from `a` to `b` as the dense check at `step` sees it: `b` is taken as checked
-/// (the problem checks it first), the states `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are
-/// checked coarse to fine, and a checked state certifies the states within its free radius.
-/// Stricter than the dense check in two cases: an `a` in collision is refused, and so is a
-/// motion whose certificates leave a gap shorter than an eighth of a step between two checked
-/// states (it grazes an obstacle) — every accepted motion is certified free as a whole.
-pub(crate) fn motion(
-    world: &RobotWorld,
-    a: &[f64],
-    b: &[f64],
-    step: f64,
-    checks: &mut u64,
-) -> bool {
-    let robot = &*world.robot;
-    let dim = robot.active.len();
-    if a.len() != dim || b.len() != dim {
-        return false;
-    }
-    let length = crate::space::distance(a, b);
-    let segments = (length / step).ceil();
-    if !segments.is_finite() {
-        return false;
-    }
-    if segments < 2.0 {
-        return true;
-    }
-    if segments > u32::MAX as f64 {
-        return false;
-    }
-    let n = segments as u64;
-    let mut work = world.work.borrow_mut();
-    let work = &mut *work;
-    set_speeds(robot, work, a, b);
-    *checks += 1;
-    // `a` is taken as valid by the dense check; a shortcut may start between the checked
-    // states of an earlier motion, in collision: refuse it rather than add it to a path.
-    // `b` first: the problem has just placed it.
-    let Ok(rb) = evaluate(world, work, b, true, 1.0) else { return false };
-    if rb >= 1.0 {
-        return true;
-    }
-    let Ok(ra) = evaluate(world, work, a, true, 1.0 - rb) else { return false };
-    work.queue.clear();
-    work.queue.push([0.0, ra, 1.0, rb]);
-    let nf = n as f64;
-    let mut head = 0;
-    while head < work.queue.len() {
-        let [t0, r0, t1, r1] = work.queue[head];
-        head += 1;
-        let (lo, hi) = (t0 + r0, t1 - r1);
-        if lo >= hi {
-            continue;
-        }
-        // The grid points strictly inside (lo, hi) are not yet certified.
-        let first = ((lo * nf).floor() as u64 + 1).max(1);
-        let last = ((hi * nf).ceil() as u64).saturating_sub(1).min(n - 1);
-        // Every grid point is checked or certified; between them the motion is certified too,
-        // down to an eighth of a step: a motion that grazes an obstacle closer than that is
-        // refused (stricter than the dense check), so that any part of an accepted motion — a
-        // shortcut's piece — passes the dense check as well.
-        let t = if first <= last {
-            (first + (last - first) / 2) as f64 / nf
-        } else if (t1 - t0) * nf > 0.125 {
-            (lo + hi) / 2.0
-        } else {
-            return false;
-        };
-        let mut state = std::mem::take(&mut work.state);
-        for ((s, x), y) in state.iter_mut().zip(a).zip(b) {
-            *s = x + t * (y - x);
-        }
-        *checks += 1;
-        let result = evaluate(world, work, &state, true, (t - t0).max(t1 - t));
-        work.state = state;
-        match result {
-            Err(_) => return false,
-            Ok(r) => {
-                work.queue.push([t0, r0, t, r]);
-                work.queue.push([t, r, t1, r1]);
-            }
-        }
-    }
-    true
-}
-
 impl StateValidity for RobotWorld {
     fn is_valid(&self, q: &[f64]) -> bool {
         if q.len() != self.dimension() {
@@ -633,6 +557,6 @@ impl StateValidity for RobotWorld {
     }
 
     fn motion_valid_at(&self, a: &[f64], b: &[f64], step: f64, checks: &mut u64) -> Option<bool> {
-        Some(motion(self, a, b, step, checks))
+        Some(super::motion::motion(self, a, b, step, checks))
     }
 }

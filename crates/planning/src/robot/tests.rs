@@ -211,7 +211,9 @@ fn batched_motions_never_accept_what_the_dense_check_refuses() {
         assert!(free > 20 && blocked > 20, "{model:?}: {free} free, {blocked} blocked of {tried}");
         assert!(stricter * 20 <= free + blocked, "{model:?}: {stricter} grazing motions refused");
         // The certificate saves most of the states of the free motions.
-        assert!(fast * 3 < slow, "{model:?}: {fast} batched checks, {slow} dense");
+        // (The sphere model checks 8 states at a time: it may check more of them, not all.)
+        let most = if model == CollisionModel::Spheres { 2 } else { 3 };
+        assert!(fast * most < slow, "{model:?}: {fast} batched checks, {slow} dense");
     }
 }
 
@@ -424,4 +426,236 @@ fn clearance_speeds_bound_every_sphere_of_real_motions() {
     // own distances are tighter than the global ones for most links.
     assert!(worst > 0.5, "every sphere moved less than {worst} of its bound");
     assert!(tighter > 300 * robot.links.len() / 2, "the local bound was tighter {tighter} times");
+}
+
+/// Every kind of obstacle the lanes handle: boxes with the world's axes and turned, a ball, a
+/// cylinder, a capsule, and a hull (its world box only).
+fn every_kind() -> Scene {
+    let turned = linkwork_geometry::Rotation3::from_euler_angles(0.3, -0.2, 0.7);
+    table_and_shelf()
+        .with_obstacle(
+            "tilted",
+            Solid::Box { size: [0.2, 0.3, 0.1] },
+            Pose::new(turned, Vector3::new(0.3, -0.4, 0.5)),
+        )
+        .unwrap()
+        .with_obstacle(
+            "ball",
+            Solid::Sphere { radius: 0.1 },
+            Pose::translation_xyz(-0.3, -0.3, 0.6),
+        )
+        .unwrap()
+        .with_obstacle(
+            "capsule",
+            Solid::Capsule { radius: 0.05, length: 0.4 },
+            Pose::new(turned, Vector3::new(0.0, 0.5, 0.8)),
+        )
+        .unwrap()
+        .with_obstacle(
+            "hull",
+            Solid::Convex {
+                points: vec![
+                    Vector3::new(0.0, 0.0, 0.0),
+                    Vector3::new(0.2, 0.0, 0.0),
+                    Vector3::new(0.0, 0.2, 0.0),
+                    Vector3::new(0.0, 0.0, 0.2),
+                ],
+            },
+            Pose::translation_xyz(0.2, 0.3, 0.9),
+        )
+        .unwrap()
+}
+
+/// The smallest exact distance (m) of the sphere model at `q` over every link–obstacle item
+/// and checked pair, by f64 forward kinematics; with `hull` false, the hull obstacles are
+/// left out.
+fn sphere_clearance(world: &RobotWorld, q: &[f64], hull: bool) -> f64 {
+    let robot = &*world.robot;
+    let full = world.configuration(q).unwrap();
+    let mut data = linkwork_kinematics::Data::new(&robot.model);
+    linkwork_kinematics::forward_kinematics(&robot.model, &mut data, &full);
+    let spheres: Vec<Vec<(Vector3<f64>, f64)>> = robot
+        .links
+        .iter()
+        .map(|l| {
+            let x = &data.joint_in_world[l.body];
+            l.spheres.iter().map(|(c, r)| (x.rotation * c + x.translation, *r)).collect()
+        })
+        .collect();
+    let mut d = f64::INFINITY;
+    for s in &spheres {
+        for o in &world.scene.obstacles {
+            if !hull && matches!(o.solid.solid, Solid::Convex { .. }) {
+                continue;
+            }
+            for (c, r) in s {
+                let local = o.inverse.rotation * c + o.inverse.translation;
+                d = d.min(o.solid.point_distance(&local) - r);
+            }
+        }
+    }
+    for &(a, b) in &robot.pairs {
+        for (ca, ra) in &spheres[a] {
+            for (cb, rb) in &spheres[b] {
+                d = d.min((ca - cb).norm() - ra - rb);
+            }
+        }
+    }
+    d
+}
+
+#[test]
+fn lane_distances_agree_with_f64_within_their_error_bound_and_never_call_a_touching_state_free() {
+    let world = panda(every_kind());
+    let lanes = world.lanes.clone().expect("the Panda's scene fits f32");
+    let m = f64::from(lanes.margin);
+    assert!(m > 1e-6 && m < 1e-3, "error bound {m} m");
+    let robot = &*world.robot;
+    let nobs = world.scene.len();
+    // Every item, at speed 1: a state's radius is its clearance less the bound.
+    let mut items: Vec<lanes::Item> = (0..robot.links.len() * nobs)
+        .map(|i| lanes::Item {
+            link: (i / nobs) as u32,
+            other: (i % nobs) as u32,
+            pair: false,
+            inv_speed: 1.0,
+        })
+        .filter(|it| {
+            !matches!(world.scene.obstacles[it.other as usize].solid.solid, Solid::Convex { .. })
+        })
+        .collect();
+    items.extend(robot.pairs.iter().map(|&(a, b)| lanes::Item {
+        link: a as u32,
+        other: b as u32,
+        pair: true,
+        inv_speed: 1.0,
+    }));
+    let mut work = lanes::LaneWork::new(&lanes, 7);
+    let bounds = world.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(5);
+    // About the ready pose, where most states are free and some touch.
+    let mut sample = || -> Vec<f64> {
+        bounds
+            .lo()
+            .iter()
+            .zip(bounds.hi())
+            .zip(&READY)
+            .map(|((l, h), r)| (r + 0.35 * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
+            .collect()
+    };
+    let ts: Vec<f64> = (0..lanes::LANES).map(|j| j as f64 / 7.0).collect();
+    let caps = vec![1e30; lanes::LANES];
+    let (mut compared, mut largest, mut touching, mut hits) = (0, 0.0f64, 0, 0);
+    for _ in 0..600 {
+        let (a, b) = (sample(), sample());
+        lanes::check(&lanes, &mut work, &items, &a, &b, &ts, &caps, false);
+        let states: Vec<Vec<f64>> =
+            ts.iter().map(|t| a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect()).collect();
+        if let Some(j) = work.hit {
+            // A certain touch is a touch.
+            assert!(sphere_clearance(&world, &states[j], false) < 0.0, "{:?}", states[j]);
+            hits += 1;
+            continue;
+        }
+        for (j, q) in states.iter().enumerate() {
+            let d = sphere_clearance(&world, q, false);
+            if d <= 0.0 {
+                touching += 1;
+                assert!(work.unsure[j], "a touching state ({d} m) called free: {q:?}");
+            } else if d > 2.0 * m {
+                assert!(!work.unsure[j], "a free state ({d} m) called unsure");
+                let error = (f64::from(work.radius[j]) + m - d).abs();
+                largest = largest.max(error);
+                compared += 1;
+            }
+        }
+    }
+    assert!(
+        compared > 1000 && hits + touching > 50,
+        "{compared} compared, {hits} hits, {touching}"
+    );
+    // The f32 error is real (a positive control) and well inside the bound.
+    assert!(largest > 0.0 && largest < m / 4.0, "largest error {largest} m, bound {m} m");
+}
+
+#[test]
+fn batched_motions_with_every_obstacle_kind_and_many_obstacles_never_accept_what_dense_refuses() {
+    // 100 obstacles of every kind about the arm (more than fit any fixed-size lane table).
+    let mut scene = every_kind();
+    let mut rng = Rng::seed_from_u64(8);
+    for i in 0..100 {
+        // Around the arm, not on its base (which never moves).
+        let (angle, radius) = (rng.uniform_range(-3.1, 3.1), rng.uniform_range(0.3, 0.9));
+        let centre =
+            Vector3::new(radius * angle.cos(), radius * angle.sin(), rng.uniform_range(0.0, 1.2));
+        let solid = match i % 4 {
+            0 => Solid::Box { size: [0.04, 0.06, 0.05] },
+            1 => Solid::Sphere { radius: 0.03 },
+            2 => Solid::Cylinder { radius: 0.02, length: 0.1 },
+            _ => Solid::Capsule { radius: 0.02, length: 0.08 },
+        };
+        let turn = linkwork_geometry::Rotation3::from_euler_angles(0.1 * f64::from(i), 0.2, -0.3);
+        scene = scene.with_obstacle(format!("o{i}"), solid, Pose::new(turn, centre)).unwrap();
+    }
+    let w = panda(scene);
+    assert!(w.lanes.is_some());
+    let bounds = w.bounds().unwrap();
+    let home = (0..10_000)
+        .map(|_| -> Vec<f64> {
+            bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect()
+        })
+        .find(|q| w.is_valid(q))
+        .expect("a free state");
+    let batched =
+        Problem::new(bounds.clone(), w.clone(), home.clone(), home.clone(), 0.002).unwrap();
+    let dense =
+        Problem::new(bounds.clone(), Discretized(w.clone()), home.clone(), home, 0.002).unwrap();
+    let (mut s, mut fast, mut slow) = (vec![0.0; 7], 0u64, 0u64);
+    let (mut free, mut blocked, mut stricter) = (0, 0, 0);
+    for _ in 0..20_000 {
+        if free + blocked >= 120 {
+            break;
+        }
+        let mut pick = || -> Vec<f64> {
+            bounds
+                .lo()
+                .iter()
+                .zip(bounds.hi())
+                .zip(&READY)
+                .map(|((l, h), r)| (r + 0.5 * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
+                .collect()
+        };
+        let (a, b) = (pick(), pick());
+        if !w.is_valid(&a) || !w.is_valid(&b) {
+            continue;
+        }
+        let x = batched.motion_valid(&a, &b, &mut s, &mut fast);
+        let y = dense.motion_valid(&a, &b, &mut s, &mut slow);
+        assert!(y || !x, "batched accepts, dense refuses {a:?} to {b:?}");
+        stricter += usize::from(y && !x);
+        if x { free += 1 } else { blocked += 1 }
+    }
+    assert!(free > 10 && blocked > 10, "{free} free, {blocked} blocked");
+    assert!(stricter * 10 <= free + blocked, "{stricter} grazing motions refused");
+}
+
+#[test]
+fn a_scene_too_large_for_f32_is_checked_by_the_scalar_check_alone() {
+    let far = table_and_shelf().with_box("far away", [1.0; 3], [2e4, 0.0, 0.0]).unwrap();
+    let w = panda(far);
+    assert!(w.lanes.is_none(), "coordinates beyond 1e4 m stay in f64");
+    let near = panda(table_and_shelf());
+    assert!(near.lanes.is_some());
+    // Both answer the same motions.
+    let bounds = w.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(3);
+    let (mut checks, mut agree) = (0u64, 0);
+    for _ in 0..40 {
+        let pick: Vec<f64> =
+            bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect();
+        let x = w.motion_valid_at(&READY, &pick, 0.02, &mut checks);
+        let y = near.motion_valid_at(&READY, &pick, 0.02, &mut checks);
+        agree += usize::from(x == y);
+    }
+    assert!(agree >= 36, "{agree} of 40 agree");
 }

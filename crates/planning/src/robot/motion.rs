@@ -1,0 +1,329 @@
+//! Motion checks: the states of a straight motion at the problem's resolution, coarse to fine,
+//! certified by the clearance radii of the states checked — one state at a time with the
+//! scalar check, or [`LANES`] at a time with the batched sphere check after a broad phase over
+//! the whole motion.
+
+use super::check::{Hit, MARGIN, Work, box_distance2, evaluate, place, set_speeds};
+use super::lanes::{Item, LANES, LaneModel};
+use super::{CollisionModel, RobotWorld};
+
+/// The motion from `a` to `b` as the dense check at `step` sees it: the states
+/// `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are checked coarse to fine, and a checked state
+/// certifies the states within its free radius. The sphere model checks [`LANES`] states at a
+/// time ([`raked`]: both ends and the grid points between, spread evenly, then the gaps the
+/// radii leave), the shapes model one at a time ([`bisected`]: `b`, `a`, then midpoints).
+/// Stricter than the dense check in two cases: an `a` in collision is refused, and so is a
+/// motion whose certificates leave a gap shorter than an eighth of a step between two checked
+/// states (it grazes an obstacle) — every accepted motion is certified free as a whole.
+pub(crate) fn motion(
+    world: &RobotWorld,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+    checks: &mut u64,
+) -> bool {
+    let robot = &*world.robot;
+    let dim = robot.active.len();
+    if a.len() != dim || b.len() != dim {
+        return false;
+    }
+    let length = crate::space::distance(a, b);
+    let segments = (length / step).ceil();
+    if !segments.is_finite() {
+        return false;
+    }
+    if segments < 2.0 {
+        return true;
+    }
+    if segments > u32::MAX as f64 {
+        return false;
+    }
+    let n = segments as u64;
+    let mut work = world.work.borrow_mut();
+    let work = &mut *work;
+    set_speeds(robot, work, a, b);
+    let nf = n as f64;
+    work.queue.clear();
+    // `a` is taken as valid by the dense check; a shortcut may start between the checked
+    // states of an earlier motion, in collision: refuse it rather than add it to a path.
+    if let Some(lanes) = world.lanes.as_deref()
+        && world.model == CollisionModel::Spheres
+        && work.lanes.is_some()
+    {
+        // Both ends placed for the broad phase, and checked in the first batch.
+        if place(world, work, b).is_err() {
+            return false;
+        }
+        let mut bound_end = std::mem::take(&mut work.bound_end);
+        bound_end.clear();
+        bound_end.extend_from_slice(&work.bound);
+        let placed = place(world, work, a);
+        work.bound_end = bound_end;
+        if placed.is_err() {
+            return false;
+        }
+        motion_items(world, work);
+        work.queue.push([0.0, -1.0, 1.0, -1.0]);
+        return raked(world, lanes, work, a, b, nf, checks);
+    }
+    // `b` first: the problem has just placed it.
+    *checks += 1;
+    let Ok(rb) = evaluate(world, work, b, true, 1.0) else { return false };
+    if rb >= 1.0 {
+        return true;
+    }
+    let Ok(ra) = evaluate(world, work, a, true, 1.0 - rb) else { return false };
+    work.queue.push([0.0, ra, 1.0, rb]);
+    bisected(world, work, a, b, nf, checks)
+}
+
+/// The grid points of the motion (`n = nf` steps) not yet certified in the interval
+/// `[t0, r0, t1, r1]` (its ends and their free radii): `Ok(Some(first, last))`, `Ok(None)` when
+/// there are none, `Err(t)` for the one state between them to check when the certificates
+/// leave a gap of more than an eighth of a step without a grid point; `Err(NaN)`: refuse the
+/// motion (a shorter gap: it grazes an obstacle).
+fn uncovered(&[t0, r0, t1, r1]: &[f64; 4], nf: f64) -> Result<Option<(u64, u64)>, f64> {
+    let (lo, hi) = (t0 + r0, t1 - r1);
+    if lo >= hi {
+        return Ok(None);
+    }
+    // The grid points strictly inside (lo, hi) are not yet certified.
+    let first = ((lo * nf).floor() as u64 + 1).max(1);
+    let last = ((hi * nf).ceil() as u64).saturating_sub(1).min(nf as u64 - 1);
+    // Every grid point is checked or certified; between them the motion is certified too,
+    // down to an eighth of a step: a motion that grazes an obstacle closer than that is
+    // refused (stricter than the dense check), so that any part of an accepted motion — a
+    // shortcut's piece — passes the dense check as well.
+    if first <= last {
+        Ok(Some((first, last)))
+    } else if (t1 - t0) * nf > 0.125 {
+        Err((lo + hi) / 2.0)
+    } else {
+        Err(f64::NAN)
+    }
+}
+
+/// The queue of [`motion`] one state at a time, the middle grid point of each interval first.
+fn bisected(
+    world: &RobotWorld,
+    work: &mut Work,
+    a: &[f64],
+    b: &[f64],
+    nf: f64,
+    checks: &mut u64,
+) -> bool {
+    let mut head = 0;
+    while head < work.queue.len() {
+        let interval = work.queue[head];
+        head += 1;
+        let t = match uncovered(&interval, nf) {
+            Ok(None) => continue,
+            Ok(Some((first, last))) => (first + (last - first) / 2) as f64 / nf,
+            Err(t) if t.is_nan() => return false,
+            Err(t) => t,
+        };
+        let [t0, r0, t1, r1] = interval;
+        match state_at(world, work, a, b, t, (t - t0).max(t1 - t), checks) {
+            Err(_) => return false,
+            Ok(r) => {
+                work.queue.push([t0, r0, t, r]);
+                work.queue.push([t, r, t1, r1]);
+            }
+        }
+    }
+    true
+}
+
+/// Checks the state at `t` of the motion from `a` to `b` with the scalar check.
+fn state_at(
+    world: &RobotWorld,
+    work: &mut Work,
+    a: &[f64],
+    b: &[f64],
+    t: f64,
+    cap: f64,
+    checks: &mut u64,
+) -> Result<f64, Hit> {
+    let mut state = std::mem::take(&mut work.state);
+    for ((s, x), y) in state.iter_mut().zip(a).zip(b) {
+        *s = x + t * (y - x);
+    }
+    *checks += 1;
+    let result = evaluate(world, work, &state, true, cap);
+    work.state = state;
+    result
+}
+
+/// The motion's broad phase into `work.items`: the link–obstacle items and checked pairs whose
+/// clearance can reach 0 somewhere on the motion. An item's clearance is at least `ℓ_a − v t`
+/// and `ℓ_b − v (1 − t)` (`ℓ`: its bounding spheres' distance at the ends, `v`: its global
+/// clearance speed), so it stays above `(ℓ_a + ℓ_b − v) / 2` all along; an item that does not
+/// move (`v = 0`) keeps the clearance it has at the ends, which are checked.
+fn motion_items(world: &RobotWorld, work: &mut Work) {
+    let robot = &*world.robot;
+    let Work { items, bound, bound_end, link_speed, pair_speed, .. } = work;
+    items.clear();
+    for (k, link) in robot.links.iter().enumerate() {
+        let v = link_speed.get(k).map_or(0.0, |s| s.v);
+        let (Some(ca), Some(cb)) = (bound.get(k), bound_end.get(k)) else { continue };
+        if v.is_nan() || v <= 0.0 {
+            continue;
+        }
+        for (o, obstacle) in world.scene.obstacles.iter().enumerate() {
+            let la = box_distance2(ca, &obstacle.lo, &obstacle.hi).sqrt() - link.bound.1;
+            let lb = box_distance2(cb, &obstacle.lo, &obstacle.hi).sqrt() - link.bound.1;
+            if la + lb - v <= 2.0 * MARGIN {
+                items.push(Item {
+                    link: k as u32,
+                    other: o as u32,
+                    pair: false,
+                    inv_speed: (1.0 / v) as f32,
+                });
+            }
+        }
+    }
+    for (p, (&(x, y), &reach)) in robot.pairs.iter().zip(&robot.pair_reach).enumerate() {
+        let v = pair_speed.get(p).map_or(0.0, |s| s.v);
+        let (Some(ax), Some(ay), Some(bx), Some(by)) =
+            (bound.get(x), bound.get(y), bound_end.get(x), bound_end.get(y))
+        else {
+            continue;
+        };
+        let la = (ax - ay).norm() - reach;
+        let lb = (bx - by).norm() - reach;
+        if v > 0.0 && la + lb - v <= 2.0 * MARGIN {
+            items.push(Item {
+                link: x as u32,
+                other: y as u32,
+                pair: true,
+                inv_speed: (1.0 / v) as f32,
+            });
+        }
+    }
+}
+
+/// The queue of [`motion`] [`LANES`] states at a time: the uncovered grid points of the
+/// pending intervals spread evenly over each, checked together by the batched check (a state
+/// it is unsure of, by the scalar one), each interval then split at its checked states.
+fn raked(
+    world: &RobotWorld,
+    lanes: &LaneModel,
+    work: &mut Work,
+    a: &[f64],
+    b: &[f64],
+    nf: f64,
+    checks: &mut u64,
+) -> bool {
+    let mut head = 0;
+    let mut first = true;
+    let mut ts = [0.0f64; LANES];
+    let mut caps = [0.0f64; LANES];
+    // The intervals of a batch: the interval, its first lane, its number of lanes.
+    let mut parts: [([f64; 4], usize, usize); LANES] = [([0.0; 4], 0, 0); LANES];
+    while head < work.queue.len() {
+        let (mut count, mut nparts) = (0usize, 0usize);
+        while head < work.queue.len() && count < LANES {
+            let interval = work.queue[head];
+            head += 1;
+            let [t0, r0, t1, r1] = interval;
+            let start = count;
+            // `r0 < 0`: the start itself is not checked yet (the motion's `a`).
+            let open = r0 < 0.0;
+            if open {
+                ts[count] = t0;
+                count += 1;
+            }
+            // `r1 < 0`: nor the end (the motion's `b`), which takes the batch's last lane.
+            let closing = r1 < 0.0;
+            let room = LANES - usize::from(closing);
+            match uncovered(&[t0, r0.max(0.0), t1, r1.max(0.0)], nf) {
+                Ok(None) if !open && !closing => continue,
+                Err(t) if t.is_nan() && !open && !closing => return false,
+                Err(t) if !open && !closing => {
+                    ts[count] = t;
+                    count += 1;
+                }
+                Ok(Some((first, last))) if count < room => {
+                    let grid = last - first + 1;
+                    let m = grid.min((room - count) as u64);
+                    for j in 0..m {
+                        ts[count] = (first + (2 * j + 1) * grid / (2 * m)) as f64 / nf;
+                        count += 1;
+                    }
+                }
+                // The ends alone: what lies between is decided with their radii.
+                _ => {}
+            }
+            if closing {
+                ts[count] = t1;
+                count += 1;
+            }
+            // A state's radius need not reach past its neighbours.
+            for j in start..count {
+                let before = if j > start { ts[j - 1] } else { t0 };
+                let after = if j + 1 < count { ts[j + 1] } else { t1 };
+                caps[j] = (ts[j] - before).max(after - ts[j]);
+            }
+            parts[nparts] = (interval, start, count - start);
+            nparts += 1;
+        }
+        if count == 0 {
+            continue;
+        }
+        *checks += count as u64;
+
+        let mut stop = true;
+        let radius = loop {
+            let Some(lane_work) = work.lanes.as_mut() else { return false };
+            let ts = &ts[..count];
+            super::lanes::check(lanes, lane_work, &work.items, a, b, ts, &caps[..count], stop);
+            if lane_work.hit.is_some() {
+                return false;
+            }
+            let (lane_radius, unsure, aborted) =
+                (lane_work.radius, lane_work.unsure, lane_work.aborted);
+            if let Some(j) = aborted {
+                // The state an item came within the error bound of: it most likely touches.
+                *checks -= 1;
+                if state_at(world, work, a, b, ts[j], caps[j], checks).is_err() {
+                    return false;
+                }
+                *checks += 1;
+                stop = false;
+                continue;
+            }
+            if first {
+                // The first batch's caps cover the motion: the items apart within every cap
+                // are apart all along it.
+                let mut far = lane_work.far.iter();
+                work.items.retain(|_| !far.next().copied().unwrap_or(false));
+                first = false;
+            }
+            let mut radius = [0.0f64; LANES];
+            for j in 0..count {
+                radius[j] = f64::from(lane_radius[j]) * (1.0 - 1e-6);
+                if unsure[j] {
+                    // The scalar check decides (counted once: the batch's count has it).
+                    *checks -= 1;
+                    match state_at(world, work, a, b, ts[j], caps[j], checks) {
+                        Ok(r) => radius[j] = r,
+                        Err(_) => return false,
+                    }
+                }
+            }
+            break radius;
+        };
+        for &([t0, r0, t1, r1], start, m) in &parts[..nparts] {
+            let (mut tp, mut rp, from) =
+                if r0 < 0.0 { (ts[start], radius[start], start + 1) } else { (t0, r0, start) };
+            for j in from..start + m {
+                work.queue.push([tp, rp, ts[j], radius[j]]);
+                (tp, rp) = (ts[j], radius[j]);
+            }
+            if r1 >= 0.0 {
+                work.queue.push([tp, rp, t1, r1]);
+            }
+        }
+    }
+    true
+}

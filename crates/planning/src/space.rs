@@ -104,6 +104,13 @@ pub trait StateValidity {
         let _ = (step, checks);
         self.motion_exact(a, b)
     }
+
+    /// Whether [`motion_valid_at`](Self::motion_valid_at) checks the end `b` itself whenever it
+    /// answers (then the [`Problem`] checks only that `b` is within its bounds first, not `b`'s
+    /// validity a second time). The default: no.
+    fn motion_checks_end(&self) -> bool {
+        false
+    }
 }
 
 impl AxisBox {
@@ -333,9 +340,15 @@ impl<V: StateValidity> Problem<V> {
         scratch: &mut [f64],
         checks: &mut u64,
     ) -> bool {
-        *checks += 1;
-        if !self.state_valid(b) {
-            return false;
+        if self.validity.motion_checks_end() {
+            if !self.bounds.contains(b) {
+                return false;
+            }
+        } else {
+            *checks += 1;
+            if !self.state_valid(b) {
+                return false;
+            }
         }
         // Both ends inside the (convex) bounds: so is the segment; the world may know the rest.
         if let Some(free) = self.validity.motion_valid_at(a, b, self.step, checks) {

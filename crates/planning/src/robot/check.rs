@@ -66,6 +66,8 @@ pub(crate) struct Work {
     pub(super) lanes: Option<LaneWork>,
     pub(super) items: Vec<Item>,
     pub(super) bound_end: Vec<Vector3<f64>>,
+    /// Per obstacle, whether a motion's broad phase keeps it for a link.
+    pub(super) keep: Vec<bool>,
 }
 
 impl Work {
@@ -96,6 +98,7 @@ impl Work {
             lanes: lanes.map(|l| LaneWork::new(l, robot.active.len())),
             items: Vec::new(),
             bound_end: Vec::with_capacity(robot.links.len()),
+            keep: Vec::new(),
         }
     }
 }
@@ -131,7 +134,7 @@ pub(crate) fn write_joint(kind: &JointKind, q: &mut [f64], x: f64) {
 
 /// The squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
-pub(super) fn box_distance2(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+fn box_distance2(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
     let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
     let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
     let dz = (lo.z - p.z).max(p.z - hi.z).max(0.0);
@@ -558,5 +561,17 @@ impl StateValidity for RobotWorld {
 
     fn motion_valid_at(&self, a: &[f64], b: &[f64], step: f64, checks: &mut u64) -> Option<bool> {
         Some(super::motion::motion(self, a, b, step, checks))
+    }
+
+    /// The batched sphere check takes `b` in its first batch.
+    fn motion_checks_end(&self) -> bool {
+        self.batched()
+    }
+}
+
+impl RobotWorld {
+    /// Whether motions are checked by the batched sphere check (which checks both ends).
+    pub(crate) fn batched(&self) -> bool {
+        self.lanes.is_some() && self.model == CollisionModel::Spheres
     }
 }

@@ -3,9 +3,11 @@
 //! scalar check, or [`LANES`] at a time with the batched sphere check after a broad phase over
 //! the whole motion.
 
-use super::check::{Hit, MARGIN, Work, box_distance2, evaluate, place, set_speeds};
+use super::RobotWorld;
+use super::check::{Hit, MARGIN, Work, evaluate, place, set_speeds};
 use super::lanes::{Item, LANES, LaneModel};
-use super::{CollisionModel, RobotWorld};
+use crate::space::StateValidity;
+use linkwork_geometry::Vector3;
 
 /// The motion from `a` to `b` as the dense check at `step` sees it: the states
 /// `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are checked coarse to fine, and a checked state
@@ -33,6 +35,11 @@ pub(crate) fn motion(
         return false;
     }
     if segments < 2.0 {
+        // No state between the ends; `b` is left to the problem unless the batch takes it.
+        if world.batched() {
+            *checks += 1;
+            return world.is_valid(b);
+        }
         return true;
     }
     if segments > u32::MAX as f64 {
@@ -47,7 +54,7 @@ pub(crate) fn motion(
     // `a` is taken as valid by the dense check; a shortcut may start between the checked
     // states of an earlier motion, in collision: refuse it rather than add it to a path.
     if let Some(lanes) = world.lanes.as_deref()
-        && world.model == CollisionModel::Spheres
+        && world.batched()
         && work.lanes.is_some()
     {
         // Both ends placed for the broad phase, and checked in the first batch.
@@ -161,7 +168,7 @@ fn state_at(
 /// move (`v = 0`) keeps the clearance it has at the ends, which are checked.
 fn motion_items(world: &RobotWorld, work: &mut Work) {
     let robot = &*world.robot;
-    let Work { items, bound, bound_end, link_speed, pair_speed, .. } = work;
+    let Work { items, keep, bound, bound_end, link_speed, pair_speed, .. } = work;
     items.clear();
     for (k, link) in robot.links.iter().enumerate() {
         let v = link_speed.get(k).map_or(0.0, |s| s.v);
@@ -169,17 +176,31 @@ fn motion_items(world: &RobotWorld, work: &mut Work) {
         if v.is_nan() || v <= 0.0 {
             continue;
         }
-        for (o, obstacle) in world.scene.obstacles.iter().enumerate() {
-            let la = box_distance2(ca, &obstacle.lo, &obstacle.hi).sqrt() - link.bound.1;
-            let lb = box_distance2(cb, &obstacle.lo, &obstacle.hi).sqrt() - link.bound.1;
-            if la + lb - v <= 2.0 * MARGIN {
-                items.push(Item {
-                    link: k as u32,
-                    other: o as u32,
-                    pair: false,
-                    inv_speed: (1.0 / v) as f32,
-                });
-            }
+        // `ℓ_a + ℓ_b − v ≤ 2 MARGIN`, over the obstacles' boxes as plain arrays (vectorised).
+        let reach = v + 2.0 * MARGIN + 2.0 * link.bound.1;
+        let [lx, ly, lz, hx, hy, hz] = &world.scene.boxes;
+        let n = lx.len().min(ly.len()).min(lz.len()).min(hx.len()).min(hy.len()).min(hz.len());
+        let (lx, ly, lz, hx, hy, hz) = (&lx[..n], &ly[..n], &lz[..n], &hx[..n], &hy[..n], &hz[..n]);
+        keep.clear();
+        keep.resize(n, false);
+        for o in 0..n {
+            let d2 = |p: &Vector3<f64>| {
+                let dx = (lx[o] - p.x).max(p.x - hx[o]).max(0.0);
+                let dy = (ly[o] - p.y).max(p.y - hy[o]).max(0.0);
+                let dz = (lz[o] - p.z).max(p.z - hz[o]).max(0.0);
+                dx * dx + dy * dy + dz * dz
+            };
+            let (da, db) = (d2(ca), d2(cb));
+            // Each root is at most `reach` when their sum is: most items stop at the squares.
+            keep[o] = da <= reach * reach && db <= reach * reach && da.sqrt() + db.sqrt() <= reach;
+        }
+        for (o, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
+            items.push(Item {
+                link: k as u32,
+                other: o as u32,
+                pair: false,
+                inv_speed: (1.0 / v) as f32,
+            });
         }
     }
     for (p, (&(x, y), &reach)) in robot.pairs.iter().zip(&robot.pair_reach).enumerate() {

@@ -659,3 +659,48 @@ fn a_scene_too_large_for_f32_is_checked_by_the_scalar_check_alone() {
     }
     assert!(agree >= 36, "{agree} of 40 agree");
 }
+
+#[test]
+fn a_motion_to_a_state_in_collision_is_refused_whether_or_not_the_world_checks_its_end() {
+    let w = panda(table_and_shelf());
+    assert!(
+        w.motion_checks_end()
+            && !w.clone().with_collision_model(CollisionModel::Shapes).motion_checks_end()
+    );
+    let bounds = w.bounds().unwrap();
+    let mut rng = Rng::seed_from_u64(13);
+    let (mut refused, mut short) = (0, 0);
+    for model in [CollisionModel::Spheres, CollisionModel::Shapes] {
+        let w = w.clone().with_collision_model(model);
+        let p =
+            Problem::new(bounds.clone(), w.clone(), READY.to_vec(), READY.to_vec(), 0.002).unwrap();
+        let mut s = vec![0.0; 7];
+        for _ in 0..200 {
+            let q: Vec<f64> = bounds
+                .lo()
+                .iter()
+                .zip(bounds.hi())
+                .map(|(l, h)| rng.uniform_range(*l, *h))
+                .collect();
+            if w.is_valid(&q) {
+                continue;
+            }
+            assert!(!p.motion_valid(&READY, &q, &mut s, &mut 0), "{model:?}: a motion into {q:?}");
+            // A step too short for any state between: its end alone decides.
+            let near: Vec<f64> = q.iter().zip(&READY).map(|(x, r)| x + 1e-9 * (r - x)).collect();
+            if !w.is_valid(&near) {
+                assert!(
+                    !p.motion_valid(&q, &near, &mut s, &mut 0),
+                    "{model:?}: a step into {near:?}"
+                );
+                short += 1;
+            }
+            refused += 1;
+        }
+        // Outside the problem's bounds.
+        let mut out = READY.to_vec();
+        out[0] = bounds.hi()[0] + 0.1;
+        assert!(!p.motion_valid(&READY, &out, &mut s, &mut 0));
+    }
+    assert!(refused > 100 && short > 100, "{refused} refused, {short} short");
+}

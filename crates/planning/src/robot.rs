@@ -83,8 +83,6 @@ pub struct Scene {
     pub(crate) tree: Vec<Node>,
     /// The obstacles' indices in the tree's leaf order.
     pub(crate) order: Vec<usize>,
-    /// The obstacles' world boxes as plain arrays (m): lower x, y, z, upper x, y, z.
-    pub(crate) boxes: [Vec<f64>; 6],
 }
 
 /// Builds the tree node over `order[start..end]` (split at the median of the longer axis of
@@ -154,9 +152,6 @@ impl Scene {
         let hi = Vector3::new(extreme(DVec3::X), extreme(DVec3::Y), extreme(DVec3::Z));
         let exact_box = matches!(solid.solid, Solid::Box { .. })
             && pose.rotation.matrix() == &linkwork_geometry::Matrix3::identity();
-        for (column, x) in self.boxes.iter_mut().zip(lo.iter().chain(hi.iter())) {
-            column.push(*x);
-        }
         self.obstacles.push(Obstacle {
             name,
             solid,

@@ -61,13 +61,9 @@ pub(crate) struct Work {
     /// The state last placed by [`place`], if any.
     state_placed: Vec<f64>,
     placed: bool,
-    /// The batched checks' buffers (with a [`LaneModel`]), the items a motion's broad phase
-    /// kept, and the bounding-sphere centres at the motion's end.
+    /// The batched checks' buffers (with a [`LaneModel`]), and the items a motion checks.
     pub(super) lanes: Option<LaneWork>,
     pub(super) items: Vec<Item>,
-    pub(super) bound_end: Vec<Vector3<f64>>,
-    /// Per obstacle, whether a motion's broad phase keeps it for a link.
-    pub(super) keep: Vec<bool>,
 }
 
 impl Work {
@@ -97,8 +93,6 @@ impl Work {
             placed: false,
             lanes: lanes.map(|l| LaneWork::new(l, robot.active.len())),
             items: Vec::new(),
-            bound_end: Vec::with_capacity(robot.links.len()),
-            keep: Vec::new(),
         }
     }
 }

@@ -149,7 +149,8 @@ enum Shape {
     /// Radius and half length, along z.
     Cylinder(f32, f32),
     Capsule(f32, f32),
-    /// Only its world box (a lower bound of the distance): convex hulls.
+    /// Only its world box: the distance for a box with the world's axes, a lower bound of it
+    /// for a convex hull.
     WorldBox,
 }
 
@@ -283,7 +284,8 @@ impl LaneModel {
                 Obstacle {
                     r: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     t: f32s(o.inverse.translation.as_slice()),
-                    shape: shape_of(&o.solid),
+                    // A box with the world's axes: its world box's distance, no change of frame.
+                    shape: if o.exact_box { Shape::WorldBox } else { shape_of(&o.solid) },
                     lo: f32s(o.lo.as_slice()),
                     hi: f32s(o.hi.as_slice()),
                 }
@@ -472,10 +474,17 @@ impl WithSimd for Batch<'_> {
             let w = item.inv_speed;
             // `!(x > y)`: NaN is never beyond. No early exit: a branch-free reduction.
             let (mut near, mut far) = (false, true);
-            for j in 0..LANES {
-                let beyond = (lower[j] - m) * w;
-                near |= !(beyond > radius[j]);
-                far &= beyond > cap[j];
+            if w > 0.0 {
+                for j in 0..LANES {
+                    let beyond = (lower[j] - m) * w;
+                    near |= !(beyond > radius[j]);
+                    far &= beyond > cap[j];
+                }
+            } else {
+                // Not moving: as here all along the motion (no need to test it again).
+                for l in lower {
+                    near |= !(l > m);
+                }
             }
             work.far[index] = far;
             if !near {
@@ -484,7 +493,8 @@ impl WithSimd for Batch<'_> {
             let d = if item.pair {
                 place(lanes, work, k);
                 place(lanes, work, other);
-                let limit: Lane = build!(LANES, |j| radius[j] / w + m);
+                let limit: Lane =
+                    if w > 0.0 { build!(LANES, |j| radius[j] / w + m) } else { splat(m) };
                 pair_distance(lanes, work, k, other, limit)
             } else {
                 place(lanes, work, k);
@@ -510,8 +520,10 @@ impl WithSimd for Batch<'_> {
                     break;
                 }
             }
-            let r: Lane = build!(LANES, |j| (d[j] - m) * w);
-            radius = min(radius, r);
+            if w > 0.0 {
+                let r: Lane = build!(LANES, |j| (d[j] - m) * w);
+                radius = min(radius, r);
+            }
         }
         work.radius = radius;
         for (u, r) in unsure.iter_mut().zip(radius) {

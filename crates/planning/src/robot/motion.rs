@@ -4,10 +4,9 @@
 //! the whole motion.
 
 use super::RobotWorld;
-use super::check::{Hit, MARGIN, Work, evaluate, place, set_speeds};
+use super::check::{Hit, Work, evaluate, set_speeds};
 use super::lanes::{Item, LANES, LaneModel};
 use crate::space::StateValidity;
-use linkwork_geometry::Vector3;
 
 /// The motion from `a` to `b` as the dense check at `step` sees it: the states
 /// `a + i/n (b − a)`, `n = ⌈|b − a| / step⌉`, are checked coarse to fine, and a checked state
@@ -57,16 +56,8 @@ pub(crate) fn motion(
         && world.batched()
         && work.lanes.is_some()
     {
-        // Both ends placed for the broad phase, and checked in the first batch.
-        if place(world, work, b).is_err() {
-            return false;
-        }
-        let mut bound_end = std::mem::take(&mut work.bound_end);
-        bound_end.clear();
-        bound_end.extend_from_slice(&work.bound);
-        let placed = place(world, work, a);
-        work.bound_end = bound_end;
-        if placed.is_err() {
+        // Both ends within the limits (so is the motion), and checked in the first batch.
+        if !within_limits(world, a) || !within_limits(world, b) {
             return false;
         }
         motion_items(world, work);
@@ -161,65 +152,27 @@ fn state_at(
     result
 }
 
-/// The motion's broad phase into `work.items`: the link–obstacle items and checked pairs whose
-/// clearance can reach 0 somewhere on the motion. An item's clearance is at least `ℓ_a − v t`
-/// and `ℓ_b − v (1 − t)` (`ℓ`: its bounding spheres' distance at the ends, `v`: its global
-/// clearance speed), so it stays above `(ℓ_a + ℓ_b − v) / 2` all along; an item that does not
-/// move (`v = 0`) keeps the clearance it has at the ends, which are checked.
+/// Whether every planned joint of `q` is within its limits (NaN is not).
+fn within_limits(world: &RobotWorld, q: &[f64]) -> bool {
+    world.robot.active.iter().zip(q).all(|(a, x)| a.lower <= *x && *x <= a.upper)
+}
+
+/// Every link–obstacle item and checked pair into `work.items`, with the inverse of its
+/// clearance speed along the motion (0 for an item that does not move: its clearance is the
+/// same all along). The first batch of [`raked`] keeps those that come near.
 fn motion_items(world: &RobotWorld, work: &mut Work) {
     let robot = &*world.robot;
-    let Work { items, keep, bound, bound_end, link_speed, pair_speed, .. } = work;
+    let Work { items, link_speed, pair_speed, .. } = work;
     items.clear();
-    for (k, link) in robot.links.iter().enumerate() {
-        let v = link_speed.get(k).map_or(0.0, |s| s.v);
-        let (Some(ca), Some(cb)) = (bound.get(k), bound_end.get(k)) else { continue };
-        if v.is_nan() || v <= 0.0 {
-            continue;
-        }
-        // `ℓ_a + ℓ_b − v ≤ 2 MARGIN`, over the obstacles' boxes as plain arrays (vectorised).
-        let reach = v + 2.0 * MARGIN + 2.0 * link.bound.1;
-        let [lx, ly, lz, hx, hy, hz] = &world.scene.boxes;
-        let n = lx.len().min(ly.len()).min(lz.len()).min(hx.len()).min(hy.len()).min(hz.len());
-        let (lx, ly, lz, hx, hy, hz) = (&lx[..n], &ly[..n], &lz[..n], &hx[..n], &hy[..n], &hz[..n]);
-        keep.clear();
-        keep.resize(n, false);
-        for o in 0..n {
-            let d2 = |p: &Vector3<f64>| {
-                let dx = (lx[o] - p.x).max(p.x - hx[o]).max(0.0);
-                let dy = (ly[o] - p.y).max(p.y - hy[o]).max(0.0);
-                let dz = (lz[o] - p.z).max(p.z - hz[o]).max(0.0);
-                dx * dx + dy * dy + dz * dz
-            };
-            let (da, db) = (d2(ca), d2(cb));
-            // Each root is at most `reach` when their sum is: most items stop at the squares.
-            keep[o] = da <= reach * reach && db <= reach * reach && da.sqrt() + db.sqrt() <= reach;
-        }
-        for (o, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
-            items.push(Item {
-                link: k as u32,
-                other: o as u32,
-                pair: false,
-                inv_speed: (1.0 / v) as f32,
-            });
-        }
+    let inverse = |v: f64| if v > 0.0 { (1.0 / v) as f32 } else { 0.0 };
+    let nobs = world.scene.len() as u32;
+    for (k, speed) in link_speed.iter().enumerate().take(robot.links.len()) {
+        let inv_speed = inverse(speed.v);
+        items.extend((0..nobs).map(|o| Item { link: k as u32, other: o, pair: false, inv_speed }));
     }
-    for (p, (&(x, y), &reach)) in robot.pairs.iter().zip(&robot.pair_reach).enumerate() {
-        let v = pair_speed.get(p).map_or(0.0, |s| s.v);
-        let (Some(ax), Some(ay), Some(bx), Some(by)) =
-            (bound.get(x), bound.get(y), bound_end.get(x), bound_end.get(y))
-        else {
-            continue;
-        };
-        let la = (ax - ay).norm() - reach;
-        let lb = (bx - by).norm() - reach;
-        if v > 0.0 && la + lb - v <= 2.0 * MARGIN {
-            items.push(Item {
-                link: x as u32,
-                other: y as u32,
-                pair: true,
-                inv_speed: (1.0 / v) as f32,
-            });
-        }
+    for (&(x, y), speed) in robot.pairs.iter().zip(pair_speed.iter()) {
+        let inv_speed = inverse(speed.v);
+        items.push(Item { link: x as u32, other: y as u32, pair: true, inv_speed });
     }
 }
 

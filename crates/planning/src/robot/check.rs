@@ -7,7 +7,9 @@ use linkwork_geometry::Vector3;
 use linkwork_kinematics::{Data, forward_kinematics};
 
 use super::lanes::{Item, LaneModel, LaneWork};
-pub(crate) use super::speed::{Speed, link_speed_here, pair_speed_here, set_speeds};
+pub(crate) use super::speed::{
+    Speed, grow_speeds, link_speed_here, pair_speed_here, set_global_speeds, set_speeds,
+};
 use super::{CollisionModel, Robot, RobotWorld};
 use crate::space::StateValidity;
 
@@ -52,6 +54,8 @@ pub(crate) struct Work {
     /// direction), valid when `axes_stamp == now`.
     pub(super) axes: Vec<(Vector3<f64>, Vector3<f64>)>,
     pub(super) axes_stamp: u64,
+    /// Whether the motion's speeds have their growth terms (see [`set_speeds`]).
+    pub(super) grown: bool,
     pub(super) queue: Vec<[f64; 4]>,
     pub(super) state: Vec<f64>,
     /// The item (see [`evaluate`]) that hit or limited the clearance last.
@@ -83,6 +87,7 @@ impl Work {
             growth: vec![0.0; robot.links.len() * robot.active.len()],
             axes: vec![(Vector3::zeros(), Vector3::zeros()); robot.active.len()],
             axes_stamp: 0,
+            grown: false,
             queue: Vec::new(),
             state: vec![0.0; robot.active.len()],
             hint: usize::MAX,

@@ -46,9 +46,10 @@ const MAX_SCALE: f64 = 1e4;
 const MAX_ANGLE: f64 = 1e6;
 
 /// `θ` reduced to `[−π, π]` (rad), in f64.
+#[inline]
 fn reduce(theta: f64) -> f64 {
-    use std::f64::consts::TAU;
-    theta - (theta / TAU).round() * TAU
+    use std::f64::consts::{PI, TAU};
+    if (-PI..=PI).contains(&theta) { theta } else { theta - (theta / TAU).round() * TAU }
 }
 
 #[inline(always)]

@@ -4,7 +4,7 @@
 //! the whole motion.
 
 use super::RobotWorld;
-use super::check::{Hit, Work, evaluate, set_speeds};
+use super::check::{Hit, Work, evaluate, grow_speeds, set_global_speeds, set_speeds};
 use super::lanes::{Item, LANES, LaneModel};
 use crate::space::StateValidity;
 
@@ -47,7 +47,6 @@ pub(crate) fn motion(
     let n = segments as u64;
     let mut work = world.work.borrow_mut();
     let work = &mut *work;
-    set_speeds(robot, work, a, b);
     let nf = n as f64;
     work.queue.clear();
     // `a` is taken as valid by the dense check; a shortcut may start between the checked
@@ -60,10 +59,13 @@ pub(crate) fn motion(
         if !within_limits(world, a) || !within_limits(world, b) {
             return false;
         }
+        // The growth terms only if a state goes to the scalar check (see `state_at`).
+        set_global_speeds(robot, work, a, b);
         motion_items(world, work);
         work.queue.push([0.0, -1.0, 1.0, -1.0]);
         return raked(world, lanes, work, a, b, nf, checks);
     }
+    set_speeds(robot, work, a, b);
     // `b` first: the problem has just placed it.
     *checks += 1;
     let Ok(rb) = evaluate(world, work, b, true, 1.0) else { return false };
@@ -142,6 +144,9 @@ fn state_at(
     cap: f64,
     checks: &mut u64,
 ) -> Result<f64, Hit> {
+    if !work.grown {
+        grow_speeds(&world.robot, work);
+    }
     let mut state = std::mem::take(&mut work.state);
     for ((s, x), y) in state.iter_mut().zip(a).zip(b) {
         *s = x + t * (y - x);

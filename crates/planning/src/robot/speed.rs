@@ -149,6 +149,13 @@ pub(crate) fn rates(robot: &mut Robot) {
 /// `dist(p, axis_i)` changes only with the joints between axis i and the link, at most by
 /// `W_ki = Σ_{j after i} rate_kj |Δq_j|` per unit of t: hence `b_k = Σ_i |Δq_i| W_ki`.
 pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
+    set_global_speeds(robot, work, a, b);
+    grow_speeds(robot, work);
+}
+
+/// The global speeds `v` alone (the batched check's), with `b = 0` until [`grow_speeds`]:
+/// `work.grown` tells.
+pub(crate) fn set_global_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
     let dim = robot.active.len();
     let nl = robot.links.len();
     work.link_speed.resize(nl, Speed::default());
@@ -159,37 +166,52 @@ pub(crate) fn set_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[f64]) {
     work.local.resize(nl * dim, 0.0);
     work.local_stamp.iter_mut().for_each(|s| *s = 0);
     work.axes_stamp = 0;
+    work.grown = false;
+    let Work { step, link_speed, pair_speed, .. } = work;
+    for (k, speed) in link_speed.iter_mut().enumerate().take(nl) {
+        let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
+        let v = rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum();
+        *speed = Speed { v, a: 0.0, b: 0.0 };
+    }
+    for (p, speed) in pair_speed.iter_mut().enumerate().take(robot.pairs.len()) {
+        let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
+        let v = rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum();
+        *speed = Speed { v, a: 0.0, b: 0.0 };
+    }
+}
+
+/// The growth terms `b` of the motion whose global speeds are set (see [`set_speeds`]).
+pub(crate) fn grow_speeds(robot: &Robot, work: &mut Work) {
+    let dim = robot.active.len();
+    let nl = robot.links.len();
     // `growth[k·dim + i] = |Δq_i| W_ki` (0 for the joints that do not move link k).
     let Work { step, growth, link_speed, pair_speed, .. } = work;
     growth.clear();
     growth.resize(nl * dim, 0.0);
-    for k in 0..nl {
+    for (k, speed) in link_speed.iter_mut().enumerate().take(nl) {
         let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
         let chain = robot.link_chain.get(k).map_or(&[][..], Vec::as_slice);
         // From the link up to the root: the joints after each one are those already passed.
         let mut after = 0.0;
         for &i in chain.iter().rev() {
             let revolute = !matches!(robot.active[i].kind, JointKind::Prismatic(_));
-            growth[k * dim + i] = if revolute { step[i] * after } else { 0.0 };
-            after += rates[i] * step[i];
+            let (r, d) =
+                (rates.get(i).copied().unwrap_or(0.0), step.get(i).copied().unwrap_or(0.0));
+            growth[k * dim + i] = if revolute { d * after } else { 0.0 };
+            after += r * d;
         }
-        link_speed[k] = Speed {
-            v: rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum(),
-            a: 0.0,
-            b: growth[k * dim..(k + 1) * dim].iter().sum(),
-        };
+        speed.b = growth[k * dim..(k + 1) * dim].iter().sum();
     }
-    for (p, &(la, lb)) in robot.pairs.iter().enumerate() {
+    for (p, (&(la, lb), speed)) in robot.pairs.iter().zip(pair_speed.iter_mut()).enumerate() {
         let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
-        let mut speed = Speed::default();
+        speed.b = 0.0;
         for (i, r) in rates.iter().enumerate() {
             if *r > 0.0 {
-                speed.v += r * step[i];
                 speed.b += growth[la * dim + i] + growth[lb * dim + i];
             }
         }
-        pair_speed[p] = speed;
     }
+    work.grown = true;
 }
 
 /// Link `k`'s speed at the state placed: its motion's `v` and `b`, and `a` from the distances

@@ -12,7 +12,9 @@
 //! proves free — the distance to the obstacles at a checked state, against a bound on how far
 //! any point of a link can move along the motion from there (its distances to the joint axes at
 //! that state, and how fast the joints in between can change them) — so a long free motion
-//! costs a few checks, and the answer is always the dense check's.
+//! costs a few checks, and the answer is always the dense check's. The sphere model checks a
+//! motion's states 8 at a time in f32 lanes (SIMD chosen at run time), handing the few states
+//! within the f32 error bound of contact to the scalar f64 check.
 
 mod acm;
 mod check;

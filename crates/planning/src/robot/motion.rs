@@ -208,6 +208,12 @@ fn raked(
             let start = count;
             // `r0 < 0`: the start itself is not checked yet (the motion's `a`).
             let open = r0 < 0.0;
+            // (Only the motion's first interval has unchecked ends, and it comes alone; an
+            // interval whose ends would not fit waits for the next batch.)
+            if count + usize::from(open) + usize::from(r1 < 0.0) > LANES {
+                head -= 1;
+                break;
+            }
             if open {
                 ts[count] = t0;
                 count += 1;

@@ -37,6 +37,17 @@ fn hand(world: &RobotWorld, q: &[f64]) -> Vector3<f64> {
     model.frame_pose_at(&world.configuration(q).unwrap(), frame).translation
 }
 
+/// A state about the ready pose: each joint within `scale` of the way to its limits.
+fn near_ready(bounds: &AxisBox, rng: &mut Rng, scale: f64) -> Vec<f64> {
+    bounds
+        .lo()
+        .iter()
+        .zip(bounds.hi())
+        .zip(&READY)
+        .map(|((l, h), r)| (r + scale * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
+        .collect()
+}
+
 /// A table in front of the robot and a shelf on it.
 fn table_and_shelf() -> Scene {
     Scene::new()
@@ -169,6 +180,44 @@ fn spheres_cover_the_links_and_agree_with_the_shapes_on_99_percent_of_states() {
     assert!(both_free > 300 && both_hit > 300, "{both_free} free, {both_hit} colliding");
 }
 
+/// Motions checked by a world's batched check and by the dense one.
+#[derive(Default)]
+struct Tally {
+    free: usize,
+    blocked: usize,
+    /// Free for the dense check, refused by the batched one (a motion grazing an obstacle).
+    stricter: usize,
+    /// The states each checked.
+    fast: u64,
+    slow: u64,
+}
+
+impl Tally {
+    /// The motion from `a` to `b` (when both are free in `w`) by both problems: the batched
+    /// check never accepts what the dense one refuses.
+    fn compare(
+        &mut self,
+        w: &RobotWorld,
+        (batched, dense): (&Problem<RobotWorld>, &Problem<Discretized<RobotWorld>>),
+        a: &[f64],
+        b: &[f64],
+    ) {
+        if !w.is_valid(a) || !w.is_valid(b) {
+            return;
+        }
+        let mut s = vec![0.0; a.len()];
+        let x = batched.motion_valid(a, b, &mut s, &mut self.fast);
+        let y = dense.motion_valid(a, b, &mut s, &mut self.slow);
+        assert!(
+            y || !x,
+            "{:?}: batched accepts, dense refuses {a:?} to {b:?}",
+            w.collision_model()
+        );
+        self.stricter += usize::from(y && !x);
+        if x { self.free += 1 } else { self.blocked += 1 }
+    }
+}
+
 #[test]
 fn batched_motions_never_accept_what_the_dense_check_refuses() {
     let mut rng = Rng::seed_from_u64(21);
@@ -181,33 +230,14 @@ fn batched_motions_never_accept_what_the_dense_check_refuses() {
             Problem::new(bounds.clone(), w.clone(), start.clone(), goal.clone(), 0.002).unwrap();
         let dense =
             Problem::new(bounds.clone(), Discretized(w.clone()), start, goal, 0.002).unwrap();
-        let (mut s, mut fast, mut slow) = (vec![0.0; 7], 0u64, 0u64);
-        let (mut free, mut blocked) = (0, 0);
-        let (mut tried, mut stricter) = (0, 0);
-        while free + blocked < 150 {
-            let mut pick = |scale: f64| -> Vec<f64> {
-                bounds
-                    .lo()
-                    .iter()
-                    .zip(bounds.hi())
-                    .zip(&READY)
-                    .map(|((l, h), r)| (r + scale * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
-                    .collect()
-            };
-            let a = pick(0.6);
-            let b = pick(0.6);
+        let (mut tally, mut tried) = (Tally::default(), 0);
+        while tally.free + tally.blocked < 150 {
+            let a = near_ready(&bounds, &mut rng, 0.6);
+            let b = near_ready(&bounds, &mut rng, 0.6);
             tried += 1;
-            if !w.is_valid(&a) || !w.is_valid(&b) {
-                continue;
-            }
-            let x = batched.motion_valid(&a, &b, &mut s, &mut fast);
-            let y = dense.motion_valid(&a, &b, &mut s, &mut slow);
-            // Never accepting what the dense check refuses; refusing what it accepts only for
-            // a motion that grazes an obstacle.
-            assert!(y || !x, "{model:?}: batched accepts, dense refuses {a:?} to {b:?}");
-            stricter += usize::from(y && !x);
-            if x { free += 1 } else { blocked += 1 }
+            tally.compare(&w, (&batched, &dense), &a, &b);
         }
+        let Tally { free, blocked, stricter, fast, slow } = tally;
         assert!(free > 20 && blocked > 20, "{model:?}: {free} free, {blocked} blocked of {tried}");
         assert!(stricter * 20 <= free + blocked, "{model:?}: {stricter} grazing motions refused");
         // The certificate saves most of the states of the free motions.
@@ -534,15 +564,7 @@ fn lane_distances_agree_with_f64_within_their_error_bound_and_never_call_a_touch
     let bounds = world.bounds().unwrap();
     let mut rng = Rng::seed_from_u64(5);
     // About the ready pose, where most states are free and some touch.
-    let mut sample = || -> Vec<f64> {
-        bounds
-            .lo()
-            .iter()
-            .zip(bounds.hi())
-            .zip(&READY)
-            .map(|((l, h), r)| (r + 0.35 * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
-            .collect()
-    };
+    let mut sample = || near_ready(&bounds, &mut rng, 0.35);
     let ts: Vec<f64> = (0..lanes::LANES).map(|j| j as f64 / 7.0).collect();
     let caps = vec![1e30; lanes::LANES];
     let (mut compared, mut largest, mut touching, mut hits) = (0, 0.0f64, 0, 0);
@@ -610,31 +632,15 @@ fn batched_motions_with_every_obstacle_kind_and_many_obstacles_never_accept_what
         Problem::new(bounds.clone(), w.clone(), home.clone(), home.clone(), 0.002).unwrap();
     let dense =
         Problem::new(bounds.clone(), Discretized(w.clone()), home.clone(), home, 0.002).unwrap();
-    let (mut s, mut fast, mut slow) = (vec![0.0; 7], 0u64, 0u64);
-    let (mut free, mut blocked, mut stricter) = (0, 0, 0);
+    let mut tally = Tally::default();
     for _ in 0..20_000 {
-        if free + blocked >= 120 {
+        if tally.free + tally.blocked >= 120 {
             break;
         }
-        let mut pick = || -> Vec<f64> {
-            bounds
-                .lo()
-                .iter()
-                .zip(bounds.hi())
-                .zip(&READY)
-                .map(|((l, h), r)| (r + 0.5 * rng.uniform_range(l - r, h - r)).clamp(*l, *h))
-                .collect()
-        };
-        let (a, b) = (pick(), pick());
-        if !w.is_valid(&a) || !w.is_valid(&b) {
-            continue;
-        }
-        let x = batched.motion_valid(&a, &b, &mut s, &mut fast);
-        let y = dense.motion_valid(&a, &b, &mut s, &mut slow);
-        assert!(y || !x, "batched accepts, dense refuses {a:?} to {b:?}");
-        stricter += usize::from(y && !x);
-        if x { free += 1 } else { blocked += 1 }
+        let (a, b) = (near_ready(&bounds, &mut rng, 0.5), near_ready(&bounds, &mut rng, 0.5));
+        tally.compare(&w, (&batched, &dense), &a, &b);
     }
+    let Tally { free, blocked, stricter, .. } = tally;
     assert!(free > 10 && blocked > 10, "{free} free, {blocked} blocked");
     assert!(stricter * 10 <= free + blocked, "{stricter} grazing motions refused");
 }

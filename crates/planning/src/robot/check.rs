@@ -68,6 +68,8 @@ pub(crate) struct Work {
     /// The batched checks' buffers (with a [`LaneModel`]), and the items a motion checks.
     pub(super) lanes: Option<LaneWork>,
     pub(super) items: Vec<Item>,
+    /// The item that touched in the last batched motion, tested first in the next.
+    pub(super) hint_item: Option<Item>,
 }
 
 impl Work {
@@ -98,6 +100,7 @@ impl Work {
             placed: false,
             lanes: lanes.map(|l| LaneWork::new(l, robot.active.len())),
             items: Vec::new(),
+            hint_item: None,
         }
     }
 }

@@ -367,6 +367,8 @@ pub(crate) struct LaneWork {
     /// Out: the first state found to touch for certain (an item's distance below `−M`); the
     /// batch stops there.
     pub(crate) hit: Option<usize>,
+    /// Out, with `hit`: the index of the item that touches.
+    pub(crate) hit_item: usize,
     /// Out, per item: whether it is apart within every state's cap (so, when the caps cover
     /// the motion, all along it).
     pub(crate) far: Vec<bool>,
@@ -389,6 +391,7 @@ impl LaneWork {
             unsure: [false; LANES],
             aborted: None,
             hit: None,
+            hit_item: 0,
             far: Vec::new(),
             near_a: Vec::with_capacity(most),
             near_b: Vec::with_capacity(most),
@@ -512,6 +515,7 @@ impl WithSimd for Batch<'_> {
                 let n = stop.unwrap_or(LANES);
                 if touch && let Some(j) = d[..n].iter().position(|x| *x < -m) {
                     work.hit = Some(j);
+                    work.hit_item = index;
                     break;
                 }
                 if stop.is_some()

@@ -167,17 +167,39 @@ fn within_limits(world: &RobotWorld, q: &[f64]) -> bool {
 /// same all along). The first batch of [`raked`] keeps those that come near.
 fn motion_items(world: &RobotWorld, work: &mut Work) {
     let robot = &*world.robot;
-    let Work { items, link_speed, pair_speed, .. } = work;
+    let Work { items, link_speed, pair_speed, hint_item, .. } = work;
     items.clear();
     let inverse = |v: f64| if v > 0.0 { (1.0 / v) as f32 } else { 0.0 };
-    let nobs = world.scene.len() as u32;
-    for (k, speed) in link_speed.iter().enumerate().take(robot.links.len()) {
-        let inv_speed = inverse(speed.v);
-        items.extend((0..nobs).map(|o| Item { link: k as u32, other: o, pair: false, inv_speed }));
+    let link_w = |k: usize| inverse(link_speed.get(k).map_or(0.0, |s| s.v));
+    let pair_w = |p: usize| inverse(pair_speed.get(p).map_or(0.0, |s| s.v));
+    // The item that touched in the last motion first, at this motion's speed.
+    let hint = hint_item.take();
+    let hint_pair = hint.filter(|h| h.pair).and_then(|h| {
+        robot.pairs.iter().position(|&(x, y)| (x as u32, y as u32) == (h.link, h.other))
+    });
+    if let Some(h) = hint {
+        let inv_speed = match hint_pair {
+            Some(p) => pair_w(p),
+            None => link_w(h.link as usize),
+        };
+        if !h.pair || hint_pair.is_some() {
+            items.push(Item { inv_speed, ..h });
+        }
     }
-    for (&(x, y), speed) in robot.pairs.iter().zip(pair_speed.iter()) {
-        let inv_speed = inverse(speed.v);
-        items.push(Item { link: x as u32, other: y as u32, pair: true, inv_speed });
+    let first = items.first().copied();
+    let nobs = world.scene.len() as u32;
+    for k in 0..robot.links.len() {
+        let inv_speed = link_w(k);
+        let all = (0..nobs).map(|o| Item { link: k as u32, other: o, pair: false, inv_speed });
+        items.extend(
+            all.filter(|i| first.is_none_or(|f| f.pair || (f.link, f.other) != (i.link, i.other))),
+        );
+    }
+    for (p, &(x, y)) in robot.pairs.iter().enumerate() {
+        if hint_pair == Some(p) {
+            continue;
+        }
+        items.push(Item { link: x as u32, other: y as u32, pair: true, inv_speed: pair_w(p) });
     }
 }
 
@@ -263,6 +285,9 @@ fn raked(
             let ts = &ts[..count];
             super::lanes::check(lanes, lane_work, &work.items, a, b, ts, &caps[..count], stop);
             if lane_work.hit.is_some() {
+                // The next motion tests this item first (a blocked extension of a tree tends to
+                // meet the same obstacle again).
+                work.hint_item = work.items.get(lane_work.hit_item).copied();
                 return false;
             }
             let (lane_radius, unsure, aborted) =

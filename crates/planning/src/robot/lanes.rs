@@ -461,33 +461,36 @@ impl WithSimd for Batch<'_> {
                 continue;
             };
             // Bounding spheres first: an item that cannot limit any lane's radius is skipped.
-            let lower = if item.pair {
+            // Squared: `(ℓ − M) w > ρ` with `ℓ = |c − x| − R` is `|c − x|² > (R + M + ρ v)²`.
+            let (gap2, reach) = if item.pair {
                 let (Some(l2), Some(b2)) = (lanes.links.get(other), work.bound.get(other)) else {
                     unsure = [true; LANES];
                     continue;
                 };
-                let gap = norm3(sub(bk[0], b2[0]), sub(bk[1], b2[1]), sub(bk[2], b2[2]));
-                sub(gap, splat(link.bound_radius + l2.bound_radius))
+                let (dx, dy, dz) = (sub(bk[0], b2[0]), sub(bk[1], b2[1]), sub(bk[2], b2[2]));
+                let gap2 = add(add(mul(dx, dx), mul(dy, dy)), mul(dz, dz));
+                (gap2, link.bound_radius + l2.bound_radius + m)
             } else {
                 let Some(o) = lanes.obstacles.get(other) else {
                     unsure = [true; LANES];
                     continue;
                 };
-                sub(box_distance(&bk, &o.lo, &o.hi), splat(link.bound_radius))
+                (box_distance2(&bk, &o.lo, &o.hi), link.bound_radius + m)
             };
             let w = item.inv_speed;
             // `!(x > y)`: NaN is never beyond. No early exit: a branch-free reduction.
             let (mut near, mut far) = (false, true);
             if w > 0.0 {
+                let v = 1.0 / w;
                 for j in 0..LANES {
-                    let beyond = (lower[j] - m) * w;
-                    near |= !(beyond > radius[j]);
-                    far &= beyond > cap[j];
+                    let (to_radius, to_cap) = (reach + radius[j] * v, reach + cap[j] * v);
+                    near |= !(gap2[j] > to_radius * to_radius);
+                    far &= gap2[j] > to_cap * to_cap;
                 }
             } else {
                 // Not moving: as here all along the motion (no need to test it again).
-                for l in lower {
-                    near |= !(l > m);
+                for g in gap2 {
+                    near |= !(g > reach * reach);
                 }
             }
             work.far[index] = far;
@@ -616,6 +619,18 @@ fn place(lanes: &LaneModel, work: &mut LaneWork, k: usize) {
         *out = transform(r, t, c);
     }
     work.fresh[k] = true;
+}
+
+/// The squared distance from the points `p` to the box `[lo, hi]` (0 inside).
+#[inline(always)]
+fn box_distance2(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
+    let d: [Lane; 3] = build!(3, |a| {
+        build!(LANES, |j| {
+            let x = (lo[a] - p[a][j]).max(p[a][j] - hi[a]);
+            if x > 0.0 { x } else { 0.0 }
+        })
+    });
+    add(add(mul(d[0], d[0]), mul(d[1], d[1])), mul(d[2], d[2]))
 }
 
 /// The distance from the points `p` to the box `[lo, hi]` (0 inside).

@@ -714,10 +714,13 @@ fn near(
 ) {
     out.clear();
     for (i, (c, r)) in of.iter().zip(radii).enumerate() {
-        let gap = norm3(sub(c[0], centre[0]), sub(c[1], centre[1]), sub(c[2], centre[2]));
+        let (dx, dy, dz) = (sub(c[0], centre[0]), sub(c[1], centre[1]), sub(c[2], centre[2]));
+        let gap2 = add(add(mul(dx, dx), mul(dy, dy)), mul(dz, dz));
         let mut close = false;
         for j in 0..LANES {
-            close |= !(gap[j] - (r + reach) > limit[j]);
+            // `gap − (r + reach) > limit`, squared (`limit ≥ 0`).
+            let to = r + reach + limit[j];
+            close |= !(gap2[j] > to * to);
         }
         if close {
             out.push(i);

@@ -13,7 +13,9 @@ use crate::space::StateValidity;
 /// certifies the states within its free radius. The sphere model checks [`LANES`] states at a
 /// time ([`raked`]: both ends and the grid points between, spread evenly, then the gaps the
 /// radii leave), the shapes model one at a time ([`bisected`]: `b`, `a`, then midpoints).
-/// Stricter than the dense check in two cases: an `a` in collision is refused, and so is a
+/// Stricter than the dense check in two cases: an `a` in collision is refused (unless only a
+/// link that no planned joint moves touches: then every state does, and no problem with a valid
+/// start has such a link in collision), and so is a
 /// motion whose certificates leave a gap shorter than an eighth of a step between two checked
 /// states (it grazes an obstacle) — every accepted motion is certified free as a whole.
 pub(crate) fn motion(
@@ -164,7 +166,8 @@ fn within_limits(world: &RobotWorld, q: &[f64]) -> bool {
 
 /// Every link–obstacle item and checked pair into `work.items`, with the inverse of its
 /// clearance speed along the motion (0 for an item that does not move: its clearance is the
-/// same all along). The first batch of [`raked`] keeps those that come near.
+/// same all along; the links no planned joint moves are left out: they are as at `a` in every
+/// state). The first batch of [`raked`] keeps those that come near.
 fn motion_items(world: &RobotWorld, work: &mut Work) {
     let robot = &*world.robot;
     let Work { items, link_speed, pair_speed, hint_item, .. } = work;
@@ -189,6 +192,10 @@ fn motion_items(world: &RobotWorld, work: &mut Work) {
     let first = items.first().copied();
     let nobs = world.scene.len() as u32;
     for k in 0..robot.links.len() {
+        // A link no planned joint moves is where it is in every state: as at `a`.
+        if robot.link_chain.get(k).is_none_or(Vec::is_empty) {
+            continue;
+        }
         let inv_speed = link_w(k);
         let all = (0..nobs).map(|o| Item { link: k as u32, other: o, pair: false, inv_speed });
         items.extend(

@@ -636,13 +636,7 @@ fn box_distance2(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
 /// The distance from the points `p` to the box `[lo, hi]` (0 inside).
 #[inline(always)]
 fn box_distance(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
-    let d: [Lane; 3] = build!(3, |a| {
-        build!(LANES, |j| {
-            let x = (lo[a] - p[a][j]).max(p[a][j] - hi[a]);
-            if x > 0.0 { x } else { 0.0 }
-        })
-    });
-    norm3(d[0], d[1], d[2])
+    sqrt(box_distance2(p, lo, hi))
 }
 
 /// The smallest distance of link `k`'s spheres to obstacle `o` (negative when they overlap).

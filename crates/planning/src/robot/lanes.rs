@@ -505,7 +505,9 @@ impl WithSimd for Batch<'_> {
                 pair_distance(lanes, work, k, other, limit)
             } else {
                 place(lanes, work, k);
-                obstacle_distance(lanes, work, k, other)
+                let limit: Lane =
+                    if w > 0.0 { build!(LANES, |j| radius[j] / w + m) } else { splat(m) };
+                obstacle_distance(lanes, work, k, other, limit)
             };
             let (mut close, mut touch) = (false, false);
             for j in 0..LANES {
@@ -633,21 +635,29 @@ fn box_distance2(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
     add(add(mul(d[0], d[0]), mul(d[1], d[1])), mul(d[2], d[2]))
 }
 
-/// The distance from the points `p` to the box `[lo, hi]` (0 inside).
+/// The smallest distance of link `k`'s spheres to obstacle `o` (negative when they overlap);
+/// spheres of a box with the world's axes farther than `limit` (per lane) in every lane are
+/// left out (∞ when all are: every sphere is then beyond `limit`).
 #[inline(always)]
-fn box_distance(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
-    sqrt(box_distance2(p, lo, hi))
-}
-
-/// The smallest distance of link `k`'s spheres to obstacle `o` (negative when they overlap).
-#[inline(always)]
-fn obstacle_distance(lanes: &LaneModel, work: &LaneWork, k: usize, o: usize) -> Lane {
+fn obstacle_distance(lanes: &LaneModel, work: &LaneWork, k: usize, o: usize, limit: Lane) -> Lane {
     let link = &lanes.links[k];
     let ob = &lanes.obstacles[o];
     let mut d = splat(f32::INFINITY);
     for (c, r) in work.centres[k].iter().zip(&link.radii) {
         let this = match ob.shape {
-            Shape::WorldBox => box_distance(c, &ob.lo, &ob.hi),
+            Shape::WorldBox => {
+                // A sphere farther than `limit` in every lane cannot matter: no root for it.
+                let d2 = box_distance2(c, &ob.lo, &ob.hi);
+                let mut close = false;
+                for j in 0..LANES {
+                    let to = r + limit[j];
+                    close |= !(d2[j] > to * to);
+                }
+                if !close {
+                    continue;
+                }
+                sqrt(d2)
+            }
             shape => {
                 let local: [Lane; 3] = build!(3, |row| {
                     let (r0, r1, r2) = (ob.r[3 * row], ob.r[3 * row + 1], ob.r[3 * row + 2]);

@@ -65,7 +65,7 @@ pub(crate) fn motion(
         set_global_speeds(robot, work, a, b);
         motion_items(world, work);
         work.queue.push([0.0, -1.0, 1.0, -1.0]);
-        return raked(world, lanes, work, a, b, nf, checks);
+        return raked(Segment { world, a, b, nf }, lanes, work, checks);
     }
     set_speeds(robot, work, a, b);
     // `b` first: the problem has just placed it.
@@ -76,7 +76,17 @@ pub(crate) fn motion(
     }
     let Ok(ra) = evaluate(world, work, a, true, 1.0 - rb) else { return false };
     work.queue.push([0.0, ra, 1.0, rb]);
-    bisected(world, work, a, b, nf, checks)
+    bisected(Segment { world, a, b, nf }, work, checks)
+}
+
+/// The motion being checked: its world, its ends (len: the planned joints) and its number of
+/// steps `n` (as f64).
+#[derive(Clone, Copy)]
+struct Segment<'m> {
+    world: &'m RobotWorld,
+    a: &'m [f64],
+    b: &'m [f64],
+    nf: f64,
 }
 
 /// The grid points of the motion (`n = nf` steps) not yet certified in the interval
@@ -106,14 +116,8 @@ fn uncovered(&[t0, r0, t1, r1]: &[f64; 4], nf: f64) -> Result<Option<(u64, u64)>
 }
 
 /// The queue of [`motion`] one state at a time, the middle grid point of each interval first.
-fn bisected(
-    world: &RobotWorld,
-    work: &mut Work,
-    a: &[f64],
-    b: &[f64],
-    nf: f64,
-    checks: &mut u64,
-) -> bool {
+fn bisected(segment: Segment<'_>, work: &mut Work, checks: &mut u64) -> bool {
+    let nf = segment.nf;
     let mut head = 0;
     while head < work.queue.len() {
         let interval = work.queue[head];
@@ -125,7 +129,7 @@ fn bisected(
             Err(t) => t,
         };
         let [t0, r0, t1, r1] = interval;
-        match state_at(world, work, a, b, t, (t - t0).max(t1 - t), checks) {
+        match state_at(segment, work, t, (t - t0).max(t1 - t), checks) {
             Err(_) => return false,
             Ok(r) => {
                 work.queue.push([t0, r0, t, r]);
@@ -136,12 +140,10 @@ fn bisected(
     true
 }
 
-/// Checks the state at `t` of the motion from `a` to `b` with the scalar check.
+/// Checks the state at `t` of the motion with the scalar check (free radius at most `cap`).
 fn state_at(
-    world: &RobotWorld,
+    Segment { world, a, b, .. }: Segment<'_>,
     work: &mut Work,
-    a: &[f64],
-    b: &[f64],
     t: f64,
     cap: f64,
     checks: &mut u64,
@@ -213,15 +215,8 @@ fn motion_items(world: &RobotWorld, work: &mut Work) {
 /// The queue of [`motion`] [`LANES`] states at a time: the uncovered grid points of the
 /// pending intervals spread evenly over each, checked together by the batched check (a state
 /// it is unsure of, by the scalar one), each interval then split at its checked states.
-fn raked(
-    world: &RobotWorld,
-    lanes: &LaneModel,
-    work: &mut Work,
-    a: &[f64],
-    b: &[f64],
-    nf: f64,
-    checks: &mut u64,
-) -> bool {
+fn raked(segment: Segment<'_>, lanes: &LaneModel, work: &mut Work, checks: &mut u64) -> bool {
+    let Segment { a, b, nf, .. } = segment;
     let mut head = 0;
     let mut first = true;
     let mut ts = [0.0f64; LANES];
@@ -302,7 +297,7 @@ fn raked(
             if let Some(j) = aborted {
                 // The state an item came within the error bound of: it most likely touches.
                 *checks -= 1;
-                if state_at(world, work, a, b, ts[j], caps[j], checks).is_err() {
+                if state_at(segment, work, ts[j], caps[j], checks).is_err() {
                     return false;
                 }
                 *checks += 1;
@@ -322,7 +317,7 @@ fn raked(
                 if unsure[j] {
                     // The scalar check decides (counted once: the batch's count has it).
                     *checks -= 1;
-                    match state_at(world, work, a, b, ts[j], caps[j], checks) {
+                    match state_at(segment, work, ts[j], caps[j], checks) {
                         Ok(r) => radius[j] = r,
                         Err(_) => return false,
                     }

@@ -710,3 +710,54 @@ fn a_motion_to_a_state_in_collision_is_refused_whether_or_not_the_world_checks_i
     }
     assert!(refused > 100 && short > 100, "{refused} refused, {short} short");
 }
+
+#[test]
+fn degenerate_robots_no_planned_joint_and_a_long_chain_check_motions_without_panic() {
+    // No planned joint: states of length 0; every motion is its (free) end.
+    let none = RobotOptions {
+        joints: Some(Vec::new()),
+        allowed_states: Vec::new(),
+        self_collision: false,
+        ..options()
+    };
+    let w = RobotWorld::new(panda_model(), Scene::new(), none).unwrap();
+    assert_eq!(w.dimension(), 0);
+    assert!(w.is_valid(&[]) && w.motion_valid_at(&[], &[], 0.01, &mut 0) == Some(true));
+    assert!(w.motion_valid_at(&[0.0], &[], 0.01, &mut 0) == Some(false));
+    // A chain of 400 links (each 5 cm, a ball at its end): the lanes' error bound grows with
+    // the depth, states go to the scalar check, and the answers stay the dense check's.
+    let n = 400;
+    let mut urdf = String::from("<robot name=\"chain\"><link name=\"l0\"/>");
+    for i in 1..=n {
+        urdf += &format!(
+            "<link name=\"l{i}\"><collision><geometry><sphere radius=\"0.01\"/></geometry>\
+             </collision></link><joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/>\
+             <child link=\"l{i}\"/><origin xyz=\"0.05 0 0\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-0.05\" upper=\"0.05\" effort=\"1\" velocity=\"1\"/></joint>",
+            i - 1
+        );
+    }
+    urdf += "</robot>";
+    let model = read_urdf_str(&urdf, "chain.urdf", &UrdfOptions::default()).unwrap().model;
+    let scene = Scene::new().with_box("wall", [0.2, 0.2, 0.2], [5.0, 8.0, 0.0]).unwrap();
+    let options = RobotOptions { self_collision: false, ..RobotOptions::default() };
+    let w = RobotWorld::new(model, scene, options).unwrap();
+    let lanes = w.lanes.clone().expect("a 20 m chain fits f32");
+    assert!(lanes.margin > 1e-3, "the bound grows with the depth: {} m", lanes.margin);
+    let bounds = w.bounds().unwrap();
+    let zero = vec![0.0; n];
+    let batched =
+        Problem::new(bounds.clone(), w.clone(), zero.clone(), zero.clone(), 0.01).unwrap();
+    let dense =
+        Problem::new(bounds.clone(), Discretized(w.clone()), zero.clone(), zero, 0.01).unwrap();
+    let mut rng = Rng::seed_from_u64(2);
+    let mut tally = Tally::default();
+    for _ in 0..20 {
+        let pick = |rng: &mut Rng| -> Vec<f64> {
+            bounds.lo().iter().zip(bounds.hi()).map(|(l, h)| rng.uniform_range(*l, *h)).collect()
+        };
+        let (a, b) = (pick(&mut rng), pick(&mut rng));
+        tally.compare(&w, (&batched, &dense), &a, &b);
+    }
+    assert!(tally.free + tally.blocked > 0, "no motion compared");
+}

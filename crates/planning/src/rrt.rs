@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use linkwork_geometry::random::Rng;
 
 use crate::kdtree::KdTree;
-use crate::simplify::{checks_pieces, simplify_with};
+use crate::simplify::{Validated, checks_pieces, simplify_with};
 use crate::space::{Problem, StateValidity, distance, path_length};
 
 /// Options of a sampling planner.
@@ -92,12 +92,23 @@ impl Plan {
     /// `path` made this plan's if it passes the problem's dense re-check (its length filled
     /// in, and the raw length too if unset); otherwise no path, and the reason says so.
     pub(crate) fn checked<V: StateValidity>(
+        self,
+        problem: &Problem<V>,
+        path: Vec<Vec<f64>>,
+    ) -> Self {
+        self.checked_but(problem, path, &Validated::default())
+    }
+
+    /// [`checked`](Self::checked), but the motions in `validated` (checked whole already, at
+    /// the problem's resolution) are not checked a second time.
+    pub(crate) fn checked_but<V: StateValidity>(
         mut self,
         problem: &Problem<V>,
         mut path: Vec<Vec<f64>>,
+        validated: &Validated,
     ) -> Self {
         path.dedup();
-        if problem.path_valid(&path) {
+        if problem.path_valid_but(&path, |a, b| validated.contains(a, b)) {
             self.length = path_length(&path);
             if self.raw_length == 0.0 {
                 self.raw_length = self.length;
@@ -294,15 +305,18 @@ pub(crate) fn finish<V: StateValidity>(
         // them checked (see `simplify`).
         let pieces = checks_pieces(problem);
         let raw = if pieces { Vec::new() } else { path.clone() };
-        path = simplify_with(problem, path, rng, &mut plan.checks, pieces);
+        let mut validated = Validated::default();
+        path = simplify_with(problem, path, rng, &mut plan.checks, pieces, &mut validated);
         if !pieces {
-            let mut plan = plan.checked(problem, path);
+            let mut plan = plan.checked_but(problem, path, &validated);
             if plan.solved {
                 return plan;
             }
-            path = simplify_with(problem, raw, rng, &mut plan.checks, true);
-            return plan.checked(problem, path);
+            let mut validated = Validated::default();
+            path = simplify_with(problem, raw, rng, &mut plan.checks, true, &mut validated);
+            return plan.checked_but(problem, path, &validated);
         }
+        return plan.checked_but(problem, path, &validated);
     }
     // The dense re-check every returned path passes; a path that fails it is not returned.
     plan.checked(problem, path)

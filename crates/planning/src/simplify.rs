@@ -1,11 +1,44 @@
 //! Path shortcutting that never returns an invalid path: every new segment is checked at the
 //! problem's resolution before it replaces the stretch it shortcuts (the pieces of the segments
-//! it cuts too, for a world checked state by state), and the whole result is re-checked (OMPL's
-//! simplifier was seen returning a path through an obstacle).
+//! it cuts too, for a world checked state by state), and the result is re-checked — every
+//! segment the shortcutting did not check whole itself, the pieces of cut segments above all
+//! (OMPL's simplifier was seen returning a path through an obstacle).
 
 use linkwork_geometry::random::Rng;
 
 use crate::space::{Problem, StateValidity, distance};
+
+/// The motions the shortcutting found valid whole (their ends, bitwise): a re-check of the
+/// result need not check them a second time (the same check at the same resolution); the
+/// pieces of cut segments it did not check are checked there.
+#[derive(Debug, Default)]
+pub(crate) struct Validated(Vec<(Vec<f64>, Vec<f64>)>);
+
+impl Validated {
+    /// Whether the motion from `a` to `b` was found valid.
+    pub(crate) fn contains(&self, a: &[f64], b: &[f64]) -> bool {
+        let same = |x: &[f64], y: &[f64]| {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())
+        };
+        self.0.iter().any(|(x, y)| same(x, a) && same(y, b))
+    }
+
+    /// `problem`'s check of the motion from `a` to `b`, recorded when it is valid.
+    fn motion_valid<V: StateValidity>(
+        &mut self,
+        problem: &Problem<V>,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        checks: &mut u64,
+    ) -> bool {
+        let valid = problem.motion_valid(a, b, scratch, checks);
+        if valid {
+            self.0.push((a.to_vec(), b.to_vec()));
+        }
+        valid
+    }
+}
 
 /// The point at arclength `s` along `path` (with cumulative lengths `at`): the segment index
 /// and the point.
@@ -33,7 +66,8 @@ fn cumulative(path: &[Vec<f64>]) -> Vec<f64> {
 /// `path` shortened: each vertex joined to the farthest later one it reaches in a valid
 /// straight motion (found by doubling, then bisection: `O(log n)` motions per vertex kept); then
 /// random shortcuts between two points along it, kept when their motion is valid and shortens
-/// the path (until `10 + 2·vertices` in a row fail, at most `100 + 20·vertices` tries and 1000);
+/// the path by more than 0.3 % (until `10 + 2·vertices` in a row fail, at most
+/// `100 + 20·vertices` tries and 1000);
 /// then the vertex pass again; repeated states dropped. Counts the states checked in `checks`.
 ///
 /// When the world checks whole motions ([`StateValidity::motion_valid_at`] answers, e.g. a
@@ -50,14 +84,15 @@ pub(crate) fn simplify<V: StateValidity>(
     checks: &mut u64,
 ) -> Vec<Vec<f64>> {
     let pieces = checks_pieces(problem);
+    let mut validated = Validated::default();
     if pieces {
-        return simplify_with(problem, path, rng, checks, true);
+        return simplify_with(problem, path, rng, checks, true, &mut validated);
     }
-    let out = simplify_with(problem, path.clone(), rng, checks, false);
+    let out = simplify_with(problem, path.clone(), rng, checks, false, &mut validated);
     if problem.path_valid(&out) {
         return out;
     }
-    simplify_with(problem, path, rng, checks, true)
+    simplify_with(problem, path, rng, checks, true, &mut validated)
 }
 
 /// Whether the pieces of cut segments need a check of their own: the world checks motions
@@ -67,19 +102,21 @@ pub(crate) fn checks_pieces<V: StateValidity>(problem: &Problem<V>) -> bool {
     problem.validity().motion_valid_at(q, q, problem.step(), &mut 0).is_none()
 }
 
-/// [`simplify`] with the pieces of cut segments checked (`pieces`) or not, and no re-check.
+/// [`simplify`] with the pieces of cut segments checked (`pieces`) or not, and no re-check; the
+/// motions found valid into `validated`.
 pub(crate) fn simplify_with<V: StateValidity>(
     problem: &Problem<V>,
     mut path: Vec<Vec<f64>>,
     rng: &mut Rng,
     checks: &mut u64,
     pieces: bool,
+    validated: &mut Validated,
 ) -> Vec<Vec<f64>> {
     let dim = problem.dimension();
     let mut scratch = vec![0.0; dim];
     let (mut p1, mut p2) = (vec![0.0; dim], vec![0.0; dim]);
     path.dedup();
-    path = reduce_vertices(problem, path, &mut scratch, checks);
+    path = reduce_vertices(problem, path, &mut scratch, checks, validated);
     let budget = (100 + 20 * path.len()).min(1000);
     let mut failures = 0;
     for _ in 0..budget {
@@ -98,15 +135,16 @@ pub(crate) fn simplify_with<V: StateValidity>(
         // pieces of the two segments it cuts, kept, are checked too when the world checks
         // state by state (see `simplify`).
         let gain = (s2 - s1) - distance(&p1, &p2);
-        // A shortcut that gains less than a thousandth of the path costs no check and is not
-        // counted as failed.
-        if i1 == i2 || gain <= 1e-3 * total {
+        // A shortcut that gains less than 0.3 % of the path costs no check (a whole motion's,
+        // for what shortens the path by a few hundredths of a radian) and is not counted as
+        // failed.
+        if i1 == i2 || gain <= 3e-3 * total {
             continue;
         }
-        if !problem.motion_valid(&p1, &p2, &mut scratch, checks)
+        if !validated.motion_valid(problem, &p1, &p2, &mut scratch, checks)
             || (pieces
-                && (!problem.motion_valid(&path[i1], &p1, &mut scratch, checks)
-                    || !problem.motion_valid(&p2, &path[i2 + 1], &mut scratch, checks)))
+                && (!validated.motion_valid(problem, &path[i1], &p1, &mut scratch, checks)
+                    || !validated.motion_valid(problem, &p2, &path[i2 + 1], &mut scratch, checks)))
         {
             failures += 1;
             continue;
@@ -120,7 +158,7 @@ pub(crate) fn simplify_with<V: StateValidity>(
         next.dedup();
         path = next;
     }
-    reduce_vertices(problem, path, &mut scratch, checks)
+    reduce_vertices(problem, path, &mut scratch, checks, validated)
 }
 
 /// Each vertex joined to a far later vertex it reaches in a valid straight motion: the
@@ -131,6 +169,7 @@ fn reduce_vertices<V: StateValidity>(
     path: Vec<Vec<f64>>,
     scratch: &mut [f64],
     checks: &mut u64,
+    validated: &mut Validated,
 ) -> Vec<Vec<f64>> {
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(path.len());
     let last = path.len().saturating_sub(1);
@@ -138,7 +177,7 @@ fn reduce_vertices<V: StateValidity>(
     while i < last {
         out.push(path[i].clone());
         // `good`: reached; `bad`: not reached (or past the end). The last vertex first.
-        if i + 1 < last && problem.motion_valid(&path[i], &path[last], scratch, checks) {
+        if i + 1 < last && validated.motion_valid(problem, &path[i], &path[last], scratch, checks) {
             out.push(path[last].clone());
             break;
         }
@@ -146,7 +185,7 @@ fn reduce_vertices<V: StateValidity>(
         let mut step = 2;
         while good + 1 < bad {
             let j = (i + step).min(bad - 1);
-            if problem.motion_valid(&path[i], &path[j], scratch, checks) {
+            if validated.motion_valid(problem, &path[i], &path[j], scratch, checks) {
                 good = j;
                 step *= 2;
             } else {
@@ -156,7 +195,7 @@ fn reduce_vertices<V: StateValidity>(
         }
         while bad - good > 1 {
             let j = good + (bad - good) / 2;
-            if problem.motion_valid(&path[i], &path[j], scratch, checks) {
+            if validated.motion_valid(problem, &path[i], &path[j], scratch, checks) {
                 good = j;
             } else {
                 bad = j;
@@ -206,7 +245,8 @@ mod tests {
         let p = problem(r, &arc);
         let mut scratch = vec![0.0; 2];
         let mut checks = 0;
-        let out = reduce_vertices(&p, arc.clone(), &mut scratch, &mut checks);
+        let out =
+            reduce_vertices(&p, arc.clone(), &mut scratch, &mut checks, &mut Validated::default());
         assert_eq!(out, arc);
         // Refused motions to the last vertex (from vertices 0..=38) and to the next but one
         // (from 0..=37), 2 states each (the end, then the midpoint inside the disk). The
@@ -217,14 +257,16 @@ mod tests {
             (0..=64).map(|i| vec![-1.5, -1.5 + 3.0 * f64::from(i) / 64.0]).collect();
         let p = problem(0.5, &line);
         checks = 0;
-        let out = reduce_vertices(&p, line.clone(), &mut scratch, &mut checks);
+        let out =
+            reduce_vertices(&p, line.clone(), &mut scratch, &mut checks, &mut Validated::default());
         assert_eq!(out, vec![line[0].clone(), line[64].clone()]);
         assert!(p.path_valid(&out));
         // A hook around the disk: the first vertex reaches the middle ones, not the last.
         let hook =
             vec![vec![-1.0, 0.0], vec![-1.0, 1.0], vec![0.0, 1.0], vec![1.0, 1.0], vec![1.0, 0.0]];
         let p = problem(0.9, &hook);
-        let out = reduce_vertices(&p, hook.clone(), &mut scratch, &mut checks);
+        let out =
+            reduce_vertices(&p, hook.clone(), &mut scratch, &mut checks, &mut Validated::default());
         assert!(p.path_valid(&out) && out.len() >= 3 && out.len() < hook.len(), "{out:?}");
     }
 }

@@ -391,6 +391,16 @@ impl<V: StateValidity> Problem<V> {
     /// Whether every motion of `path` is valid and its first state is the start and its last
     /// the goal: the dense re-check every returned path passes.
     pub fn path_valid(&self, path: &[Vec<f64>]) -> bool {
+        self.path_valid_but(path, |_, _| false)
+    }
+
+    /// [`path_valid`](Self::path_valid) with the motions `checked` says were checked whole at
+    /// this problem's resolution already (their ends valid too) left out.
+    pub(crate) fn path_valid_but(
+        &self,
+        path: &[Vec<f64>],
+        checked: impl Fn(&[f64], &[f64]) -> bool,
+    ) -> bool {
         let mut scratch = vec![0.0; self.dimension()];
         let mut checks = 0;
         path.first().is_some_and(|s| s.as_slice() == self.start.as_slice())
@@ -398,7 +408,9 @@ impl<V: StateValidity> Problem<V> {
             && path.iter().all(|q| q.len() == self.dimension())
             // The other states are checked as the ends of their motions.
             && self.state_valid(&path[0])
-            && path.windows(2).all(|w| self.motion_valid(&w[0], &w[1], &mut scratch, &mut checks))
+            && path.windows(2).all(|w| {
+                checked(&w[0], &w[1]) || self.motion_valid(&w[0], &w[1], &mut scratch, &mut checks)
+            })
     }
 }
 

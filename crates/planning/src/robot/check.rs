@@ -7,9 +7,7 @@ use linkwork_geometry::Vector3;
 use linkwork_kinematics::{Data, forward_kinematics};
 
 use super::lanes::{Item, LaneModel, LaneWork};
-pub(crate) use super::speed::{
-    Speed, grow_speeds, link_speed_here, pair_speed_here, set_global_speeds, set_speeds,
-};
+pub(crate) use super::speed::{Speed, link_speed_here, pair_speed_here, set_speeds};
 use super::{CollisionModel, Robot, RobotWorld};
 use crate::space::StateValidity;
 
@@ -68,8 +66,12 @@ pub(crate) struct Work {
     /// The batched checks' buffers (with a [`LaneModel`]), and the items a motion checks.
     pub(super) lanes: Option<LaneWork>,
     pub(super) items: Vec<Item>,
-    /// The item that touched in the last batched motion, tested first in the next.
-    pub(super) hint_item: Option<Item>,
+    /// Every item a batched motion checks, in the order they are tested: the one that touched
+    /// last first (move to front).
+    pub(super) order: Vec<Item>,
+    /// The inverse clearance speeds (per m) of the batched motion's links, then of its pairs,
+    /// and the speeds (0: not moving; NaN: not found yet), indexed by [`Item::speed`].
+    pub(super) inv: Vec<[f32; 2]>,
 }
 
 impl Work {
@@ -100,7 +102,8 @@ impl Work {
             placed: false,
             lanes: lanes.map(|l| LaneWork::new(l, robot.active.len())),
             items: Vec::new(),
-            hint_item: None,
+            order: Vec::new(),
+            inv: Vec::new(),
         }
     }
 }

@@ -39,6 +39,9 @@ macro_rules! build {
     }};
 }
 
+mod distance;
+use distance::{box_distance2, obstacle_distance, pair_distance};
+
 /// Largest coordinate (m) the lanes accept: beyond it f32 rounding is too coarse to matter and
 /// the scalar check does all the work.
 const MAX_SCALE: f64 = 1e4;
@@ -314,6 +317,7 @@ impl LaneModel {
         let margin = check_margin + 1e-6 + units * eps * scale.max(1.0) + rounding;
         let turns =
             robot.active.iter().map(|a| !matches!(a.kind, JointKind::Prismatic(_))).collect();
+
         Some(LaneModel {
             joints,
             turns,
@@ -335,14 +339,49 @@ fn shape_of(solid: &Prepared) -> Shape {
     }
 }
 
-/// An item a motion's broad phase kept: link `link` against obstacle `other` (`pair` false)
-/// or link `other`, and `1 / v` (its clearance speed's inverse, per m).
-#[derive(Debug, Clone, Copy)]
+/// An item a motion checks: link `link` against obstacle `other` (`pair` false) or link
+/// `other`, and the index of its clearance speed's inverse (per m) in the motion's table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Item {
     pub(crate) link: u32,
     pub(crate) other: u32,
     pub(crate) pair: bool,
-    pub(crate) inv_speed: f32,
+    pub(crate) speed: u32,
+}
+
+/// A batched motion's clearance speeds: per row (the links, then the pairs, as [`Item::speed`]
+/// indexes them) `inv`, `[1 / v, v]` (per m, m; `[0, 0]`: the row does not move; NaN: not
+/// found yet, then found from the row of `rates` — the links', the pairs' — times `step`,
+/// `|Δq|`: the rows of the items a blocked motion never reaches are never found).
+#[derive(Debug)]
+pub(crate) struct Speeds<'a> {
+    pub(crate) inv: &'a mut [[f32; 2]],
+    pub(crate) rates: [&'a [f64]; 2],
+    pub(crate) step: &'a [f64],
+}
+
+impl Speeds<'_> {
+    /// Row `row`'s `[1 / v, v]` (found now if not yet); `None` for a row beyond the table or
+    /// a speed that is not a number.
+    #[inline(always)]
+    fn inverse(&mut self, row: usize) -> Option<[f32; 2]> {
+        let w = *self.inv.get(row)?;
+        if !w[0].is_nan() {
+            return Some(w);
+        }
+        let links = self.rates[0].len() / self.step.len().max(1);
+        let v = if row < links {
+            super::speed::row_speed(self.rates[0], row, self.step)
+        } else {
+            super::speed::row_speed(self.rates[1], row - links, self.step)
+        };
+        if !(v >= 0.0) {
+            return None;
+        }
+        let w = if v > 0.0 { [(1.0 / v) as f32, v as f32] } else { [0.0; 2] };
+        self.inv[row] = w;
+        Some(w)
+    }
 }
 
 /// The buffers of the batched checks.
@@ -400,7 +439,8 @@ impl LaneWork {
 }
 
 /// Checks the states `a + t_j (b − a)` (`t_j = ts[j]`, `j < ts.len() ≤ LANES`; `a`, `b`: len
-/// of the planned joints) against `items`: into `work.radius[j]` the clearance radius (at
+/// of the planned joints) against `items` (at the clearance speeds `speeds`): into
+/// `work.radius[j]` the clearance radius (at
 /// most `caps[j]`), `work.unsure[j]` when the state needs the scalar check; with `stop`, at
 /// the first item that makes a state unsure, that state into `work.aborted`.
 #[allow(clippy::too_many_arguments)]
@@ -408,6 +448,7 @@ pub(crate) fn check(
     lanes: &LaneModel,
     work: &mut LaneWork,
     items: &[Item],
+    speeds: &mut Speeds<'_>,
     a: &[f64],
     b: &[f64],
     ts: &[f64],
@@ -430,24 +471,25 @@ pub(crate) fn check(
         });
     }
     let cap: Lane = build!(LANES, |j| caps.get(j.min(n - 1)).copied().unwrap_or(0.0) as f32);
-    lanes.arch.dispatch(Batch { lanes, work, items, cap, stop: stop.then_some(n) });
+    lanes.arch.dispatch(Batch { lanes, work, items, speeds, cap, stop: stop.then_some(n) });
 }
 
-struct Batch<'a> {
+struct Batch<'a, 'b> {
     lanes: &'a LaneModel,
     work: &'a mut LaneWork,
     items: &'a [Item],
+    speeds: &'a mut Speeds<'b>,
     cap: Lane,
     /// Stop at the first unsure state of the first `n` lanes.
     stop: Option<usize>,
 }
 
-impl WithSimd for Batch<'_> {
+impl WithSimd for Batch<'_, '_> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, _simd: S) {
-        let Batch { lanes, work, items, cap, stop } = self;
+        let Batch { lanes, work, items, speeds, cap, stop } = self;
         kinematics(lanes, work);
         let m = lanes.margin;
         let mut radius = cap;
@@ -477,11 +519,13 @@ impl WithSimd for Batch<'_> {
                 };
                 (box_distance2(&bk, &o.lo, &o.hi), link.bound_radius + m)
             };
-            let w = item.inv_speed;
+            let Some([w, v]) = speeds.inverse(item.speed as usize) else {
+                unsure = [true; LANES];
+                continue;
+            };
             // `!(x > y)`: NaN is never beyond. No early exit: a branch-free reduction.
             let (mut near, mut far) = (false, true);
             if w > 0.0 {
-                let v = 1.0 / w;
                 for j in 0..LANES {
                     let (to_radius, to_cap) = (reach + radius[j] * v, reach + cap[j] * v);
                     near |= !(gap2[j] > to_radius * to_radius);
@@ -497,16 +541,14 @@ impl WithSimd for Batch<'_> {
             if !near {
                 continue;
             }
+            // A sphere farther than `v·ρ` (and the error bound) cannot limit the radius.
+            let limit: Lane = if w > 0.0 { build!(LANES, |j| radius[j] * v + m) } else { splat(m) };
             let d = if item.pair {
                 place(lanes, work, k);
                 place(lanes, work, other);
-                let limit: Lane =
-                    if w > 0.0 { build!(LANES, |j| radius[j] / w + m) } else { splat(m) };
                 pair_distance(lanes, work, k, other, limit)
             } else {
                 place(lanes, work, k);
-                let limit: Lane =
-                    if w > 0.0 { build!(LANES, |j| radius[j] / w + m) } else { splat(m) };
                 obstacle_distance(lanes, work, k, other, limit)
             };
             let (mut close, mut touch) = (false, false);
@@ -621,137 +663,6 @@ fn place(lanes: &LaneModel, work: &mut LaneWork, k: usize) {
         *out = transform(r, t, c);
     }
     work.fresh[k] = true;
-}
-
-/// The squared distance from the points `p` to the box `[lo, hi]` (0 inside).
-#[inline(always)]
-fn box_distance2(p: &[Lane; 3], lo: &[f32; 3], hi: &[f32; 3]) -> Lane {
-    let d: [Lane; 3] = build!(3, |a| {
-        build!(LANES, |j| {
-            let x = (lo[a] - p[a][j]).max(p[a][j] - hi[a]);
-            if x > 0.0 { x } else { 0.0 }
-        })
-    });
-    add(add(mul(d[0], d[0]), mul(d[1], d[1])), mul(d[2], d[2]))
-}
-
-/// The smallest distance of link `k`'s spheres to obstacle `o` (negative when they overlap);
-/// spheres of a box with the world's axes farther than `limit` (per lane) in every lane are
-/// left out (∞ when all are: every sphere is then beyond `limit`).
-#[inline(always)]
-fn obstacle_distance(lanes: &LaneModel, work: &LaneWork, k: usize, o: usize, limit: Lane) -> Lane {
-    let link = &lanes.links[k];
-    let ob = &lanes.obstacles[o];
-    let mut d = splat(f32::INFINITY);
-    for (c, r) in work.centres[k].iter().zip(&link.radii) {
-        let this = match ob.shape {
-            Shape::WorldBox => {
-                // A sphere farther than `limit` in every lane cannot matter: no root for it.
-                let d2 = box_distance2(c, &ob.lo, &ob.hi);
-                let mut close = false;
-                for j in 0..LANES {
-                    let to = r + limit[j];
-                    close |= !(d2[j] > to * to);
-                }
-                if !close {
-                    continue;
-                }
-                sqrt(d2)
-            }
-            shape => {
-                let local: [Lane; 3] = build!(3, |row| {
-                    let (r0, r1, r2) = (ob.r[3 * row], ob.r[3 * row + 1], ob.r[3 * row + 2]);
-                    build!(LANES, |j| r0 * c[0][j] + r1 * c[1][j] + r2 * c[2][j] + ob.t[row])
-                });
-                solid_distance(shape, &local)
-            }
-        };
-        d = min(d, sub(this, splat(*r)));
-    }
-    d
-}
-
-/// The signed distance from the points `p` (in the solid's frame) to `shape`.
-#[inline(always)]
-fn solid_distance(shape: Shape, p: &[Lane; 3]) -> Lane {
-    match shape {
-        Shape::Box(h) => {
-            let q: [Lane; 3] = build!(3, |a| sub(abs(p[a]), splat(h[a])));
-            let outside = norm3(max0(q[0]), max0(q[1]), max0(q[2]));
-            let inside: Lane = build!(LANES, |j| {
-                let m = q[0][j].max(q[1][j]).max(q[2][j]);
-                if m < 0.0 { m } else { 0.0 }
-            });
-            add(outside, inside)
-        }
-        Shape::Ball(r) => sub(norm3(p[0], p[1], p[2]), splat(r)),
-        Shape::Cylinder(r, h) => {
-            let radial = sub(sqrt(add(mul(p[0], p[0]), mul(p[1], p[1]))), splat(r));
-            let axial = sub(abs(p[2]), splat(h));
-            let (a, b) = (max0(radial), max0(axial));
-            let outside = sqrt(add(mul(a, a), mul(b, b)));
-            let inside: Lane = build!(LANES, |j| {
-                let m = radial[j].max(axial[j]);
-                if m < 0.0 { m } else { 0.0 }
-            });
-            add(outside, inside)
-        }
-        Shape::Capsule(r, h) => {
-            let z: Lane = build!(LANES, |j| p[2][j].clamp(-h, h));
-            sub(norm3(p[0], p[1], sub(p[2], z)), splat(r))
-        }
-        // Not reached (handled by the caller); the box is a lower bound anyway.
-        Shape::WorldBox => splat(f32::NEG_INFINITY),
-    }
-}
-
-/// The indices of the spheres `of` (centres, radii) that come within `limit` of the sphere
-/// about `centre` of radius `reach` in some lane.
-#[inline(always)]
-fn near(
-    of: &[[Lane; 3]],
-    radii: &[f32],
-    centre: &[Lane; 3],
-    reach: f32,
-    limit: &Lane,
-    out: &mut Vec<usize>,
-) {
-    out.clear();
-    for (i, (c, r)) in of.iter().zip(radii).enumerate() {
-        let (dx, dy, dz) = (sub(c[0], centre[0]), sub(c[1], centre[1]), sub(c[2], centre[2]));
-        let gap2 = add(add(mul(dx, dx), mul(dy, dy)), mul(dz, dz));
-        let mut close = false;
-        for j in 0..LANES {
-            // `gap − (r + reach) > limit`, squared (`limit ≥ 0`).
-            let to = r + reach + limit[j];
-            close |= !(gap2[j] > to * to);
-        }
-        if close {
-            out.push(i);
-        }
-    }
-}
-
-/// The smallest distance between the spheres of links `a` and `b` that come within `limit`
-/// (per lane) of the other link's bounding sphere; ∞ when none does (every sphere pair is then
-/// farther apart than `limit`).
-#[inline(always)]
-fn pair_distance(lanes: &LaneModel, work: &mut LaneWork, a: usize, b: usize, limit: Lane) -> Lane {
-    let (la, lb) = (&lanes.links[a], &lanes.links[b]);
-    let LaneWork { centres, bound, near_a, near_b, .. } = work;
-    let (ca, cb) = (&centres[a], &centres[b]);
-    near(ca, &la.radii, &bound[b], lb.bound_radius, &limit, near_a);
-    near(cb, &lb.radii, &bound[a], la.bound_radius, &limit, near_b);
-    let mut d = splat(f32::INFINITY);
-    for &i in near_a.iter() {
-        let (p, ra) = (&ca[i], la.radii[i]);
-        for &k in near_b.iter() {
-            let (q, rb) = (&cb[k], lb.radii[k]);
-            let gap = norm3(sub(p[0], q[0]), sub(p[1], q[1]), sub(p[2], q[2]));
-            d = min(d, sub(gap, splat(ra + rb)));
-        }
-    }
-    d
 }
 
 #[cfg(test)]

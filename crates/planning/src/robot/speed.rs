@@ -24,6 +24,11 @@ impl Speed {
     /// Not moving at all (a state alone).
     pub(crate) const STILL: Speed = Speed { v: 0.0, a: 0.0, b: 0.0 };
 
+    /// The global speed `v` alone, no growth term yet (see `set_global_speeds`).
+    pub(crate) fn linear_only(v: f64) -> Speed {
+        Speed { v, a: 0.0, b: 0.0 }
+    }
+
     /// The global bound alone: `v·|τ|`.
     pub(crate) fn linear(v: f64) -> Speed {
         Speed { v, a: v, b: 0.0 }
@@ -168,16 +173,21 @@ pub(crate) fn set_global_speeds(robot: &Robot, work: &mut Work, a: &[f64], b: &[
     work.axes_stamp = 0;
     work.grown = false;
     let Work { step, link_speed, pair_speed, .. } = work;
-    for (k, speed) in link_speed.iter_mut().enumerate().take(nl) {
-        let rates = robot.link_rate.get(k * dim..(k + 1) * dim).unwrap_or(&[]);
-        let v = rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum();
-        *speed = Speed { v, a: 0.0, b: 0.0 };
+    for (k, speed) in link_speed.iter_mut().enumerate() {
+        *speed = Speed::linear_only(row_speed(&robot.link_rate, k, step));
     }
-    for (p, speed) in pair_speed.iter_mut().enumerate().take(robot.pairs.len()) {
-        let rates = robot.pair_rate.get(p * dim..(p + 1) * dim).unwrap_or(&[]);
-        let v = rates.iter().zip(step.iter()).map(|(r, d)| r * d).sum();
-        *speed = Speed { v, a: 0.0, b: 0.0 };
+    for (p, speed) in pair_speed.iter_mut().enumerate() {
+        *speed = Speed::linear_only(row_speed(&robot.pair_rate, p, step));
     }
+}
+
+/// Row `row` of the rates `rates` (rows of `step.len()`) times `step`: the row's speed `v`
+/// (0 for a row beyond the table: nothing of it moves).
+#[inline]
+pub(crate) fn row_speed(rates: &[f64], row: usize, step: &[f64]) -> f64 {
+    let dim = step.len();
+    let r = rates.get(row * dim..(row + 1) * dim).unwrap_or(&[]);
+    r.iter().zip(step).fold(0.0, |v, (r, d)| v + r * d)
 }
 
 /// The growth terms `b` of the motion whose global speeds are set (see [`set_speeds`]).

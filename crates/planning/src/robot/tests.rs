@@ -548,7 +548,7 @@ fn lane_distances_agree_with_f64_within_their_error_bound_and_never_call_a_touch
             link: (i / nobs) as u32,
             other: (i % nobs) as u32,
             pair: false,
-            inv_speed: 1.0,
+            speed: 0,
         })
         .filter(|it| {
             !matches!(world.scene.obstacles[it.other as usize].solid.solid, Solid::Convex { .. })
@@ -558,7 +558,7 @@ fn lane_distances_agree_with_f64_within_their_error_bound_and_never_call_a_touch
         link: a as u32,
         other: b as u32,
         pair: true,
-        inv_speed: 1.0,
+        speed: 0,
     }));
     let mut work = lanes::LaneWork::new(&lanes, 7);
     let bounds = world.bounds().unwrap();
@@ -570,7 +570,9 @@ fn lane_distances_agree_with_f64_within_their_error_bound_and_never_call_a_touch
     let (mut compared, mut largest, mut touching, mut hits) = (0, 0.0f64, 0, 0);
     for _ in 0..600 {
         let (a, b) = (sample(), sample());
-        lanes::check(&lanes, &mut work, &items, &a, &b, &ts, &caps, false);
+        let mut inv = [[1.0; 2]];
+        let mut speeds = lanes::Speeds { inv: &mut inv, rates: [&[], &[]], step: &[] };
+        lanes::check(&lanes, &mut work, &items, &mut speeds, &a, &b, &ts, &caps, false);
         let states: Vec<Vec<f64>> =
             ts.iter().map(|t| a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect()).collect();
         if let Some(j) = work.hit {

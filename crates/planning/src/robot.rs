@@ -222,7 +222,16 @@ pub struct RobotOptions {
     /// States (len: the planned joints) whose touching link pairs are not checked (MoveIt's
     /// "default" rule: links that overlap in the robot's home pose are meant to).
     pub allowed_states: Vec<Vec<f64>>,
+    /// How far the sphere model's spheres may stick out of a link's cylinders and capsules, as
+    /// a fraction of their radius, in `(0, 1]` (default [`DEFAULT_SPHERE_BULGE`]: 4.5 mm on the
+    /// Panda's 9 cm links). Smaller is closer to the shapes and slower: more spheres.
+    pub sphere_bulge: f64,
 }
+
+/// The default [`RobotOptions::sphere_bulge`]: 5 % of a cylinder's radius (slices of 0.64
+/// radii). At 1.4 % (slices of a third of the radius) the Panda has 93 spheres and plans 16 %
+/// slower; at 5 % it has 62.
+pub const DEFAULT_SPHERE_BULGE: f64 = 0.05;
 
 impl Default for RobotOptions {
     fn default() -> Self {
@@ -235,6 +244,7 @@ impl Default for RobotOptions {
             acm_samples: 0,
             acm_seed: 0,
             allowed_states: Vec::new(),
+            sphere_bulge: DEFAULT_SPHERE_BULGE,
         }
     }
 }
@@ -526,8 +536,15 @@ impl RobotWorld {
         for (i, v) in fixed_values {
             check::write_joint(&model.joint(i).kind, &mut base_q[model.joint(i).idx_q..], v);
         }
+        let bulge = options.sphere_bulge;
+        if !(bulge > 0.0 && bulge <= 1.0) {
+            return Err(Error::Invalid {
+                what: "sphere_bulge".into(),
+                reason: format!("{bulge} is not in (0, 1]"),
+            });
+        }
         let mut warnings = Vec::new();
-        let links = Self::links(&model, &mut warnings)?;
+        let links = Self::links(&model, &mut warnings, bulge)?;
         let mut robot = Robot {
             link_rate: Vec::new(),
             pair_rate: Vec::new(),
@@ -556,7 +573,7 @@ impl RobotWorld {
     }
 
     /// Every link with collision geometry, its solids placed in its joint's frame.
-    fn links(model: &Model, warnings: &mut Vec<String>) -> Result<Vec<Link>> {
+    fn links(model: &Model, warnings: &mut Vec<String>, bulge: f64) -> Result<Vec<Link>> {
         let mut out = Vec::new();
         for link in &model.description().links {
             if link.collisions.is_empty() {
@@ -573,7 +590,7 @@ impl RobotWorld {
                 let Some(solid) = solid_of(&c.geometry, &what, warnings) else { continue };
                 let prepared = solid.prepare(&what)?;
                 let in_joint = frame.placement * c.origin.pose();
-                for (centre, r) in prepared.sphere_cover() {
+                for (centre, r) in prepared.sphere_cover(bulge) {
                     spheres.push((in_joint.rotation * centre + in_joint.translation, r));
                 }
                 let parry = to_parry(&in_joint) * prepared.parry_offset;

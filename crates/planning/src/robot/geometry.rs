@@ -251,13 +251,14 @@ impl Prepared {
         )
     }
 
-    /// Spheres `(centre, radius)` in the solid's frame whose union contains the solid.
-    pub(crate) fn sphere_cover(&self) -> Vec<(Vector3<f64>, f64)> {
+    /// Spheres `(centre, radius)` in the solid's frame whose union contains the solid; those
+    /// of a cylinder or capsule stick out of it by at most `bulge` times its radius.
+    pub(crate) fn sphere_cover(&self, bulge: f64) -> Vec<(Vector3<f64>, f64)> {
         match &self.solid {
             Solid::Sphere { radius } => vec![(Vector3::zeros(), *radius)],
             Solid::Box { size } => box_cover(Vector3::from(*size) / 2.0),
-            Solid::Cylinder { radius, length } => axis_cover(*radius, *length, false),
-            Solid::Capsule { radius, length } => axis_cover(*radius, *length, true),
+            Solid::Cylinder { radius, length } => axis_cover(*radius, *length, false, bulge),
+            Solid::Capsule { radius, length } => axis_cover(*radius, *length, true, bulge),
             Solid::Convex { .. } => self.hull_cover(),
         }
     }
@@ -341,17 +342,18 @@ fn box_cover(half: Vector3<f64>) -> Vec<(Vector3<f64>, f64)> {
 }
 
 /// A cylinder (or a capsule's cylindrical part, with its two end balls) of `radius` and
-/// `length` along z, cut into slices no thicker than a third of the radius (the spheres stick
-/// out by at most 1.4 % of it), each covered by the sphere
-/// through its rim: `√(r² + (t/2)²)` for a slice `t` thick.
-fn axis_cover(radius: f64, length: f64, capsule: bool) -> Vec<(Vector3<f64>, f64)> {
+/// `length` along z, cut into slices each covered by the sphere through its rim,
+/// `√(r² + (t/2)²)` for a slice `t` thick: no thicker than `2r √((1 + bulge)² − 1)`, so that
+/// the spheres stick out by at most `bulge · r` (0.05: slices of 0.64 r; at most 64 slices).
+fn axis_cover(radius: f64, length: f64, capsule: bool, bulge: f64) -> Vec<(Vector3<f64>, f64)> {
     let mut out = Vec::new();
     if capsule {
         out.push((Vector3::new(0.0, 0.0, -length / 2.0), radius));
         out.push((Vector3::new(0.0, 0.0, length / 2.0), radius));
     }
     if length > 0.0 {
-        let n = ((3.0 * length / radius).ceil() as usize).clamp(1, 64);
+        let thickest = 2.0 * radius * ((1.0 + bulge) * (1.0 + bulge) - 1.0).sqrt();
+        let n = ((length / thickest).ceil() as usize).clamp(1, 64);
         let t = length / n as f64;
         let r = (radius * radius + t * t / 4.0).sqrt();
         for i in 0..n {
@@ -393,7 +395,7 @@ mod tests {
         let mut rng = Rng::seed_from_u64(11);
         for solid in solids() {
             let p = solid.clone().prepare("solid").unwrap();
-            let cover = p.sphere_cover();
+            let cover = p.sphere_cover(crate::robot::DEFAULT_SPHERE_BULGE);
             let (lo, hi) = p.local_box();
             let (mut inside, mut boundary) = (0, 0);
             for _ in 0..20_000 {
@@ -430,6 +432,20 @@ mod tests {
             assert!(cover.len() <= 64, "{solid:?}: {} spheres", cover.len());
             assert!(union < 12.0 * p.volume(), "{solid:?}: {union} vs {}", p.volume());
         }
+    }
+
+    #[test]
+    fn cylinder_covers_stick_out_by_at_most_their_bulge_and_fewer_spheres_bulge_more() {
+        let cylinder = Solid::Cylinder { radius: 0.09, length: 0.283 }.prepare("c").unwrap();
+        let mut counts = Vec::new();
+        for bulge in [0.01, 0.014, 0.05, 0.2] {
+            let cover = cylinder.sphere_cover(bulge);
+            let most = cover.iter().map(|(_, r)| r / 0.09 - 1.0).fold(0.0, f64::max);
+            assert!(most > 0.0 && most <= bulge + 1e-12, "bulge {bulge}: {most}");
+            counts.push(cover.len());
+        }
+        // The Panda's link 1: 10 slices at the old 1.4 %, 5 at 5 %.
+        assert_eq!(counts, vec![12, 10, 5, 3]);
     }
 
     #[test]

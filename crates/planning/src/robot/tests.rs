@@ -293,6 +293,18 @@ fn bad_input_gets_typed_errors() {
     let mut o = options();
     o.fixed[0].1 = f64::INFINITY;
     assert!(err(o).contains("not finite"));
+    for bulge in [f64::NAN, 0.0, -0.1, 1.5, f64::INFINITY] {
+        let message = err(RobotOptions { sphere_bulge: bulge, ..options() });
+        assert!(message.contains("sphere_bulge") && message.contains("(0, 1]"), "{message}");
+    }
+    // A tighter cover: more spheres, the same answers on the ready pose.
+    let tight = RobotWorld::new(
+        panda_model(),
+        Scene::new(),
+        RobotOptions { sphere_bulge: 0.014, ..options() },
+    )
+    .unwrap();
+    assert!(tight.sphere_count() > w.sphere_count() && tight.is_valid(&READY));
     assert!(Scene::new().with_box("b", [0.1, -1.0, 0.1], [0.0; 3]).is_err());
     assert!(Scene::new().with_box("b", [0.1; 3], [0.0, f64::NAN, 0.0]).is_err());
     let twice =

@@ -229,8 +229,8 @@ pub struct RobotOptions {
 }
 
 /// The default [`RobotOptions::sphere_bulge`]: 5 % of a cylinder's radius (slices of 0.64
-/// radii). At 1.4 % (slices of a third of the radius) the Panda has 93 spheres and plans 16 %
-/// slower; at 5 % it has 62.
+/// radii). At 1.4 % (slices of a third of the radius) the Panda has 93 spheres and its plans
+/// around the table and shelf take 17 % more instructions; at 5 % it has 67.
 pub const DEFAULT_SPHERE_BULGE: f64 = 0.05;
 
 impl Default for RobotOptions {

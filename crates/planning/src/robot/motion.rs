@@ -356,8 +356,8 @@ fn raked(segment: Segment<'_>, lanes: &LaneModel, work: &mut Work, checks: &mut 
 /// checked) likely need: its gap over the diameter its ends' radii suggest (a clearance changes
 /// little between neighbours, ×1.5: a state there tends to certify a little more than the
 /// smaller of them) — `u64::MAX` when an end has no radius. Spreading the batch's lanes over
-/// the gaps by need rather than filling them into the first one saved 12 % of the batches of
-/// the Panda's motions.
+/// the gaps by need rather than filling them into the first one took 12 % fewer states and
+/// 9 % fewer instructions on the Panda's plans (factors from 1.15 to 2 gave the same).
 fn needed(&[t0, r0, t1, r1]: &[f64; 4]) -> u64 {
     if !(r0 > 0.0 && r1 > 0.0) {
         return u64::MAX;

@@ -2,10 +2,11 @@
 //! a time (a tree grows as it samples), queried for the nearest one, the `k` nearest or those
 //! within a radius. Points live in buckets of up to [`BUCKET`], their coordinates contiguous; a
 //! full bucket splits at the median of its widest axis (so the tree stays balanced whatever the
-//! insertion order), and a query scans whole buckets. Against a tree of one point per node
-//! (this module before) it made RRT-Connect on the narrow passage 1.6–2.3× faster; kiddo 5
+//! insertion order), each bucket keeps the box of its points, and a query scans whole buckets
+//! (the nearest one's with its best distance in a register). Against a tree of one point per
+//! node (this module before) it made RRT-Connect on the narrow passage 1.6–2.3× faster; kiddo 5
 //! (whose dimension is a compile-time constant, where a planner's is a run-time one) is still
-//! 1.2–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
+//! 1.1–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
 //! docs/benchmarks.md). Every walk is iterative.
 
 /// The most points of a leaf before it splits (a leaf of points equal on every axis grows on).
@@ -46,6 +47,9 @@ pub struct KdTree {
     nodes: Vec<Node>,
     /// Each leaf's points: indices (increasing) and their coordinates, contiguous (`dim` each).
     buckets: Vec<(Vec<u32>, Vec<f64>)>,
+    /// Each leaf's box of its points (`dim` lows, then `dim` highs): a query skips a leaf
+    /// whose box is beyond its bound even where the leaf's region is not.
+    boxes: Vec<f64>,
     /// The search's pending steps.
     stack: Vec<Step>,
     /// The offsets (per axis) from the query to the region of the node being searched.
@@ -66,6 +70,7 @@ impl KdTree {
             points: Vec::new(),
             nodes: Vec::new(),
             buckets: Vec::new(),
+            boxes: Vec::new(),
             stack: Vec::new(),
             offsets: Vec::new(),
             scratch: Vec::new(),
@@ -98,6 +103,8 @@ impl KdTree {
             let mut items = Vec::with_capacity(BUCKET + 1);
             items.push(index as u32);
             self.buckets.push((items, coords));
+            self.boxes.extend_from_slice(p);
+            self.boxes.extend_from_slice(p);
             self.nodes.push(Node { axis: LEAF, split: 0.0, a: 0, b: 0 });
             return index;
         }
@@ -110,6 +117,12 @@ impl KdTree {
         let (items, coords) = &mut self.buckets[bucket];
         items.push(index as u32);
         coords.extend_from_slice(p);
+        let (lo, hi) =
+            self.boxes[2 * bucket * self.dim..2 * (bucket + 1) * self.dim].split_at_mut(self.dim);
+        for ((l, h), x) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
+            *l = l.min(*x);
+            *h = h.max(*x);
+        }
         if items.len() > BUCKET {
             self.split(node);
         }
@@ -164,6 +177,9 @@ impl KdTree {
         }
         items.truncate(kept);
         coords.truncate(kept * dim);
+        let kept_box = bounding_box(coords, dim);
+        self.boxes[2 * bucket * dim..2 * (bucket + 1) * dim].copy_from_slice(&kept_box);
+        self.boxes.extend(bounding_box(&high.1, dim));
         self.buckets.push(high);
         let (left, right) = (self.nodes.len() as u32, self.nodes.len() as u32 + 1);
         self.nodes.push(Node { axis: LEAF, split: 0.0, a: bucket as u32, b: 0 });
@@ -174,10 +190,42 @@ impl KdTree {
     /// The nearest point to `q` and its squared distance, `None` when empty; ties go to the
     /// earliest inserted.
     pub fn nearest(&mut self, q: &[f64]) -> Option<(usize, f64)> {
+        assert_eq!(q.len(), self.dim, "a query of the kd-tree has {} coordinates", self.dim);
+        match self.dim {
+            1 => self.nearest_in::<1>(q),
+            2 => self.nearest_in::<2>(q),
+            3 => self.nearest_in::<3>(q),
+            4 => self.nearest_in::<4>(q),
+            6 => self.nearest_in::<6>(q),
+            7 => self.nearest_in::<7>(q),
+            _ => self.nearest_in::<0>(q),
+        }
+    }
+
+    /// [`nearest`](Self::nearest) in `D` dimensions (0: any): a bucket's nearest point found
+    /// with the best distance in a register, then merged (a bucket's points are in index order:
+    /// its first nearest is its earliest).
+    fn nearest_in<const D: usize>(&mut self, q: &[f64]) -> Option<(usize, f64)> {
+        let dim = if D == 0 { self.dim } else { D };
         let mut best = (usize::MAX, f64::INFINITY);
-        self.search(q, |i, d2| {
-            if d2 < best.1 || (d2 == best.1 && i < best.0) {
-                best = (i, d2);
+        self.search_in::<D>(q, |items, coords, _| {
+            let (mut near, mut at) = (f64::INFINITY, usize::MAX);
+            for (k, p) in coords.chunks_exact(dim).enumerate() {
+                let d2 = distance2::<D>(p, q);
+                if d2 < near {
+                    (near, at) = (d2, k);
+                }
+            }
+            // Every distance overflowed to ∞ (or NaN): the first ∞ one still counts, NaN never.
+            if at == usize::MAX {
+                let mut all = coords.chunks_exact(dim);
+                at = all.position(|p| distance2::<D>(p, q) == near).unwrap_or(usize::MAX);
+            }
+            if let Some(&i) = items.get(at) {
+                let i = i as usize;
+                if near < best.1 || (near == best.1 && i < best.0) {
+                    best = (i, near);
+                }
             }
             best.1
         });
@@ -222,18 +270,39 @@ impl KdTree {
         assert_eq!(q.len(), self.dim, "a query of the kd-tree has {} coordinates", self.dim);
         // The planners' usual dimensions compiled with their length known (unrolled distances).
         match self.dim {
-            1 => self.search_in::<1>(q, visit),
-            2 => self.search_in::<2>(q, visit),
-            3 => self.search_in::<3>(q, visit),
-            4 => self.search_in::<4>(q, visit),
-            6 => self.search_in::<6>(q, visit),
-            7 => self.search_in::<7>(q, visit),
-            _ => self.search_in::<0>(q, visit),
+            1 => self.search_points::<1>(q, visit),
+            2 => self.search_points::<2>(q, visit),
+            3 => self.search_points::<3>(q, visit),
+            4 => self.search_points::<4>(q, visit),
+            6 => self.search_points::<6>(q, visit),
+            7 => self.search_points::<7>(q, visit),
+            _ => self.search_points::<0>(q, visit),
         }
     }
 
-    /// [`search`](Self::search) in `D` dimensions (0: any, `self.dim`).
-    fn search_in<const D: usize>(&mut self, q: &[f64], mut visit: impl FnMut(usize, f64) -> f64) {
+    /// [`search`](Self::search) in `D` dimensions (0: any), a point at a time.
+    fn search_points<const D: usize>(
+        &mut self,
+        q: &[f64],
+        mut visit: impl FnMut(usize, f64) -> f64,
+    ) {
+        let dim = if D == 0 { self.dim } else { D };
+        self.search_in::<D>(q, |items, coords, mut bound| {
+            for (&i, p) in items.iter().zip(coords.chunks_exact(dim)) {
+                bound = visit(i as usize, distance2::<D>(p, q));
+            }
+            bound
+        });
+    }
+
+    /// The walk of [`search`](Self::search) in `D` dimensions (0: any, `self.dim`): `visit`
+    /// gets each bucket that may hold points within the bound (its indices, its coordinates,
+    /// the bound so far) and returns the new bound.
+    fn search_in<const D: usize>(
+        &mut self,
+        q: &[f64],
+        mut visit: impl FnMut(&[u32], &[f64], f64) -> f64,
+    ) {
         if self.nodes.is_empty() {
             return;
         }
@@ -269,10 +338,13 @@ impl KdTree {
             }
             let n = self.nodes[node as usize];
             if n.axis == LEAF {
-                let (items, coords) = &self.buckets[n.a as usize];
-                for (&i, p) in items.iter().zip(coords.chunks_exact(dim)) {
-                    bound = visit(i as usize, distance2::<D>(p, q));
+                let b = n.a as usize;
+                let (lo, hi) = self.boxes[2 * b * dim..2 * (b + 1) * dim].split_at(dim);
+                if box_distance2::<D>(lo, hi, q) > bound {
+                    continue;
                 }
+                let (items, coords) = &self.buckets[b];
+                bound = visit(items, coords, bound);
                 continue;
             }
             let axis = n.axis as usize;
@@ -289,6 +361,32 @@ impl KdTree {
         self.offsets = offsets;
         self.stack = stack;
     }
+}
+
+/// The box (`dim` lows, then `dim` highs) of the points `coords` (`dim` each).
+fn bounding_box(coords: &[f64], dim: usize) -> Vec<f64> {
+    let mut out = vec![f64::INFINITY; dim];
+    out.resize(2 * dim, f64::NEG_INFINITY);
+    for p in coords.chunks_exact(dim) {
+        for (k, x) in p.iter().enumerate() {
+            out[k] = out[k].min(*x);
+            out[dim + k] = out[dim + k].max(*x);
+        }
+    }
+    out
+}
+
+/// The squared distance from `q` to the box `[lo, hi]` (0 inside), the length `D` known (0:
+/// any).
+#[inline(always)]
+fn box_distance2<const D: usize>(lo: &[f64], hi: &[f64], q: &[f64]) -> f64 {
+    let n = if D == 0 { q.len() } else { D };
+    let mut sum = 0.0;
+    for k in 0..n.min(lo.len()).min(hi.len()).min(q.len()) {
+        let d = (lo[k] - q[k]).max(q[k] - hi[k]).max(0.0);
+        sum += d * d;
+    }
+    sum
 }
 
 /// The squared distance of `p` and `q`, their length `D` known (0: any).

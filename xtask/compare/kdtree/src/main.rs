@@ -3,7 +3,8 @@
 //! point already in the tree, then the sample inserted. Dimensions 2, 3 and 7 (the box
 //! problems and the Panda), `n` = 1 000 and 10 000; each case `ROUNDS` times, the median per
 //! query + insert printed with the ratio. Both trees must give the same nearest distance for
-//! every query (to 1e-12 relative, NaN failing; a disagreement aborts).
+//! every query (to 1e-12 relative, NaN failing; a disagreement aborts). First it checks whether
+//! each tree takes 33 copies of one point (kiddo's default bucket holds 32).
 //!
 //! `cargo run --release --manifest-path xtask/compare/kdtree/Cargo.toml [-- ROUNDS]`.
 
@@ -54,8 +55,38 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Whether kiddo and linkwork take 33 copies of one point (one more than kiddo's default
+/// bucket): a planner's samples can repeat (states clamped to their bounds, a goal sampled
+/// twice).
+fn equal_points() -> (bool, bool) {
+    let p = [0.5, 0.25];
+    // kiddo's panic, caught, is not printed.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let kiddo = std::panic::catch_unwind(|| {
+        let mut kd: KdTree<f64, 2> = KdTree::new();
+        for i in 0..33 {
+            kd.add(&p, i);
+        }
+        kd.nearest_one::<SquaredEuclidean>(&p).distance == 0.0
+    })
+    .unwrap_or(false);
+    std::panic::set_hook(hook);
+    let mut tree = linkwork_planning::kdtree::KdTree::new(2);
+    for _ in 0..1000 {
+        tree.insert(&p);
+    }
+    (kiddo, tree.nearest(&p) == Some((0, 0.0)))
+}
+
 fn main() {
     let rounds: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(11);
+    let (kiddo, ours) = equal_points();
+    println!(
+        "copies of one point: kiddo {} 33, linkwork {} 1000",
+        if kiddo { "takes" } else { "panics on" },
+        if ours { "takes" } else { "fails on" }
+    );
     println!("kd-tree, nearest then insert, per sample (median of {rounds} rounds)");
     println!("| dim | n | linkwork | kiddo 5 | linkwork / kiddo |");
     println!("| --- | --- | --- | --- | --- |");

@@ -6,7 +6,7 @@
 //! (the nearest one's with its best distance in a register). Against a tree of one point per
 //! node (this module before) it made RRT-Connect on the narrow passage 1.6–2.3× faster; kiddo 5
 //! (whose dimension is a compile-time constant, where a planner's is a run-time one) is still
-//! 1.1–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
+//! 1.05–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
 //! docs/benchmarks.md). Every walk is iterative.
 
 /// The most points of a leaf before it splits (a leaf of points equal on every axis grows on).
@@ -27,8 +27,6 @@ const LEAF: u32 = u32::MAX;
 /// A pending step of a search (a depth-first walk, as recursion would take it).
 #[derive(Debug, Clone, Copy)]
 enum Step {
-    /// Search `node`, whose region is at squared distance `region`.
-    Visit { node: u32, region: f64 },
     /// Then the far side `node` of a split along `axis`, the query `offset` from it, its region
     /// at `region`, unless the bound has come below that.
     Far { node: u32, region: f64, axis: u32, offset: f64 },
@@ -123,7 +121,9 @@ impl KdTree {
             *l = l.min(*x);
             *h = h.max(*x);
         }
-        if items.len() > BUCKET {
+        // A bucket past its size holds copies of one point (it could not split): only a point
+        // that differs from them can split it now.
+        if items.len() == BUCKET + 1 || (items.len() > BUCKET + 1 && coords[..self.dim] != *p) {
             self.split(node);
         }
         index
@@ -315,48 +315,48 @@ impl KdTree {
         // The region's offsets from q per axis (Arya and Mount's incremental distance: crossing
         // a split replaces one axis' offset), changed in place and put back after a far side.
         offsets.resize(dim, 0.0);
-        stack.push(Step::Visit { node: 0, region: 0.0 });
-        while let Some(step) = stack.pop() {
-            let (node, region) = match step {
-                Step::Visit { node, region } => (node, region),
-                Step::Far { node, region, axis, offset } => {
+        // Down from the root to a leaf, the far sides left on the stack; then the next far side
+        // still within the bound, down from it.
+        let mut next = Some((0u32, 0.0f64));
+        loop {
+            if let Some((mut node, region)) = next.take() {
+                loop {
+                    let n = self.nodes[node as usize];
+                    if n.axis == LEAF {
+                        let b = n.a as usize;
+                        let (lo, hi) = self.boxes[2 * b * dim..2 * (b + 1) * dim].split_at(dim);
+                        if box_distance2::<D>(lo, hi, q) <= bound {
+                            let (items, coords) = &self.buckets[b];
+                            bound = visit(items, coords, bound);
+                        }
+                        break;
+                    }
+                    let axis = n.axis as usize;
+                    let diff = q[axis] - n.split;
+                    let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
+                    // The far side's region differs from this one along the axis only.
+                    let old = offsets[axis];
+                    let far_region = region - old * old + diff * diff;
+                    if far_region <= bound {
+                        let (axis, offset) = (n.axis, diff);
+                        stack.push(Step::Far { node: far, region: far_region, axis, offset });
+                    }
+                    node = near;
+                }
+            }
+            match stack.pop() {
+                None => break,
+                Some(Step::Far { node, region, axis, offset }) => {
                     if region > bound {
                         continue;
                     }
                     let slot = &mut offsets[axis as usize];
                     stack.push(Step::Restore { axis, offset: *slot });
                     *slot = offset;
-                    (node, region)
+                    next = Some((node, region));
                 }
-                Step::Restore { axis, offset } => {
-                    offsets[axis as usize] = offset;
-                    continue;
-                }
-            };
-            if region > bound {
-                continue;
+                Some(Step::Restore { axis, offset }) => offsets[axis as usize] = offset,
             }
-            let n = self.nodes[node as usize];
-            if n.axis == LEAF {
-                let b = n.a as usize;
-                let (lo, hi) = self.boxes[2 * b * dim..2 * (b + 1) * dim].split_at(dim);
-                if box_distance2::<D>(lo, hi, q) > bound {
-                    continue;
-                }
-                let (items, coords) = &self.buckets[b];
-                bound = visit(items, coords, bound);
-                continue;
-            }
-            let axis = n.axis as usize;
-            let diff = q[axis] - n.split;
-            let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
-            // The far side after the near one (pushed first); its region differs along the axis.
-            let old = offsets[axis];
-            let far_region = region - old * old + diff * diff;
-            if far_region <= bound {
-                stack.push(Step::Far { node: far, region: far_region, axis: n.axis, offset: diff });
-            }
-            stack.push(Step::Visit { node: near, region });
         }
         self.offsets = offsets;
         self.stack = stack;

@@ -190,7 +190,7 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         return planning::run(root, rounds, &extra);
     }
     if name == "kdtree" {
-        // kiddo in a package of its own (not a dependency of the workspace).
+        // kiddo and kdtree in a package of their own (not dependencies of the workspace).
         println!("load before: {}", load_average());
         let rounds = (rounds.max(1) * 11).to_string();
         let manifest = root.join("xtask/compare/kdtree/Cargo.toml");

@@ -43,7 +43,8 @@ commands:
                         (their Python packages in target/oracle-venv) for trajectory;
                         planning: OMPL's RRTConnect (the ompl wheel) against linkwork's
                         RRT-Connect, per seed (-- --seeds N, default 50); kdtree: kiddo's
-                        kd-tree against linkwork-planning's (11 × N rounds)
+                        and the kdtree crate's kd-trees against linkwork-planning's (11 × N
+                        rounds; first whether each takes 33 copies of one point)
   fuzz TARGET [--seconds N]
                         run a cargo-fuzz target (urdf) for N seconds with robots/ as seeds
   oracle [NAME]         regenerate the reference fixtures NAME (default: all) from scipy,

@@ -5,9 +5,10 @@
 //! insertion order), each bucket keeps the box of its points, and a query scans whole buckets
 //! (the nearest one's with its best distance in a register). Against a tree of one point per
 //! node (this module before) it made RRT-Connect on the narrow passage 1.6–2.3× faster; kiddo 5
-//! (whose dimension is a compile-time constant, where a planner's is a run-time one) is still
-//! 1.05–1.4× faster on the planners' pattern (`cargo xtask bench-compare kdtree`, see
-//! docs/benchmarks.md). Every walk is iterative.
+//! (whose dimension is a compile-time constant, where a planner's is a run-time one, and which
+//! panics on the 33rd copy of a point) is still 1.02–1.3× faster on the planners' pattern; the
+//! `kdtree` crate, whose dimension is a run-time value as here, is 2.3–3.3× slower (`cargo
+//! xtask bench-compare kdtree`, see docs/benchmarks.md). Every walk is iterative.
 
 /// The most points of a leaf before it splits (a leaf of points equal on every axis grows on).
 pub const BUCKET: usize = 32;

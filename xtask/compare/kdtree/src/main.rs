@@ -40,13 +40,7 @@ fn case<const K: usize>(n: usize, rounds: usize) -> (f64, f64, f64) {
             kd.add(s, i as u64 + 1);
         }
         theirs.push(t.elapsed().as_secs_f64() * 1e9 / n as f64);
-        // The same nearest distance (to rounding: the sums may run in another order).
-        let differ = found
-            .iter()
-            .zip(&check)
-            .filter(|(a, b)| !((*a - *b).abs() <= 1e-12 * a.abs().max(1e-300)))
-            .count();
-        assert!(differ == 0 && found.len() == n, "{differ} of {n} nearest distances differ");
+        same_distances(&found, &check, n, "kiddo");
 
         let mut kt = kdtree::KdTree::new(K);
         let mut again = Vec::with_capacity(n);
@@ -58,14 +52,23 @@ fn case<const K: usize>(n: usize, rounds: usize) -> (f64, f64, f64) {
             kt.add(*s, i + 1).expect("a finite point");
         }
         classic.push(t.elapsed().as_secs_f64() * 1e9 / n as f64);
-        let differ = found
-            .iter()
-            .zip(&again)
-            .filter(|(a, b)| !((*a - *b).abs() <= 1e-12 * a.abs().max(1e-300)))
-            .count();
-        assert!(differ == 0 && again.len() == n, "{differ} of {n} kdtree distances differ");
+        same_distances(&found, &again, n, "kdtree");
     }
     (median(ours), median(theirs), median(classic))
+}
+
+/// Aborts unless `theirs` has `n` nearest distances, each `ours` to rounding (the sums may run in
+/// another order; NaN fails).
+fn same_distances(ours: &[f64], theirs: &[f64], n: usize, who: &str) {
+    let differ = ours
+        .iter()
+        .zip(theirs)
+        .filter(|(a, b)| !((*a - *b).abs() <= 1e-12 * a.abs().max(1e-300)))
+        .count();
+    assert!(
+        differ == 0 && ours.len() == n && theirs.len() == n,
+        "{differ} of {n} nearest distances of {who} differ"
+    );
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -1,0 +1,105 @@
+//! The capture point (lecture 8, "Capture Step"): where the pendulum's foot must be for the
+//! mass to come to rest over it, `ξ = x + ẋ/ω` — the divergent component of motion. With the
+//! ZMP held at `p`, `ξ` runs away from it, `ξ(t) = p + (ξ₀ − p) e^{ωt}`, while the convergent
+//! part dies out; stepping onto `ξ` stops the robot. Lengths in m, times in s.
+
+use linkwork_geometry::nalgebra::Point2;
+
+use crate::error::{Result, check_finite, check_positive};
+use crate::lipm::{Lipm, State2};
+
+impl Lipm {
+    /// The capture point of `s` (m): `x + ẋ/ω` on each axis.
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a state that is not finite.
+    pub fn capture_point(&self, s: &State2) -> Result<Point2<f64>> {
+        check_finite("state", &[s.x.x, s.x.y, s.v.x, s.v.y])?;
+        Ok(s.x + s.v / self.omega())
+    }
+
+    /// The capture point `t` seconds on, the ZMP held at `p`: `p + (ξ₀ − p) e^{ωt}` (m).
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite.
+    pub fn capture_point_after(
+        &self,
+        xi: &Point2<f64>,
+        p: &Point2<f64>,
+        t: f64,
+    ) -> Result<Point2<f64>> {
+        check_finite("capture point", xi.coords.as_slice())?;
+        check_finite("zmp", p.coords.as_slice())?;
+        check_finite("t", &[t])?;
+        Ok(p + (xi - p) * (self.omega() * t).exp())
+    }
+
+    /// Whether one step captures the state `s` standing on `stance` (the ZMP there): the
+    /// capture point after the quickest step (`min_step_time`, s) within `max_step` (m) of the
+    /// stance foot. Then stepping onto it stops the mass; where the capture point is then, is
+    /// returned (`None`: not capturable in one step — more steps, or a fall).
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite;
+    /// [`Error::Invalid`](crate::Error::Invalid) for a step time below 0 or a reach not above 0.
+    pub fn one_step_capture(
+        &self,
+        s: &State2,
+        stance: &Point2<f64>,
+        min_step_time: f64,
+        max_step: f64,
+    ) -> Result<Option<Point2<f64>>> {
+        check_finite("min_step_time", &[min_step_time])?;
+        if min_step_time < 0.0 {
+            return Err(crate::Error::Invalid {
+                what: "min_step_time".into(),
+                reason: format!("{min_step_time} is below 0"),
+            });
+        }
+        check_positive("max_step", max_step)?;
+        let xi = self.capture_point(s)?;
+        let then = self.capture_point_after(&xi, stance, min_step_time)?;
+        Ok(((then - stance).norm() <= max_step).then_some(then))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use linkwork_geometry::nalgebra::Vector2;
+
+    #[test]
+    fn a_foot_on_the_capture_point_brings_the_mass_to_rest_over_it() {
+        let lipm = Lipm::new(0.8).unwrap();
+        let s = State2 { x: Point2::new(0.02, -0.01), v: Vector2::new(0.5, 0.2) };
+        let xi = lipm.capture_point(&s).unwrap();
+        // The ZMP on the capture point: the mass converges to it, its speed to 0 (after 5 s the
+        // convergent part is down to e^{−17.5}; rounding of ξ grows as e^{17.5}, to 1e-9 m).
+        let late = lipm.after2(s, &xi, 5.0).unwrap();
+        assert!((late.x - xi).norm() < 1e-6 && late.v.norm() < 1e-6, "{late:?} vs {xi}");
+        // Anywhere else the mass runs away (here 1 cm short of it).
+        let short = xi - Vector2::new(0.01, 0.0);
+        let away = lipm.after2(s, &short, 3.0).unwrap();
+        assert!((away.x - short).norm() > 0.1, "{away:?}");
+        // The capture point under a held ZMP moves as the closed form says.
+        let t = 0.25;
+        let moved = lipm.capture_point_after(&xi, &short, t).unwrap();
+        let direct = lipm.capture_point(&lipm.after2(s, &short, t).unwrap()).unwrap();
+        assert!((moved - direct).norm() < 1e-12);
+    }
+
+    #[test]
+    fn one_step_captures_a_gentle_push_and_not_a_hard_one() {
+        let lipm = Lipm::new(0.8).unwrap();
+        let stance = Point2::new(0.0, 0.0);
+        let push = |v: f64| State2 { x: Point2::new(0.0, 0.0), v: Vector2::new(v, 0.0) };
+        let gentle = lipm.one_step_capture(&push(0.3), &stance, 0.3, 0.4).unwrap();
+        let step = gentle.expect("a 0.3 m/s push is caught in one step");
+        // The step lands where the capture point has gone: ahead, along the push.
+        assert!(step.x > 0.0 && step.x <= 0.4 && step.y.abs() < 1e-15, "{step:?}");
+        assert_eq!(lipm.one_step_capture(&push(1.5), &stance, 0.3, 0.4).unwrap(), None);
+        assert!(lipm.one_step_capture(&push(0.3), &stance, -0.1, 0.4).is_err());
+        assert!(lipm.one_step_capture(&push(0.3), &stance, 0.3, 0.0).is_err());
+        assert!(lipm.capture_point(&push(f64::NAN)).is_err());
+    }
+}

@@ -1,0 +1,43 @@
+//! The crate's one error type.
+
+/// Result alias of this crate.
+pub type Result<T, E = Error> = core::result::Result<T, E>;
+
+/// What can be wrong with a walking input, naming the value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A value that must be finite is not.
+    #[error("{what} is not finite: {value}")]
+    NotFinite {
+        /// Which value, e.g. `contacts[3][0]`.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// An input out of its range.
+    #[error("invalid {what}: {reason}")]
+    Invalid {
+        /// Which input, e.g. `z_c`.
+        what: String,
+        /// What is wrong and what would be valid.
+        reason: String,
+    },
+}
+
+/// `Err(NotFinite)` naming the first value of `values` that is NaN or infinite.
+pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+    linkwork_geometry::check_finite(what, values, |what, value| Error::NotFinite { what, value })
+}
+
+/// `Err(NotFinite)` or `Err(Invalid)` unless `value` is finite and above zero.
+pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::NotFinite { what: what.into(), value });
+    }
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Invalid { what: what.into(), reason: format!("{value} must be above 0") })
+    }
+}

@@ -1,0 +1,11 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod capture;
+pub mod error;
+pub mod lipm;
+pub mod support;
+
+pub use error::{Error, Result};
+pub use lipm::{G, Lipm, State, State2};
+pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};

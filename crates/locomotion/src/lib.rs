@@ -2,10 +2,12 @@
 #![warn(missing_docs)]
 
 mod capture;
+pub mod cop;
 pub mod error;
 pub mod lipm;
 pub mod support;
 
+pub use cop::{center_of_pressure, center_of_pressure_of_wrench};
 pub use error::{Error, Result};
 pub use lipm::{G, Lipm, State, State2};
 pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};

@@ -17,8 +17,9 @@ pub use linkwork_dynamics as dynamics;
 /// Forward kinematics, Jacobians, singularities, inverse kinematics (closed-form and numerical)
 /// and workspaces. See [`linkwork_kinematics`].
 pub use linkwork_kinematics as kinematics;
-/// Walking (lecture 8): support polygons and stability margins, the linear inverted pendulum,
-/// support exchange and the capture point. See [`linkwork_locomotion`].
+/// Walking (lecture 8): support polygons and stability margins, the centre of pressure and the
+/// ZMP of a multibody motion, the linear inverted pendulum, support exchange and the capture
+/// point. See [`linkwork_locomotion`].
 pub use linkwork_locomotion as locomotion;
 /// Path planning (lectures 10–12): convex polygons and Minkowski sums, C-obstacles, planning
 /// problems with dense motion checks, sampling planners (RRT-Connect) with shortcutting. See

@@ -6,8 +6,10 @@ pub mod cop;
 pub mod error;
 pub mod lipm;
 pub mod support;
+pub mod zmp;
 
 pub use cop::{center_of_pressure, center_of_pressure_of_wrench};
 pub use error::{Error, Result};
 pub use lipm::{G, Lipm, State, State2};
 pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};
+pub use zmp::zmp;

@@ -5,23 +5,28 @@
 
 use linkwork_geometry::nalgebra::Point2;
 
-use crate::error::{Result, check_finite, check_positive};
+use crate::error::{Result, check_finite, check_positive, check_result};
 use crate::lipm::{Lipm, State2};
 
 impl Lipm {
     /// The capture point of `s` (m): `x + ẋ/ω` on each axis.
     ///
     /// # Errors
-    /// [`Error::NotFinite`](crate::Error::NotFinite) for a state that is not finite.
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a state that is not finite;
+    /// [`Error::Overflow`](crate::Error::Overflow) for a capture point beyond f64.
     pub fn capture_point(&self, s: &State2) -> Result<Point2<f64>> {
         check_finite("state", &[s.x.x, s.x.y, s.v.x, s.v.y])?;
-        Ok(s.x + s.v / self.omega())
+        let xi = s.x + s.v / self.omega();
+        check_result("capture point", xi.coords.as_slice())?;
+        Ok(xi)
     }
 
     /// The capture point `t` seconds on, the ZMP held at `p`: `p + (ξ₀ − p) e^{ωt}` (m).
     ///
     /// # Errors
-    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite.
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite;
+    /// [`Error::Overflow`](crate::Error::Overflow) for a capture point beyond f64 (it runs
+    /// away as `e^{ωt}`).
     pub fn capture_point_after(
         &self,
         xi: &Point2<f64>,
@@ -31,7 +36,9 @@ impl Lipm {
         check_finite("capture point", xi.coords.as_slice())?;
         check_finite("zmp", p.coords.as_slice())?;
         check_finite("t", &[t])?;
-        Ok(p + (xi - p) * (self.omega() * t).exp())
+        let then = p + (xi - p) * (self.omega() * t).exp();
+        check_result("capture point", then.coords.as_slice())?;
+        Ok(then)
     }
 
     /// Whether one step captures the state `s` standing on `stance` (the ZMP there): the
@@ -41,7 +48,8 @@ impl Lipm {
     ///
     /// # Errors
     /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite;
-    /// [`Error::Invalid`](crate::Error::Invalid) for a step time below 0 or a reach not above 0.
+    /// [`Error::Invalid`](crate::Error::Invalid) for a step time below 0 or a reach not above 0;
+    /// [`Error::Overflow`](crate::Error::Overflow) as [`capture_point_after`](Self::capture_point_after).
     pub fn one_step_capture(
         &self,
         s: &State2,
@@ -59,7 +67,9 @@ impl Lipm {
         check_positive("max_step", max_step)?;
         let xi = self.capture_point(s)?;
         let then = self.capture_point_after(&xi, stance, min_step_time)?;
-        Ok(((then - stance).norm() <= max_step).then_some(then))
+        let reach = (then - stance).norm();
+        check_result("step length", &[reach])?;
+        Ok((reach <= max_step).then_some(then))
     }
 }
 
@@ -101,5 +111,11 @@ mod tests {
         assert!(lipm.one_step_capture(&push(0.3), &stance, -0.1, 0.4).is_err());
         assert!(lipm.one_step_capture(&push(0.3), &stance, 0.3, 0.0).is_err());
         assert!(lipm.capture_point(&push(f64::NAN)).is_err());
+        // Beyond f64: named overflows.
+        let away = lipm.capture_point_after(&Point2::new(1.0, 0.0), &stance, 1e300);
+        assert!(away.unwrap_err().to_string().contains("capture point"));
+        assert!(lipm.one_step_capture(&push(0.3), &stance, 1e300, 0.4).is_err());
+        let tiny = Lipm::new(1e-300).unwrap();
+        assert!(tiny.capture_point(&push(1e300)).is_ok());
     }
 }

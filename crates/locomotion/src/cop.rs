@@ -6,7 +6,7 @@
 
 use linkwork_geometry::nalgebra::{Point2, Point3, Vector3};
 
-use crate::error::{Error, Result, check_finite};
+use crate::error::{Error, Result, check_finite, check_result};
 
 /// The centre of pressure of contact forces `(point, force)` at points on the ground plane
 /// (m, N): `Σ f_z,i (x_i, y_i) / Σ f_z,i`. Horizontal force components (friction) do not move
@@ -15,7 +15,7 @@ use crate::error::{Error, Result, check_finite};
 /// # Errors
 /// [`Error::NotFinite`] naming a contact value that is not finite; [`Error::Invalid`] for a
 /// point off the ground plane (|z| over 1 µm), or a total normal force not above 0 (no
-/// support: the ground only pushes).
+/// support: the ground only pushes); [`Error::Overflow`] for sums or a point beyond f64.
 pub fn center_of_pressure(contacts: &[(Point3<f64>, Vector3<f64>)]) -> Result<Point2<f64>> {
     let (mut weighted, mut total) = (Point2::origin().coords, 0.0);
     for (i, (p, f)) in contacts.iter().enumerate() {
@@ -30,8 +30,11 @@ pub fn center_of_pressure(contacts: &[(Point3<f64>, Vector3<f64>)]) -> Result<Po
         weighted += p.xy().coords * f.z;
         total += f.z;
     }
+    check_result("centre of pressure", &[weighted.x, weighted.y, total])?;
     normal_force(total)?;
-    Ok(Point2::from(weighted / total))
+    let cop = Point2::from(weighted / total);
+    check_result("centre of pressure", cop.coords.as_slice())?;
+    Ok(cop)
 }
 
 /// The centre of pressure of the total ground reaction wrench — force `f` (N) and moment `n`
@@ -40,12 +43,14 @@ pub fn center_of_pressure(contacts: &[(Point3<f64>, Vector3<f64>)]) -> Result<Po
 ///
 /// # Errors
 /// [`Error::NotFinite`] for a value that is not finite; [`Error::Invalid`] for a normal force
-/// `f_z` not above 0.
+/// `f_z` not above 0; [`Error::Overflow`] for a point beyond f64 (a tiny normal force).
 pub fn center_of_pressure_of_wrench(f: &Vector3<f64>, n: &Vector3<f64>) -> Result<Point2<f64>> {
     check_finite("force", f.as_slice())?;
     check_finite("moment", n.as_slice())?;
     normal_force(f.z)?;
-    Ok(Point2::new(-n.y / f.z, n.x / f.z))
+    let cop = Point2::new(-n.y / f.z, n.x / f.z);
+    check_result("centre of pressure", cop.coords.as_slice())?;
+    Ok(cop)
 }
 
 fn normal_force(total: f64) -> Result<()> {
@@ -121,5 +126,11 @@ mod tests {
         let n = Vector3::new(0.0, 0.0, 0.0);
         assert!(center_of_pressure_of_wrench(&Vector3::new(0.0, 0.0, 0.0), &n).is_err());
         assert!(center_of_pressure_of_wrench(&Vector3::new(0.0, f64::INFINITY, 1.0), &n).is_err());
+        // Finite inputs, answers beyond f64: named overflows.
+        let big = (Point3::new(1e300, 0.0, 0.0), Vector3::new(0.0, 0.0, 1e300));
+        let err = center_of_pressure(&[big, big]).unwrap_err().to_string();
+        assert!(err.contains("centre of pressure") && err.contains("overflows"), "{err}");
+        let tiny = Vector3::new(0.0, 0.0, 1e-300);
+        assert!(center_of_pressure_of_wrench(&tiny, &Vector3::new(1e300, 0.0, 0.0)).is_err());
     }
 }

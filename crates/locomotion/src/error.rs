@@ -15,6 +15,12 @@ pub enum Error {
         /// The value.
         value: f64,
     },
+    /// A result that is not finite for finite inputs (they are too large or too small for f64).
+    #[error("the {what} overflows f64 for these inputs")]
+    Overflow {
+        /// Which result, e.g. `margin`.
+        what: String,
+    },
     /// An input out of its range.
     #[error("invalid {what}: {reason}")]
     Invalid {
@@ -39,5 +45,14 @@ pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::Invalid { what: what.into(), reason: format!("{value} must be above 0") })
+    }
+}
+
+/// `Err(Overflow)` naming `what` unless every one of `values` is finite.
+pub(crate) fn check_result(what: &str, values: &[f64]) -> Result<()> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::Overflow { what: what.into() })
     }
 }

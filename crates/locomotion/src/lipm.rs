@@ -6,7 +6,7 @@
 
 use linkwork_geometry::nalgebra::{Point2, Vector2};
 
-use crate::error::{Result, check_finite, check_positive};
+use crate::error::{Result, check_finite, check_positive, check_result};
 
 /// Standard gravity, m/s².
 pub const G: f64 = 9.80665;
@@ -83,14 +83,17 @@ impl Lipm {
     ///
     /// # Errors
     /// [`Error::NotFinite`](crate::Error::NotFinite) for a state, ZMP or time that is not
-    /// finite.
+    /// finite; [`Error::Overflow`](crate::Error::Overflow) when the state does not fit an f64
+    /// (the pendulum diverges as `e^{ωt}`: a time of many `T_c` or huge values).
     pub fn after(&self, s: State, p: f64, t: f64) -> Result<State> {
         check_finite("state", &[s.x, s.v])?;
         check_finite("zmp", &[p])?;
         check_finite("t", &[t])?;
         let w = self.omega;
         let (c, sh) = ((w * t).cosh(), (w * t).sinh());
-        Ok(State { x: p + (s.x - p) * c + s.v / w * sh, v: (s.x - p) * w * sh + s.v * c })
+        let out = State { x: p + (s.x - p) * c + s.v / w * sh, v: (s.x - p) * w * sh + s.v * c };
+        check_result("pendulum state", &[out.x, out.v])?;
+        Ok(out)
     }
 
     /// [`after`](Self::after) on both axes, the ZMP at `p`.
@@ -108,12 +111,15 @@ impl Lipm {
     /// zero, it comes to rest over it (or leaves it forever).
     ///
     /// # Errors
-    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite.
+    /// [`Error::NotFinite`](crate::Error::NotFinite) for a value that is not finite;
+    /// [`Error::Overflow`](crate::Error::Overflow) for an energy beyond f64.
     pub fn orbital_energy(&self, s: State, p: f64) -> Result<f64> {
         check_finite("state", &[s.x, s.v])?;
         check_finite("zmp", &[p])?;
         let d = s.x - p;
-        Ok(0.5 * s.v * s.v - 0.5 * self.omega * self.omega * d * d)
+        let (kinetic, potential) = (0.5 * s.v * s.v, 0.5 * self.omega * self.omega * d * d);
+        check_result("orbital energy", &[kinetic, potential])?;
+        Ok(kinetic - potential)
     }
 
     /// The speed with which the mass passes over the ZMP `p` (m/s, its sign kept), `None` when
@@ -210,6 +216,12 @@ mod tests {
         }
         assert!(lipm.after(State { x: f64::NAN, v: 0.0 }, 0.0, 1.0).is_err());
         assert!(lipm.after(s2(0.0), 0.0, f64::INFINITY).is_err());
+        // Finite inputs whose answer is beyond f64: an overflow named, never NaN or ∞.
+        let err = lipm.after(s2(0.1), 0.0, 1e300).unwrap_err().to_string();
+        assert!(err.contains("pendulum state") && err.contains("overflows"), "{err}");
+        assert!(lipm.after(State { x: 1e300, v: -1e300 }, 0.0, 10.0).is_err());
+        assert!(lipm.orbital_energy(State { x: 1e300, v: 1e300 }, 0.0).is_err());
+        assert!(lipm.exchange(1e300, 1e300, 1.0).is_err());
     }
 
     fn s2(x: f64) -> State {

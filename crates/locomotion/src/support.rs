@@ -6,7 +6,7 @@
 use linkwork_geometry::nalgebra::{Point2, Vector2};
 use linkwork_planning::polygon::convex_hull;
 
-use crate::error::{Error, Result, check_finite, check_positive};
+use crate::error::{Error, Result, check_finite, check_positive, check_result};
 
 /// A rectangular sole on the ground: its centre, its heading (yaw about the world's z, rad) and
 /// its size along and across it (m).
@@ -34,7 +34,12 @@ impl Foot {
         let (s, c) = self.yaw.sin_cos();
         let (along, across) = (Vector2::new(c, s), Vector2::new(-s, c));
         let (l, w) = (self.size[0] / 2.0, self.size[1] / 2.0);
-        Ok([(-l, -w), (l, -w), (l, w), (-l, w)].map(|(a, b)| self.centre + along * a + across * b))
+        let corners =
+            [(-l, -w), (l, -w), (l, w), (-l, w)].map(|(a, b)| self.centre + along * a + across * b);
+        for c in &corners {
+            check_result("foot corner", c.coords.as_slice())?;
+        }
+        Ok(corners)
     }
 }
 
@@ -84,7 +89,10 @@ impl SupportPolygon {
     }
 
     /// The area (m²; 0 for a point or a segment).
-    pub fn area(&self) -> f64 {
+    ///
+    /// # Errors
+    /// [`Error::Overflow`] for a polygon too large for its area to be an f64.
+    pub fn area(&self) -> Result<f64> {
         let v = &self.vertices;
         let twice: f64 = (0..v.len())
             .map(|i| {
@@ -92,7 +100,9 @@ impl SupportPolygon {
                 a.x * b.y - a.y * b.x
             })
             .sum();
-        twice.abs() / 2.0
+        let area = twice.abs() / 2.0;
+        check_result("area", &[area])?;
+        Ok(area)
     }
 
     /// The stability margin of `p` (m): its distance to the polygon's border, positive inside,
@@ -100,7 +110,8 @@ impl SupportPolygon {
     /// inside: the margin is minus the distance to it.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a point that is not finite.
+    /// [`Error::NotFinite`] for a point that is not finite; [`Error::Overflow`] when a distance
+    /// or a side test overflows (coordinates near 1e300).
     pub fn margin(&self, p: &Point2<f64>) -> Result<f64> {
         check_finite("point", p.coords.as_slice())?;
         let v = &self.vertices;
@@ -113,9 +124,12 @@ impl SupportPolygon {
             let ab = b - a;
             let len2 = ab.norm_squared();
             let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-            nearest = nearest.min((p - (a + ab * t)).norm());
+            let gap = (p - (a + ab * t)).norm();
             // Counter-clockwise: inside is to the left of every edge.
-            if ab.x * (p.y - a.y) - ab.y * (p.x - a.x) < 0.0 {
+            let side = ab.x * (p.y - a.y) - ab.y * (p.x - a.x);
+            check_result("margin", &[gap, side])?;
+            nearest = nearest.min(gap);
+            if side < 0.0 {
                 inside = false;
             }
         }
@@ -166,10 +180,10 @@ mod tests {
         let [left, right] = feet(0.1);
         let double = SupportPolygon::of_feet(&[left, right]).unwrap();
         // Two 0.2 × 0.1 soles 0.1 apart: a 0.2 × 0.3 rectangle.
-        assert!((double.area() - 0.06).abs() < 1e-12, "{}", double.area());
+        assert!((double.area().unwrap() - 0.06).abs() < 1e-12, "{}", double.area().unwrap());
         assert_eq!(double.vertices().len(), 4);
         let single = SupportPolygon::of_feet(&[left]).unwrap();
-        assert!((single.area() - 0.02).abs() < 1e-12);
+        assert!((single.area().unwrap() - 0.02).abs() < 1e-12);
         // The point between the feet: inside the double support by 0.1 (to the heel and toe),
         // outside the left foot by 0.05.
         let middle = Point2::new(0.0, 0.0);
@@ -223,12 +237,21 @@ mod tests {
         assert_eq!(point.margin(&Point2::new(1.0, 1.0)).unwrap(), 0.0);
         let line = SupportPolygon::new(&[Point2::new(0.0, 0.0), Point2::new(2.0, 0.0)]).unwrap();
         assert!((line.margin(&Point2::new(1.0, 0.5)).unwrap() + 0.5).abs() < 1e-12);
-        assert_eq!(line.area(), 0.0);
+        assert_eq!(line.area().unwrap(), 0.0);
         let err = SupportPolygon::new(&[Point2::new(0.0, f64::NAN)]).unwrap_err();
         assert!(err.to_string().contains("contacts[0]"), "{err}");
         assert!(SupportPolygon::new(&[]).unwrap_err().to_string().contains("none"));
         let bad = Foot { centre: Point2::new(0.0, 0.0), yaw: 0.0, size: [0.2, -0.1] };
         assert!(bad.corners().unwrap_err().to_string().contains("foot width"));
         assert!(point.margin(&Point2::new(f64::INFINITY, 0.0)).is_err());
+        // Coordinates near the f64 limit: an overflow named, not an infinite margin.
+        let huge =
+            [(-1e300, -1e300), (1e300, -1e300), (0.0, 1e300)].map(|(x, y)| Point2::new(x, y));
+        let huge = SupportPolygon::new(&huge).unwrap();
+        let err = huge.margin(&Point2::new(0.0, 0.0)).unwrap_err();
+        assert!(matches!(err, Error::Overflow { .. }) && err.to_string().contains("margin"));
+        assert!(huge.area().is_err());
+        let far = Foot { centre: Point2::new(1.7e308, 0.0), yaw: 0.0, size: [1e308, 1.0] };
+        assert!(far.corners().unwrap_err().to_string().contains("foot corner"));
     }
 }

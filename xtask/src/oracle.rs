@@ -21,6 +21,8 @@ const ORACLES: &[(&str, &[&str])] = &[
     ("dynamics", &["dynamics.py", "regressor.py"]),
     // Ruckig's jerk-limited durations, then TOPP-RA's time-optimal ones.
     ("trajectory", &["trajectory.py", "topp.py"]),
+    // scipy's Riccati solution and the preview-control gains of the cart-table.
+    ("locomotion", &["locomotion.py"]),
 ];
 
 pub(crate) fn run(root: &Path, which: Option<&str>) -> Result<()> {

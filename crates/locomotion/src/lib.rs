@@ -5,6 +5,8 @@ mod capture;
 pub mod cop;
 pub mod error;
 pub mod lipm;
+pub mod preview;
+pub mod riccati;
 pub mod support;
 pub mod zmp;
 

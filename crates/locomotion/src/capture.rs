@@ -7,6 +7,7 @@ use linkwork_geometry::nalgebra::Point2;
 
 use crate::error::{Result, check_finite, check_positive, check_result};
 use crate::lipm::{Lipm, State2};
+use crate::support::Foot;
 
 impl Lipm {
     /// The capture point of `s` (m): `x + ẋ/ω` on each axis.
@@ -73,6 +74,75 @@ impl Lipm {
     }
 }
 
+/// The one-step capture region: the capture points one step can reach — the segment of the
+/// ray the capture point runs along, from where it is after the quickest step to the reach —
+/// and the footholds whose sole covers one of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaptureRegion {
+    /// The capture point after the quickest step, m.
+    pub nearest: Point2<f64>,
+    /// The farthest capture point within reach, m (equal to `nearest` for a robot at rest).
+    pub farthest: Point2<f64>,
+}
+
+impl CaptureRegion {
+    /// Whether a step onto `foot` captures: its sole covers a point of the region's segment,
+    /// so the ZMP can be put on the capture point of some touchdown time.
+    ///
+    /// # Errors
+    /// As [`Foot::corners`].
+    pub fn captured_by(&self, foot: &Foot) -> Result<bool> {
+        let corners = foot.corners()?;
+        // Clip the segment against the sole's four edges (counter-clockwise; inside on the left).
+        let (a, d) = (self.nearest, self.farthest - self.nearest);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for i in 0..4 {
+            let (p, q) = (corners[i], corners[(i + 1) % 4]);
+            let e = q - p;
+            // side(t) = e × (a + d t − p) ≥ 0.
+            let at0 = e.x * (a.y - p.y) - e.y * (a.x - p.x);
+            let slope = e.x * d.y - e.y * d.x;
+            check_result("capture region", &[at0, slope])?;
+            if slope == 0.0 {
+                if at0 < 0.0 {
+                    return Ok(false);
+                }
+            } else if slope > 0.0 {
+                lo = lo.max(-at0 / slope);
+            } else {
+                hi = hi.min(-at0 / slope);
+            }
+        }
+        Ok(lo <= hi)
+    }
+}
+
+impl Lipm {
+    /// The one-step capture region of `s` standing on `stance` (the ZMP held there until the
+    /// step): the capture points after any step time from `min_step_time` (s) on that are
+    /// within `max_step` (m) of the stance foot; `None` when even the quickest step cannot
+    /// reach (more steps are needed, or the robot falls).
+    ///
+    /// # Errors
+    /// As [`one_step_capture`](Self::one_step_capture).
+    pub fn capture_region(
+        &self,
+        s: &State2,
+        stance: &Point2<f64>,
+        min_step_time: f64,
+        max_step: f64,
+    ) -> Result<Option<CaptureRegion>> {
+        let Some(nearest) = self.one_step_capture(s, stance, min_step_time, max_step)? else {
+            return Ok(None);
+        };
+        let away = nearest - stance;
+        let distance = away.norm();
+        let farthest = if distance > 0.0 { stance + away * (max_step / distance) } else { nearest };
+        check_result("capture region", farthest.coords.as_slice())?;
+        Ok(Some(CaptureRegion { nearest, farthest }))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,6 +166,33 @@ mod tests {
         let moved = lipm.capture_point_after(&xi, &short, t).unwrap();
         let direct = lipm.capture_point(&lipm.after2(s, &short, t).unwrap()).unwrap();
         assert!((moved - direct).norm() < 1e-12);
+    }
+
+    #[test]
+    fn the_capture_region_runs_from_the_quickest_step_to_the_reach() {
+        let lipm = Lipm::new(0.8).unwrap();
+        let stance = Point2::new(0.0, 0.0);
+        let s = State2 { x: stance, v: Vector2::new(0.3, 0.1) };
+        let region = lipm.capture_region(&s, &stance, 0.3, 0.4).unwrap().unwrap();
+        let quickest = lipm.one_step_capture(&s, &stance, 0.3, 0.4).unwrap().unwrap();
+        assert_eq!(region.nearest, quickest);
+        assert!(((region.farthest - stance).norm() - 0.4).abs() < 1e-12);
+        // Along the push: the farthest point is on the ray through the capture point.
+        let (a, b) = (region.nearest - stance, region.farthest - stance);
+        assert!((a.x * b.y - a.y * b.x).abs() < 1e-12 && a.dot(&b) > 0.0);
+        let sole = |x: f64, y: f64| Foot { centre: Point2::new(x, y), yaw: 0.3, size: [0.2, 0.1] };
+        let middle = region.nearest + (region.farthest - region.nearest) * 0.5;
+        assert!(region.captured_by(&sole(middle.x, middle.y)).unwrap());
+        // A sole beside the segment, or beyond its far end, does not capture.
+        let normal = Vector2::new(-b.y, b.x).normalize();
+        let beside = middle + normal * 0.2;
+        assert!(!region.captured_by(&sole(beside.x, beside.y)).unwrap());
+        let beyond = stance + b * 1.5;
+        assert!(!region.captured_by(&sole(beyond.x, beyond.y)).unwrap());
+        // Half a sole short of the nearest point still covers it.
+        let short = region.nearest - b.normalize() * 0.09;
+        assert!(region.captured_by(&sole(short.x, short.y)).unwrap());
+        assert!(lipm.capture_region(&s, &stance, 0.3, 0.01).unwrap().is_none());
     }
 
     #[test]

@@ -266,6 +266,34 @@ impl FootstepPlan {
         Ok(FootstepPlan { params, start: start_feet, steps, phases })
     }
 
+    /// The plan of explicit footsteps from the feet `start` (`[left, right]`) — a footstep
+    /// planner's output, or a plan whose steps were moved. Sides may repeat (a foot that steps
+    /// twice); the soles take `params.foot_size`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new), naming `steps[i]` for a foot that is not finite or overlaps the
+    /// other one.
+    pub fn with_steps(start: [Foot; 2], steps: &[Footstep], params: GaitParams) -> Result<Self> {
+        check_params(&params)?;
+        let sized = |f: &Foot| Foot { size: params.foot_size, ..*f };
+        let start = [sized(&start[0]), sized(&start[1])];
+        for (i, f) in start.iter().enumerate() {
+            check_finite(&format!("start[{i}]"), &[f.centre.x, f.centre.y, f.yaw])?;
+        }
+        let mut feet = start;
+        let mut placed = Vec::with_capacity(steps.len());
+        for (i, s) in steps.iter().enumerate() {
+            let foot = sized(&s.foot);
+            check_finite(&format!("steps[{i}]"), &[foot.centre.x, foot.centre.y, foot.yaw])?;
+            check_apart(&foot, &feet[s.side.other().index()], &params, i)
+                .map_err(|e| rename(e, &format!("steps[{i}]")))?;
+            feet[s.side.index()] = foot;
+            placed.push(Footstep { side: s.side, foot });
+        }
+        let phases = time_line(&start, &placed, &params)?;
+        Ok(FootstepPlan { params, start, steps: placed, phases })
+    }
+
     /// The gait parameters.
     pub fn params(&self) -> &GaitParams {
         &self.params
@@ -409,6 +437,14 @@ fn check_apart(landing: &Foot, stance: &Foot, p: &GaitParams, i: usize) -> Resul
              overlapping it"
         ),
     })
+}
+
+/// `e` with `what` replaced.
+fn rename(e: Error, what: &str) -> Error {
+    match e {
+        Error::Invalid { reason, .. } => Error::Invalid { what: what.into(), reason },
+        other => other,
+    }
 }
 
 /// The phases of `steps` from `start` (feet `[left, right]`).

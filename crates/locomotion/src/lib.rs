@@ -1,8 +1,9 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
-mod capture;
+pub mod capture;
 pub mod cop;
+pub mod dcm;
 pub mod error;
 pub mod footsteps;
 pub mod lipm;
@@ -11,7 +12,9 @@ pub mod riccati;
 pub mod support;
 pub mod zmp;
 
+pub use capture::CaptureRegion;
 pub use cop::{center_of_pressure, center_of_pressure_of_wrench};
+pub use dcm::{DcmFeedback, DcmReference, DcmSample};
 pub use error::{Error, Result};
 pub use footsteps::{FootstepPlan, GaitParams, Side, StepCommand};
 pub use lipm::{G, Lipm, State, State2};

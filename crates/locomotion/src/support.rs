@@ -136,6 +136,34 @@ impl SupportPolygon {
         Ok(if inside { nearest } else { -nearest })
     }
 
+    /// The point of the polygon nearest to `p` (m): `p` itself when it is inside, else its
+    /// projection on the border — where a ZMP command outside the feet is clamped to.
+    /// Allocates nothing.
+    ///
+    /// # Errors
+    /// As [`margin`](Self::margin).
+    pub fn nearest(&self, p: &Point2<f64>) -> Result<Point2<f64>> {
+        if self.margin(p)? >= 0.0 {
+            return Ok(*p);
+        }
+        let v = &self.vertices;
+        let n = v.len();
+        let edges = if n < 3 { n.saturating_sub(1).max(1) } else { n };
+        let mut best = (f64::INFINITY, v[0]);
+        for i in 0..edges {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            let ab = b - a;
+            let len2 = ab.norm_squared();
+            let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            let q = a + ab * t;
+            let gap = (p - q).norm();
+            if gap < best.0 {
+                best = (gap, q);
+            }
+        }
+        Ok(best.1)
+    }
+
     /// Whether `p` is in the polygon, its border included.
     ///
     /// # Errors
@@ -169,6 +197,24 @@ pub fn zmp_margin(support: &SupportPolygon, zmp: &Point2<f64>) -> Result<f64> {
 mod tests {
     use super::*;
     use linkwork_geometry::random::Rng;
+
+    #[test]
+    fn nearest_clamps_outside_points_to_the_border() {
+        let square = SupportPolygon::new(&[
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(0.0, 1.0),
+        ])
+        .unwrap();
+        let inside = Point2::new(0.3, 0.6);
+        assert_eq!(square.nearest(&inside).unwrap(), inside);
+        assert_eq!(square.nearest(&Point2::new(2.0, 0.5)).unwrap(), Point2::new(1.0, 0.5));
+        assert_eq!(square.nearest(&Point2::new(-1.0, -3.0)).unwrap(), Point2::new(0.0, 0.0));
+        let point = SupportPolygon::new(&[Point2::new(0.5, 0.5)]).unwrap();
+        assert_eq!(point.nearest(&Point2::new(3.0, 0.0)).unwrap(), Point2::new(0.5, 0.5));
+        assert!(square.nearest(&Point2::new(f64::NAN, 0.0)).is_err());
+    }
 
     fn feet(gap: f64) -> [Foot; 2] {
         let foot = |y: f64| Foot { centre: Point2::new(0.0, y), yaw: 0.0, size: [0.2, 0.1] };

@@ -5,5 +5,6 @@
 // The fixture's shape is fixed by its generator: a malformed file is a test failure.
 #![allow(clippy::unwrap_used)]
 
+mod capture;
 mod plan_tracking;
 mod preview_gains;

@@ -21,6 +21,14 @@ pub enum Error {
         /// Which result, e.g. `margin`.
         what: String,
     },
+    /// A solver that could not solve (a target out of reach, a problem it could not set up).
+    #[error("{what} not solved: {reason}")]
+    Unsolved {
+        /// Which solver, e.g. `whole-body IK`.
+        what: String,
+        /// Its status or the reason.
+        reason: String,
+    },
     /// An input out of its range.
     #[error("invalid {what}: {reason}")]
     Invalid {

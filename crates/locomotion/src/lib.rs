@@ -10,6 +10,7 @@ pub mod lipm;
 pub mod preview;
 pub mod riccati;
 pub mod support;
+pub mod wbik;
 pub mod zmp;
 
 pub use capture::CaptureRegion;
@@ -20,4 +21,5 @@ pub use footsteps::{FootstepPlan, GaitParams, Side, StepCommand};
 pub use lipm::{G, Lipm, State, State2};
 pub use preview::{PreviewController, PreviewGains, PreviewParams};
 pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};
+pub use wbik::{Priority, WholeBodyIk, WholeBodyOptions, WholeBodyTargets};
 pub use zmp::zmp;

@@ -8,3 +8,8 @@
 mod capture;
 mod plan_tracking;
 mod preview_gains;
+mod whole_body;
+
+#[global_allocator]
+static ALLOCATOR: linkwork_geometry::testing::CountingAllocator =
+    linkwork_geometry::testing::CountingAllocator;

@@ -29,6 +29,12 @@ pub enum Error {
         /// Its status or the reason.
         reason: String,
     },
+    /// The simulator refused an input or became unstable (feature `sim`).
+    #[error("simulation: {reason}")]
+    Simulation {
+        /// What the simulator said.
+        reason: String,
+    },
     /// An input out of its range.
     #[error("invalid {what}: {reason}")]
     Invalid {

@@ -91,7 +91,7 @@ pub struct GaitParams {
     pub settle: f64,
     /// How long the first shift onto a foot and the last one back between the feet take, s.
     pub shift: f64,
-    /// Peak height of the swing foot above the ground, m.
+    /// Peak height of the swing foot above the ground, m, reached at 60 % of the swing.
     pub lift: f64,
 }
 
@@ -489,9 +489,12 @@ fn time_line(start: &[Foot; 2], steps: &[Footstep], p: &GaitParams) -> Result<Ve
 }
 
 /// The swing foot's path `[x, y, z, yaw]` from `from` to `to` over the single support: quintic
-/// rest-to-rest in x, y and yaw (the shorter way round), and `z = 64 h s³ (1 − s)³` in the
-/// normalised time `s` — at rest on the ground at both ends with zero acceleration, `h` at the
-/// middle.
+/// rest-to-rest in x, y and yaw (the shorter way round), and `z = h s³ (1 − s)² / (0.6³ 0.4²)`
+/// in the normalised time `s`: at rest on the ground at both ends, `h` at `s = 0.6`. The apex
+/// after the middle keeps the sole clear of the ground longer before it lands (9 mm of a 3 cm
+/// lift at `s = 0.875`, where a symmetric `64 h s³(1 − s)³` is down to 2.5 mm): a stance leg that
+/// sags a few millimetres then does not land the foot early, which in simulation threw the
+/// centre of pressure 5 cm off for a tenth of a second at every step.
 fn swing_path(from: &Foot, to: &Foot, p: &GaitParams) -> Result<PolynomialSegment> {
     let tf = p.single_support;
     let turn = (to.yaw - from.yaw + core::f64::consts::PI).rem_euclid(core::f64::consts::TAU)
@@ -506,10 +509,9 @@ fn swing_path(from: &Foot, to: &Foot, p: &GaitParams) -> Result<PolynomialSegmen
         0.0,
         0.0,
         0.0,
-        64.0 * h / tf.powi(3),
-        -192.0 * h / tf.powi(4),
-        192.0 * h / tf.powi(5),
-        -64.0 * h / tf.powi(6),
+        LIFT_SCALE * h / tf.powi(3),
+        -2.0 * LIFT_SCALE * h / tf.powi(4),
+        LIFT_SCALE * h / tf.powi(5),
     ]);
     let polynomials = vec![
         plane.polynomial(0).clone(),
@@ -520,6 +522,9 @@ fn swing_path(from: &Foot, to: &Foot, p: &GaitParams) -> Result<PolynomialSegmen
     PolynomialSegment::new(polynomials, tf)
         .map_err(|e| Error::Invalid { what: "swing path".into(), reason: e.to_string() })
 }
+
+/// `1 / (0.6³ · 0.4²)`: scales `s³ (1 − s)²` to 1 at its apex, `s = 0.6`.
+const LIFT_SCALE: f64 = 1.0 / (0.216 * 0.16);
 
 /// `⌊duration / dt⌋ + 1` samples, refused beyond 10⁸.
 pub(crate) fn sample_count(duration: f64, dt: f64) -> Result<usize> {
@@ -599,7 +604,7 @@ mod tests {
                 (s.foot.centre - phase.feet[swing.index()].centre).norm() > 1e-9 && s.side == swing
             });
             let lifted = p.feet_at(phase.start + 1e-9)[swing.index()];
-            let apex = p.feet_at(phase.start + phase.duration / 2.0)[swing.index()];
+            let apex = p.feet_at(phase.start + 0.6 * phase.duration)[swing.index()];
             let landed = p.feet_at(phase.start + phase.duration - 1e-12)[swing.index()];
             assert!(!apex.contact && p.feet_at(phase.start + 0.1)[stance.index()].contact);
             assert!(lifted.position[2].abs() < 1e-9);

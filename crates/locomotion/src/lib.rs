@@ -7,9 +7,14 @@ pub mod dcm;
 pub mod error;
 pub mod footsteps;
 pub mod lipm;
+pub mod pattern;
+pub mod pendulum;
 pub mod preview;
 pub mod riccati;
+#[cfg(feature = "sim")]
+pub mod sim_walk;
 pub mod support;
+pub mod walker;
 pub mod wbik;
 pub mod zmp;
 
@@ -19,7 +24,9 @@ pub use dcm::{DcmFeedback, DcmReference, DcmSample};
 pub use error::{Error, Result};
 pub use footsteps::{FootstepPlan, GaitParams, Side, StepCommand};
 pub use lipm::{G, Lipm, State, State2};
+pub use pattern::WalkingPattern;
 pub use preview::{PreviewController, PreviewGains, PreviewParams};
 pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};
+pub use walker::{Anchor, BipedConfig, Playback, Walker, play_back, refine};
 pub use wbik::{Priority, WholeBodyIk, WholeBodyOptions, WholeBodyTargets};
 pub use zmp::zmp;

@@ -22,6 +22,7 @@ mod sim_cmd;
 mod stream;
 mod tracking;
 mod traj_cmd;
+mod walk_cmd;
 
 /// Exit code of a successful run.
 pub const EXIT_OK: i32 = 0;
@@ -83,6 +84,9 @@ enum Command {
     /// A collision-free path for a point robot among boxes (visibility graph, grid, quadtree,
     /// RRT-Connect): the path, re-checked, its length and the time it took.
     Plan(plan_cmd::PlanArgs),
+    /// The 12-DoF biped walks straight ahead: footsteps, ZMP preview control, whole-body IK,
+    /// played back (the multibody ZMP) or on rapier's ground (the measured centre of pressure).
+    Walk(walk_cmd::WalkArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -121,6 +125,7 @@ where
         Command::Control(args) => control_cmd::control(args, out),
         Command::Sim(args) => sim_cmd::sim(args, out),
         Command::Plan(args) => plan_cmd::plan(args, out),
+        Command::Walk(args) => walk_cmd::walk(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

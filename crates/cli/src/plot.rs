@@ -80,16 +80,28 @@ pub(crate) fn svg(title: &str, times: &[f64], panels: &[Panel<'_>], names: &[Str
             lo
         );
         for (k, line) in panel.lines.iter().enumerate() {
+            // A value that is not finite (no measurement then) breaks the line: one polyline
+            // per finite run, so that no NaN ever reaches the SVG.
             let mut points = String::new();
+            let flush = |points: &mut String, s: &mut String| {
+                if !points.is_empty() {
+                    let _ = writeln!(
+                        s,
+                        r#"<polyline fill="none" stroke="{}" stroke-width="1.4" points="{}"/>"#,
+                        COLORS[k % COLORS.len()],
+                        points.trim_end()
+                    );
+                    points.clear();
+                }
+            };
             for (t, v) in times.iter().zip(line) {
-                let _ = write!(points, "{:.2},{:.2} ", x(*t), y(*v));
+                if v.is_finite() {
+                    let _ = write!(points, "{:.2},{:.2} ", x(*t), y(*v));
+                } else {
+                    flush(&mut points, &mut s);
+                }
             }
-            let _ = writeln!(
-                s,
-                r#"<polyline fill="none" stroke="{}" stroke-width="1.4" points="{}"/>"#,
-                COLORS[k % COLORS.len()],
-                points.trim_end()
-            );
+            flush(&mut points, &mut s);
         }
     }
     let bottom = top + panels.len() as f64 * (height + gap) - gap + 16.0;
@@ -99,14 +111,16 @@ pub(crate) fn svg(title: &str, times: &[f64], panels: &[Panel<'_>], names: &[Str
         r#"<text x="{:.1}" y="{bottom:.1}" text-anchor="end">{t1:.3} s</text>"#,
         left + plot_w
     );
+    let mut lx = left + 150.0;
     for (k, name) in names.iter().enumerate() {
-        let lx = left + 150.0 + k as f64 * 70.0;
         let _ = writeln!(
             s,
             r#"<text x="{lx:.1}" y="{bottom:.1}" fill="{}">{}</text>"#,
             COLORS[k % COLORS.len()],
             escape(name)
         );
+        // About 7 px a character at 12 px: the next name after this one and a gap.
+        lx += 7.0 * name.chars().count() as f64 + 20.0;
     }
     s.push_str("</svg>\n");
     s

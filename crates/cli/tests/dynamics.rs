@@ -307,3 +307,43 @@ fn sim_runs_the_controllers_on_rapier_with_a_scene_faults_and_a_record() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("has no moving joints"));
 }
+
+/// `linkwork walk`: the biped's 10 steps played back (the multibody ZMP within millimetres of
+/// its reference and inside the feet), a shorter walk on rapier's ground, the picture, and bad
+/// gaits as one-line errors.
+#[test]
+fn walk_plays_back_and_simulates_the_biped_and_refuses_bad_gaits() {
+    let v = json(&linkwork(&["walk", "--json"]));
+    assert_eq!(v["backend"], "plan");
+    assert_eq!(v["fell"], false);
+    assert_eq!(v["footsteps"].as_array().unwrap().len(), 11);
+    assert!(v["zmp_tracking"]["max"].as_f64().unwrap() < 0.01, "{v}");
+    assert!(v["cart_table"]["rms"].as_f64().unwrap() < 0.002, "{v}");
+    assert!(v["min_margin"].as_f64().unwrap() > 0.02, "{v}");
+    let filter = floats(&v["dynamics_filter"]);
+    assert_eq!(filter.len(), 3);
+    assert!(filter[2] < filter[0], "{filter:?}");
+    let path = v["com_path"].as_array().unwrap();
+    let end = floats(&path[path.len() - 1]);
+    assert!((end[1] - 0.5).abs() < 1e-3 && end[2].abs() < 1e-3, "{end:?}");
+    let svg_path = std::env::temp_dir().join(format!("linkwork_walk_{}.svg", std::process::id()));
+    let svg_path = svg_path.to_str().unwrap();
+    let out = linkwork(&["walk", "--steps", "4", "--backend", "sim", "--json", "--svg", svg_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["backend"], "sim");
+    assert_eq!(v["fell"], false, "{v}");
+    assert!(v["min_margin"].as_f64().unwrap() >= 0.0, "{v}");
+    let path = v["com_path"].as_array().unwrap();
+    let end = floats(&path[path.len() - 1]);
+    assert!((end[1] - 0.2).abs() < 0.02, "{end:?}");
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<polygon").count() == 7, "{svg}");
+    assert!(!svg.contains("NaN"), "no NaN in the picture");
+    let _ = std::fs::remove_file(svg_path);
+    fails_with(&["walk", "--step-width", "0.05"], "step_width");
+    fails_with(&["walk", "--single-support", "0"], "single_support");
+    fails_with(&["walk", "--step-length", "nan"], "commands[0]");
+    let out = linkwork(&["walk", "--steps", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -7,7 +7,7 @@ use linkwork_control::System;
 use linkwork_description::Model;
 use linkwork_geometry::Pose;
 use linkwork_geometry::nalgebra::{Point2, Point3, Quaternion, Rotation3, UnitQuaternion, Vector3};
-use linkwork_sim::{DriveGains, Ground, Owner, RapierSystem};
+use linkwork_sim::{BASE_INTERFACES, DriveGains, Ground, Owner, RapierSystem};
 
 use crate::cop::center_of_pressure;
 use crate::error::{Error, Result};
@@ -179,18 +179,13 @@ pub fn walk_in_sim(
     let states = sim.state_interface_names();
     let mut values = vec![0.0; states.len()];
     let base_at = |n: &str| states.iter().position(|s| s == &format!("root_joint/{n}"));
-    let base_slots: Vec<usize> = [
-        "position.x",
-        "position.y",
-        "position.z",
-        "orientation.x",
-        "orientation.y",
-        "orientation.z",
-        "orientation.w",
-    ]
-    .iter()
-    .map(|n| base_at(n).ok_or_else(|| Error::Simulation { reason: format!("no root_joint/{n}") }))
-    .collect::<Result<_>>()?;
+    // The base's position and orientation (x, y, z, w): the model's free-flyer `q[..7]`.
+    let base_slots: Vec<usize> = BASE_INTERFACES[..7]
+        .iter()
+        .map(|n| {
+            base_at(n).ok_or_else(|| Error::Simulation { reason: format!("no root_joint/{n}") })
+        })
+        .collect::<Result<_>>()?;
     let joint_slots: Vec<usize> = sim
         .joint_names()
         .map(|n| states.iter().position(|s| *s == format!("{n}/position")).unwrap_or(0))

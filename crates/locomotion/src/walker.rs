@@ -55,8 +55,18 @@ impl BipedConfig {
     /// # Errors
     /// [`Error::Invalid`] naming a joint or frame `model` does not have.
     pub fn crouched(&self, model: &Model) -> Result<Vec<f64>> {
+        self.posed(model, &self.crouch)
+    }
+
+    /// The configuration (len nq) with the joints `angles` (name, rad; the others at zero)
+    /// and the free-flyer base placed so that the soles' midpoint is at the world origin, on
+    /// the ground — a pose to teach a keyframe from.
+    ///
+    /// # Errors
+    /// As [`crouched`](Self::crouched).
+    pub fn posed(&self, model: &Model, angles: &[(String, f64)]) -> Result<Vec<f64>> {
         let mut q = model.neutral();
-        for (name, angle) in &self.crouch {
+        for (name, angle) in angles {
             let j = model.joint_index(name).map_err(|e| invalid("crouch", &e.to_string()))?;
             q[model.joint(j).idx_q] = *angle;
         }
@@ -189,11 +199,19 @@ impl Walker {
     /// first sample's targets cannot be reached (the crouch's legs too short for the pattern's
     /// height, or too long).
     pub fn new(model: &Model, config: &BipedConfig, pattern: &WalkingPattern) -> Result<Self> {
+        Self::at(model, config, &pattern.targets(0))
+    }
+
+    /// The walker standing at `targets`: the IK solved from the crouch to convergence.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn at(model: &Model, config: &BipedConfig, targets: &WholeBodyTargets) -> Result<Self> {
         let options = WholeBodyOptions::default();
         let mut ik =
             WholeBodyIk::new(model, &config.soles[0], &config.soles[1], &config.torso, options)?;
         let mut q = config.crouched(model)?;
-        let targets = pattern.targets(0);
+        let targets = *targets;
         let mut report = ik.solve(model, &mut q, &targets)?;
         for _ in 0..50 {
             if report.max_error() < 1e-9 {
@@ -293,14 +311,34 @@ pub fn play_back(
     config: &BipedConfig,
     pattern: &WalkingPattern,
 ) -> Result<Playback> {
-    let mut walker = Walker::new(model, config, pattern)?;
-    let mut q = Vec::with_capacity(pattern.len());
+    play_back_targets(model, config, pattern.len(), pattern.dt(), |k| pattern.targets(k))
+}
+
+/// [`play_back`] of any source of targets: `targets(k)` for the samples `k = 0 … n − 1`, `dt`
+/// apart (s) — a [`KeyframeMotion`](crate::keyframes::KeyframeMotion), a pattern a stabiliser
+/// corrected.
+///
+/// # Errors
+/// As [`play_back`]; [`Error::Invalid`] for no sample or a `dt` not above 0.
+pub fn play_back_targets(
+    model: &Model,
+    config: &BipedConfig,
+    n: usize,
+    dt: f64,
+    targets: impl Fn(usize) -> WholeBodyTargets,
+) -> Result<Playback> {
+    crate::error::check_positive("dt", dt)?;
+    if n == 0 {
+        return Err(invalid("samples", "no sample to play back"));
+    }
+    let mut walker = Walker::at(model, config, &targets(0))?;
+    let mut q = Vec::with_capacity(n);
     q.push(walker.q().to_vec());
-    for k in 1..pattern.len() {
-        walker.step(model, pattern, k)?;
+    for k in 1..n {
+        walker.step_to(model, &targets(k))?;
         q.push(walker.q().to_vec());
     }
-    let (nv, dt) = (model.nv(), pattern.dt());
+    let nv = model.nv();
     let mut data = linkwork_dynamics::Data::new(model);
     let (mut back, mut ahead) = (vec![0.0; nv], vec![0.0; nv]);
     let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);

@@ -6,6 +6,7 @@
 #![allow(clippy::unwrap_used, clippy::print_stderr)]
 
 mod capture;
+mod motions;
 mod no_alloc;
 mod plan_tracking;
 mod preview_gains;

@@ -7,6 +7,7 @@
 //! | `locomotion/dcm_feedback/lipm` | a DCM reference sample now and one period on, and the clamped feedback |
 //! | `locomotion/pattern/biped_10_steps` | [`WalkingPattern::new`]: the preview controller over the biped's 10-step plan |
 //! | `locomotion/wbik_tick/biped` | one warm-started [`Walker::step`] of the biped's walk (whole-body IK to the next sample's targets), cycling through the walk |
+//! | `locomotion/wbik_hold/biped` | the same with the targets already met: the tasks' linearisation (kinematics, Jacobians, CoM Jacobian) without a QP |
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -71,6 +72,12 @@ fn locomotion(c: &mut Criterion) {
             k += 1;
             black_box(report)
         })
+    });
+    // Holding the last sample: the targets are met, so no QP — the linearisation alone.
+    let mut holding = Walker::new(&model, &config, &pattern).unwrap();
+    holding.step(&model, &pattern, 0).unwrap();
+    g.bench_function("wbik_hold/biped", |b| {
+        b.iter(|| black_box(holding.step(&model, &pattern, 0).unwrap()))
     });
     g.finish();
 }

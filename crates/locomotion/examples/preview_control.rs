@@ -38,13 +38,10 @@ fn main() -> anyhow::Result<()> {
     assert!((g_p[0] + gains.g_i()).abs() < 1e-9 * gains.g_i(), "G_p(1) = −G_i");
     assert!(g_p[g_p.len() - 1].abs() < 0.01 * g_p[0].abs(), "the far preview weighs little");
 
-    let gait = GaitParams {
-        step_width: 0.2,
-        foot_size: [0.24, 0.14],
-        single_support: 0.7,
-        double_support: 0.1,
-        ..GaitParams::default()
-    };
+    // The issue's gait is the default one: 0.2 m wide, 0.24 × 0.14 m soles, 0.7 s + 0.1 s.
+    let gait = GaitParams::default();
+    let issue = (gait.step_width, gait.foot_size, gait.single_support, gait.double_support);
+    assert_eq!(issue, (0.2, [0.24, 0.14], 0.7, 0.1));
     let plan = FootstepPlan::straight(10, 0.3, gait)?;
     let reference = plan.sample_zmp(params.dt)?;
     let mut controller = PreviewController::new(gains, reference[0])?;

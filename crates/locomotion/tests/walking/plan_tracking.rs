@@ -33,13 +33,10 @@ fn track(plan: &FootstepPlan, params: PreviewParams) -> Tracking {
 
 #[test]
 fn ten_steps_are_tracked_within_the_issues_bounds() {
-    let gait = GaitParams {
-        step_width: 0.2,
-        foot_size: [0.24, 0.14],
-        single_support: 0.7,
-        double_support: 0.1,
-        ..GaitParams::default()
-    };
+    // The issue's gait is the default one: 0.2 m wide, 0.24 × 0.14 m soles, 0.7 s + 0.1 s.
+    let gait = GaitParams::default();
+    let issue = (gait.step_width, gait.foot_size, gait.single_support, gait.double_support);
+    assert_eq!(issue, (0.2, [0.24, 0.14], 0.7, 0.1));
     let plan = FootstepPlan::straight(10, 0.3, gait).unwrap();
     assert_eq!(plan.steps().len(), 11, "ten steps and the closing one");
     let singles = plan.phases().iter().filter(|p| matches!(p.support, Support::Single(_))).count();

@@ -188,7 +188,7 @@ pub(crate) fn control(args: &ControlArgs, out: &mut dyn Write) -> Result<()> {
         &joints,
         (manager.ticks(), manager.overruns()),
     );
-    output.plot(&tracking, &args.common, None)?;
+    output.plot(&tracking, &args.common, None, &crate::tracking::effort_limits(&model, &joints))?;
     if args.common.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&output)?)?;
         return Ok(());

@@ -572,7 +572,8 @@ fn run<B: Backend>(
         stalled_at: stall,
         record: recorded.as_ref().map(|(p, _)| p.clone()),
     };
-    output.run.plot(&tracking, &args.common, Some(output.backend))?;
+    let limits = crate::tracking::effort_limits(model, &joints);
+    output.run.plot(&tracking, &args.common, Some(output.backend), &limits)?;
     if args.common.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&output)?)?;
         return Ok(());

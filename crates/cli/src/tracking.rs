@@ -181,6 +181,19 @@ pub(crate) fn moving_joints(model: &Model) -> (Vec<String>, Vec<bool>) {
         .unzip()
 }
 
+/// The effort limits (N·m or N; infinite where none) of the named joints of `model`.
+pub(crate) fn effort_limits(model: &Model, joints: &[String]) -> Vec<f64> {
+    joints
+        .iter()
+        .map(|name| {
+            model
+                .joint_index(name)
+                .map(|j| model.effort_limits()[model.joint(j).idx_v])
+                .unwrap_or(f64::INFINITY)
+        })
+        .collect()
+}
+
 /// Tracking errors and efforts per joint over a run, and the samples of its plot.
 pub(crate) struct Tracking {
     continuous: Vec<bool>,
@@ -256,7 +269,14 @@ impl Tracking {
     }
 
     /// Draws reference and actual positions, errors and efforts per joint into `path`.
-    pub(crate) fn write_svg(&self, path: &Path, title: &str, joints: &[String]) -> Result<()> {
+    /// `torque_limits` (per joint) are drawn dashed in the torque panel.
+    pub(crate) fn write_svg(
+        &self,
+        path: &Path,
+        title: &str,
+        joints: &[String],
+        torque_limits: &[f64],
+    ) -> Result<()> {
         let mut lines: Vec<Vec<f64>> = self.want.clone();
         lines.extend(self.got.iter().cloned());
         let mut names: Vec<String> = joints.iter().map(|j| format!("{j} reference")).collect();
@@ -268,9 +288,9 @@ impl Tracking {
             .map(|(w, g)| w.iter().zip(g).map(|(a, b)| a - b).collect())
             .collect();
         let panels = [
-            Panel { title: "position", unit: "rad or m", lines },
-            Panel { title: "error", unit: "rad or m", lines: errors },
-            Panel { title: "torque", unit: "N·m or N", lines: self.torque.clone() },
+            Panel::new("position", "rad or m", lines),
+            Panel::new("error", "rad or m", errors),
+            Panel::new("torque", "N·m or N", self.torque.clone()).with_limits(torque_limits),
         ];
         std::fs::write(path, svg(title, &self.times, &panels, &names))
             .with_context(|| format!("cannot write {}", path.display()))
@@ -339,16 +359,18 @@ impl Summary {
         Ok(())
     }
 
-    /// The plot of `tracking` into `--svg`, if asked, titled after the run.
+    /// The plot of `tracking` into `--svg`, if asked, titled after the run, with the joints'
+    /// `torque_limits`.
     pub(crate) fn plot(
         &self,
         tracking: &Tracking,
         args: &LoopArgs,
         backend: Option<&str>,
+        torque_limits: &[f64],
     ) -> Result<()> {
         let Some(path) = &args.svg else { return Ok(()) };
         let backend = backend.map(|b| format!(" ({b})")).unwrap_or_default();
         let title = format!("{} on {}{backend} at {} Hz", self.controller, self.robot, self.rate);
-        tracking.write_svg(path, &title, &self.joints)
+        tracking.write_svg(path, &title, &self.joints, torque_limits)
     }
 }

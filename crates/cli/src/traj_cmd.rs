@@ -417,6 +417,22 @@ impl Serialize for Columns<'_> {
     }
 }
 
+/// The spec's velocity, acceleration and jerk limits per joint (empty where it has none), drawn
+/// dashed in the plot.
+fn spec_limits(spec: &Spec) -> [&[f64]; 3] {
+    match spec {
+        Spec::Linear { max_velocity, .. } => [max_velocity, &[], &[]],
+        Spec::Trapezoid { max_velocity, max_acceleration, .. }
+        | Spec::TimeOptimal { max_velocity, max_acceleration, .. } => {
+            [max_velocity, max_acceleration, &[]]
+        }
+        Spec::JerkLimited { max_velocity, max_acceleration, max_jerk, .. } => {
+            [max_velocity, max_acceleration, max_jerk]
+        }
+        _ => [&[], &[], &[]],
+    }
+}
+
 /// Per joint (column), the rows of a series matrix as one list.
 fn columns(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
@@ -451,11 +467,13 @@ pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
     };
     if let Some(path) = &args.svg {
         let names: Vec<String> = (0..t.dim()).map(|k| format!("joint {k}")).collect();
+        let [velocity, acceleration, jerk] = spec_limits(&spec);
         let panels = [
-            Panel { title: "position", unit: "rad or m", lines: columns(&series.position) },
-            Panel { title: "velocity", unit: "per s", lines: columns(&series.velocity) },
-            Panel { title: "acceleration", unit: "per s²", lines: columns(&series.acceleration) },
-            Panel { title: "jerk", unit: "per s³", lines: columns(&series.jerk) },
+            Panel::new("position", "rad or m", columns(&series.position)),
+            Panel::new("velocity", "per s", columns(&series.velocity)).with_limits(velocity),
+            Panel::new("acceleration", "per s²", columns(&series.acceleration))
+                .with_limits(acceleration),
+            Panel::new("jerk", "per s³", columns(&series.jerk)).with_limits(jerk),
         ];
         let title =
             format!("{} — {:.4} s, {}", args.spec.display(), output.duration, output.continuity);

@@ -293,7 +293,7 @@ fn picture(pattern: &WalkingPattern, series: &Series) -> String {
     let _ = writeln!(
         s,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{:.0}" font-family="sans-serif" font-size="12">"#,
-        height + 510.0
+        height + 530.0
     );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(s, r#"<text x="30" y="20" font-size="15">biped walk, top view (m)</text>"#);
@@ -359,8 +359,8 @@ fn picture(pattern: &WalkingPattern, series: &Series) -> String {
     let reference = |axis: usize| series.reference.iter().map(|p| p[axis]).collect::<Vec<f64>>();
     let com = |axis: usize| series.com.iter().map(|c| c[axis]).collect::<Vec<f64>>();
     let panels = [
-        Panel { title: "x", unit: "m", lines: vec![reference(0), actual(0), com(0)] },
-        Panel { title: "y", unit: "m", lines: vec![reference(1), actual(1), com(1)] },
+        Panel::new("x", "m", vec![reference(0), actual(0), com(0)]),
+        Panel::new("y", "m", vec![reference(1), actual(1), com(1)]),
     ];
     let names =
         vec!["ZMP reference".to_owned(), "ZMP actual".to_owned(), "centre of mass".to_owned()];

@@ -34,26 +34,29 @@ fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.ncols()).map(|k| m.column(k).iter().copied().collect()).collect()
 }
 
-/// Position, velocity, acceleration and `last` (jerk unless given) of `series` as an SVG file.
+/// Position, velocity, acceleration and `last` (jerk unless given) of `series` as an SVG file,
+/// the velocity, acceleration and jerk `limits` (per joint; empty: none) dashed.
 fn draw_with(
     series: &TimeSeries,
     title: &str,
     path: &PathBuf,
+    limits: [&[f64]; 3],
     last: Option<Panel<'_>>,
 ) -> Result<()> {
+    let jerk = Panel::new("jerk", "rad/s³", columns(&series.jerk)).with_limits(limits[2]);
     let panels = [
-        Panel { title: "position", unit: "rad", lines: columns(&series.position) },
-        Panel { title: "velocity", unit: "rad/s", lines: columns(&series.velocity) },
-        Panel { title: "acceleration", unit: "rad/s²", lines: columns(&series.acceleration) },
-        last.unwrap_or(Panel { title: "jerk", unit: "rad/s³", lines: columns(&series.jerk) }),
+        Panel::new("position", "rad", columns(&series.position)),
+        Panel::new("velocity", "rad/s", columns(&series.velocity)).with_limits(limits[0]),
+        Panel::new("acceleration", "rad/s²", columns(&series.acceleration)).with_limits(limits[1]),
+        last.unwrap_or(jerk),
     ];
     let names: Vec<String> = (1..=series.position.ncols()).map(|k| format!("joint {k}")).collect();
     std::fs::write(path, svg(title, &series.times, &panels, &names))
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-fn draw(series: &TimeSeries, title: &str, path: &PathBuf) -> Result<()> {
-    draw_with(series, title, path, None)
+fn draw(series: &TimeSeries, title: &str, path: &PathBuf, limits: [&[f64]; 3]) -> Result<()> {
+    draw_with(series, title, path, limits, None)
 }
 
 pub(super) fn profiles(out: &mut dyn Write) -> Result<()> {
@@ -103,11 +106,13 @@ pub(super) fn profiles(out: &mut dyn Write) -> Result<()> {
         &sample_series(&trapezoid, 0.002)?,
         &format!("PUMA 560, phase-synchronised trapezoid, {t_trap:.3} s"),
         &a,
+        [&vmax, &amax, &[]],
     )?;
     draw(
         &sample_series(&s_curve, 0.002)?,
         &format!("PUMA 560, jerk-limited S-curve, {t_jerk:.3} s"),
         &b,
+        [&vmax, &amax, &jmax],
     )?;
     writeln!(out, "  plots: {}", a.display())?;
     writeln!(out, "         {}", b.display())?;
@@ -198,7 +203,8 @@ pub(super) fn time_optimal(out: &mut dyn Write) -> Result<()> {
         &series,
         &format!("PUMA 560, time-optimal under torque limits, {:.3} s", limited.duration()),
         &file,
-        Some(Panel { title: "torque", unit: "N·m", lines: columns(&torque) }),
+        [&vmax, &amax, &[]],
+        Some(Panel::new("torque", "N·m", columns(&torque)).with_limits(&tmax)),
     )?;
     writeln!(out, "  plots: {}", file.display())?;
     writeln!(out)?;

@@ -401,3 +401,83 @@ fn plan_moves_a_robot_around_a_pillar_and_refuses_bad_robot_problems() {
     let still = format!(r#"{{"robot": "{}", "start": [], "goal": []}}"#, rock.replace('\\', "/"));
     fails(&still, &[], "has no moving joints to plan");
 }
+
+/// The example inputs under `examples/` that docs/cli.md names, each run through its command: a
+/// spec per trajectory generator, FK, IK and dynamics batches, frame equations, box and robot
+/// planning problems, a control reference and a scene.
+#[test]
+fn every_example_input_runs() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let mut specs: Vec<String> = std::fs::read_dir(format!("{root}/traj"))
+        .unwrap()
+        .map(|e| e.unwrap().path().to_string_lossy().into_owned())
+        .filter(|p| p.ends_with(".json"))
+        .collect();
+    specs.sort();
+    let generators: Vec<String> = specs
+        .iter()
+        .map(|p| json(&linkwork(&["traj", p, "--json", "--dt", "0.01"])))
+        .map(|v| {
+            assert!(v["duration"].as_f64().unwrap() > 0.0, "{v}");
+            v["continuity"].as_str().unwrap().to_owned()
+        })
+        .collect();
+    assert_eq!(specs.len(), 10, "one spec per generator: {specs:?}");
+    assert_eq!(generators.len(), 10);
+    let input = |name: &str| format!("{root}/inputs/{name}");
+    let ok = |args: &[&str]| {
+        let out = linkwork(args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
+    };
+    let v = json(&ok(&["fk", "puma560", "--input", &input("fk_puma560.json"), "--json"]));
+    assert_eq!(v["results"].as_array().unwrap().len(), 2);
+    let v = json(&ok(&[
+        "ik",
+        "panda",
+        "--frame",
+        "tool",
+        "--input",
+        &input("ik_panda.json"),
+        "--json",
+    ]));
+    assert!(v["results"].as_array().unwrap().iter().all(|r| r["status"] == "solved"), "{v}");
+    let v =
+        json(&ok(&["dynamics", "puma560", "--input", &input("dynamics_puma560.json"), "--json"]));
+    assert_eq!(v["results"].as_array().unwrap().len(), 2);
+    for plan in ["plan_room.json", "plan_ur5.json"] {
+        let v = json(&ok(&["plan", &input(plan), "--json"]));
+        assert_eq!(v["solved"], true, "{plan}: {v}");
+    }
+    for equation in ["grasp_frames.json", "grasp_equation.json"] {
+        let out = ok(&["geometry", "solve", &input(equation)]);
+        assert!(String::from_utf8_lossy(&out.stdout).contains("solved"));
+    }
+    let reference = input("arm2_reference.json");
+    let v = json(&ok(&["control", "arm2", "--reference", &reference, "--json"]));
+    assert_eq!(v["robot"], "arm2");
+    let scene = input("scene_arm2.json");
+    let v = json(&ok(&[
+        "sim",
+        "arm2",
+        "--reference",
+        &reference,
+        "--scene",
+        &scene,
+        "--duration",
+        "0.5",
+        "--json",
+    ]));
+    assert_eq!(v["backend"], "rapier", "{v}");
+    for table in ["puma560", "ur5", "panda"] {
+        let dh =
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/").to_owned() + table + ".dh.json";
+        let out = ok(&["urdf", "from-dh", &dh]);
+        assert!(String::from_utf8_lossy(&out.stdout).contains("<robot"));
+    }
+}

@@ -1,8 +1,8 @@
 //! `linkwork demo`: the guided tour on built-in defaults.
 //!
-//! Today it walks through lecture 1 (rotations, homogeneous transforms, the grasp equation) and
-//! the differential motion of lecture 4; every printed claim is checked as it is printed, and a
-//! failed check is an error (exit code 1), so the tour doubles as a smoke test.
+//! Twelve sections from lecture 1's rotations to lecture 8's walking biped; every printed claim
+//! is checked as it is printed, and a failed check is an error (exit code 1), so the tour doubles
+//! as a smoke test. `--list` lists the sections, `--section N` runs one.
 
 use std::io::Write;
 
@@ -19,31 +19,66 @@ mod dynamics;
 mod kinematics;
 mod report;
 mod trajectory;
+mod walking;
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
-pub(crate) fn run(out: &mut dyn Write) -> Result<()> {
+/// A section of the tour: its number, a short name for `--list`, and what runs it.
+type Section = (usize, &'static str, fn(&mut dyn Write) -> Result<()>);
+
+/// The sections in order.
+const SECTIONS: &[Section] = &[
+    (1, "orientation: RPY, matrices, quaternions, axis–angle", rotations),
+    (2, "homogeneous transforms and their inverse", transforms),
+    (3, "the grasp equation Z·T6·E = B·G", grasp),
+    (4, "differential motion", differential_motion),
+    (5, "robot description: DH tables and URDF", description),
+    (6, "forward kinematics and the Jacobian of the PUMA 560", kinematics::forward),
+    (7, "inverse kinematics: the PUMA's eight solutions", kinematics::inverse),
+    (8, "singularities and manipulability", kinematics::singularities),
+    (9, "dynamics of the PUMA 560 along a motion", dynamics::torques),
+    (10, "trajectories: trapezoid vs jerk-limited", trajectory::profiles),
+    (11, "time-optimal path parameterisation with torque limits", trajectory::time_optimal),
+    (12, "walking: ZMP preview control and the biped on rapier", walking::walk),
+];
+
+/// `linkwork demo [--list | --section N]`.
+#[derive(clap::Args, Debug)]
+pub(crate) struct DemoArgs {
+    /// List the sections and exit.
+    #[arg(long)]
+    list: bool,
+    /// Run only section N.
+    #[arg(long)]
+    section: Option<usize>,
+}
+
+pub(crate) fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<()> {
+    if args.list {
+        for (n, name, _) in SECTIONS {
+            writeln!(out, "{n:>2}  {name}")?;
+        }
+        return Ok(());
+    }
+    if let Some(n) = args.section {
+        let Some((_, _, run)) = SECTIONS.iter().find(|(k, _, _)| *k == n) else {
+            anyhow::bail!("no section {n}: the demo has sections 1–{}", SECTIONS.len());
+        };
+        return run(out);
+    }
     writeln!(
         out,
-        "linkwork demo — a guided tour of lectures 1–8: spatial maths, robot descriptions, kinematics, dynamics, trajectories"
+        "linkwork demo — a guided tour of lectures 1–8: spatial maths, robot descriptions, kinematics, dynamics, trajectories, walking"
     )?;
     writeln!(out, "Every number below is computed by linkwork and checked as it is printed.\n")?;
-    rotations(out)?;
-    transforms(out)?;
-    grasp(out)?;
-    differential_motion(out)?;
-    description(out)?;
-    kinematics::forward(out)?;
-    kinematics::inverse(out)?;
-    kinematics::singularities(out)?;
-    dynamics::torques(out)?;
-    trajectory::profiles(out)?;
-    trajectory::time_optimal(out)?;
+    for (_, _, run) in SECTIONS {
+        run(out)?;
+    }
     writeln!(
         out,
-        "All checks passed. Try `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork bench dynamics puma560` or `linkwork traj SPEC.json --svg plot.svg` (docs/cli.md) next."
+        "All checks passed. Try `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork bench dynamics puma560`, `linkwork traj examples/traj/jerk_limited.json --svg plot.svg` or `linkwork walk --backend sim --svg walk.svg` (docs/cli.md) next; `linkwork demo --list` lists the sections, `--section N` runs one."
     )?;
     Ok(())
 }

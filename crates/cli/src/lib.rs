@@ -48,8 +48,8 @@ struct Cli {
 enum Command {
     /// The guided tour of linkwork, on built-in defaults (lectures 1–8: rotations, transforms,
     /// robot descriptions, forward and inverse kinematics, Jacobians and singularities,
-    /// dynamics, trajectories).
-    Demo,
+    /// dynamics, trajectories, walking); `--list` its sections, `--section N` one of them.
+    Demo(demo::DemoArgs),
     /// Spatial maths: convert between rotation representations, solve transform equations.
     Geometry {
         #[command(subcommand)]
@@ -108,7 +108,7 @@ where
         Err(e) => return report_clap_error(&e, out, err),
     };
     let result = match &cli.command {
-        Command::Demo => demo::run(out),
+        Command::Demo(args) => demo::run(args, out),
         Command::Geometry { command } => geometry_cmd::run(command, out),
         Command::Info(args) => description_cmd::info(args, out),
         Command::Fk(args) => kinematics_cmd::fk(args, out),

@@ -5,7 +5,7 @@ mod common;
 #[path = "cli/hardening.rs"]
 mod hardening;
 
-use common::linkwork;
+use common::{fails_with, linkwork};
 
 use linkwork_testkit::{floats, max_diff};
 use serde_json::Value;
@@ -263,8 +263,14 @@ fn the_demo_runs_on_built_in_defaults() {
     let out = linkwork(&["demo"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    for needle in ["Z·T6·E = B·G", "T6 = Z⁻¹·B·G·E⁻¹", "gimbal_lock = true", "All checks passed"]
-    {
+    for needle in [
+        "Z·T6·E = B·G",
+        "T6 = Z⁻¹·B·G·E⁻¹",
+        "gimbal_lock = true",
+        "12. Walking",
+        "on rapier: no fall",
+        "All checks passed",
+    ] {
         assert!(text.contains(needle), "{needle} missing from the demo");
     }
     // The trajectory section names its plots; they exist and are SVG.
@@ -280,6 +286,20 @@ fn the_demo_runs_on_built_in_defaults() {
         let svg = std::fs::read_to_string(p).unwrap();
         assert!(svg.starts_with("<svg"), "{p}");
     }
+}
+
+#[test]
+fn the_demo_lists_its_sections_and_runs_one() {
+    let out = linkwork(&["demo", "--list"]);
+    assert!(out.status.success());
+    let list = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(list.lines().count(), 12, "{list}");
+    assert!(list.contains("12  walking"), "{list}");
+    let out = linkwork(&["demo", "--section", "3"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("3. The grasp equation") && !text.contains("1. Orientation"), "{text}");
+    fails_with(&["demo", "--section", "99"], "no section 99");
 }
 
 fn robots_dir() -> std::path::PathBuf {

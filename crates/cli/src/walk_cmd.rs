@@ -28,11 +28,11 @@ pub(crate) enum WalkBackend {
 
 #[derive(Args, Debug)]
 pub(crate) struct WalkArgs {
-    /// Steps forward (then the trailing foot closes).
-    #[arg(long, default_value_t = 10)]
-    steps: usize,
-    /// Step length, m.
-    #[arg(long, default_value_t = 0.05)]
+    /// Steps forward (then the trailing foot closes), at most 1000.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u16).range(0..=1000))]
+    steps: u16,
+    /// Step length, m (negative: backwards).
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     step_length: f64,
     /// Lateral distance between the feet, m (wider than the 0.08 m sole).
     #[arg(long, default_value_t = 0.1)]
@@ -119,7 +119,7 @@ pub(crate) fn walk(args: &WalkArgs, out: &mut dyn Write) -> Result<()> {
         double_support: args.double_support,
         ..config.gait()
     };
-    let plan = FootstepPlan::straight(args.steps, args.step_length, gait)?;
+    let plan = FootstepPlan::straight(usize::from(args.steps), args.step_length, gait)?;
     let pattern = WalkingPattern::new(plan, config.preview(&model)?)?;
     let (cart_rms, cart_max) =
         distances((0..pattern.len()).map(|k| (pattern.cart(k).zmp, pattern.zmp_reference(k))));
@@ -172,7 +172,7 @@ pub(crate) fn walk(args: &WalkArgs, out: &mut dyn Write) -> Result<()> {
         let json = WalkJson {
             robot: "biped",
             backend,
-            steps: args.steps,
+            steps: usize::from(args.steps),
             duration: pattern.plan().duration(),
             footsteps: pattern
                 .plan()

@@ -344,6 +344,8 @@ fn walk_plays_back_and_simulates_the_biped_and_refuses_bad_gaits() {
     fails_with(&["walk", "--step-width", "0.05"], "step_width");
     fails_with(&["walk", "--single-support", "0"], "single_support");
     fails_with(&["walk", "--step-length", "nan"], "commands[0]");
+    fails_with(&["walk", "--step-length", "0.3"], "beyond the legs' reach");
+    fails_with(&["walk", "--single-support", "1e300"], "at most 10⁸");
     let out = linkwork(&["walk", "--steps", "-1"]);
     assert_eq!(out.status.code(), Some(2));
 }

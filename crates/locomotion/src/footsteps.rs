@@ -533,7 +533,9 @@ pub(crate) fn sample_count(duration: f64, dt: f64) -> Result<usize> {
     if n.is_nan() || n > 1e8 {
         return Err(Error::Invalid {
             what: "dt".into(),
-            reason: format!("{dt} s gives {n} samples over {duration} s; at most 10⁸ are allowed"),
+            reason: format!(
+                "{dt} s gives {n:.3e} samples over {duration:.3e} s; at most 10⁸ are allowed"
+            ),
         });
     }
     Ok(n as usize)

@@ -182,6 +182,9 @@ impl Anchor {
     }
 }
 
+/// The largest task error (m or rad) a walker's step accepts: a tenth of a millimetre.
+pub const MAX_TRACKING_ERROR: f64 = 1e-4;
+
 /// The joint angles of a walk, one whole-body IK solve per sample.
 #[derive(Debug)]
 pub struct Walker {
@@ -275,7 +278,9 @@ impl Walker {
     /// stabiliser, a keyframe).
     ///
     /// # Errors
-    /// As [`WholeBodyIk::solve`].
+    /// As [`WholeBodyIk::solve`]; [`Error::Unsolved`] when the solve stops more than
+    /// [`MAX_TRACKING_ERROR`] from its targets — footsteps or a centre of mass beyond the legs'
+    /// reach, which the walk cannot follow.
     pub fn step_to(
         &mut self,
         model: &Model,
@@ -283,6 +288,15 @@ impl Walker {
     ) -> Result<WholeBodyReport> {
         let report = self.ik.solve(model, &mut self.q, targets)?;
         self.worst = self.worst.max(report.max_error());
+        if report.max_error() > MAX_TRACKING_ERROR {
+            return Err(Error::Unsolved {
+                what: "whole-body IK".into(),
+                reason: format!(
+                    "it stops {:.3e} (m or rad) from the targets: the footsteps or the centre of mass are beyond the legs' reach ({report:?})",
+                    report.max_error()
+                ),
+            });
+        }
         Ok(report)
     }
 }
@@ -355,7 +369,11 @@ pub fn play_back_targets(
                 a[i] = (ahead[i] - back[i]) / (dt * dt);
             }
         }
-        let (p, _) = crate::zmp::zmp(model, &mut data, &q[k], &v, &a)?;
+        let (p, _) =
+            crate::zmp::zmp(model, &mut data, &q[k], &v, &a).map_err(|e| Error::Invalid {
+                what: format!("the motion at {:.3} s", k as f64 * dt),
+                reason: format!("it cannot stand on the ground there: {e}"),
+            })?;
         zmp.push(p);
     }
     Ok(Playback { q, zmp, ik_error: walker.worst_error() })

@@ -128,10 +128,11 @@ pub(crate) fn walk(args: &WalkArgs, out: &mut dyn Write) -> Result<()> {
         WalkBackend::Plan => {
             let mut margin = f64::INFINITY;
             let mut com = Vec::with_capacity(pattern.len());
+            let mut data = linkwork::dynamics::Data::new(&model);
             for (k, q) in playback.q.iter().enumerate() {
                 let support = pattern.plan().support_at(pattern.time(k))?;
                 margin = margin.min(support.margin(&playback.zmp[k])?);
-                com.push(linkwork::locomotion::walker::center_of_mass_at(&model, q)?.into());
+                com.push((*linkwork::dynamics::center_of_mass(&model, &mut data, q)?).into());
             }
             Series {
                 t: (0..pattern.len()).map(|k| pattern.time(k)).collect(),

@@ -29,6 +29,8 @@ pub use lipm::{G, Lipm, State, State2};
 pub use pattern::WalkingPattern;
 pub use preview::{PreviewController, PreviewGains, PreviewParams};
 pub use support::{Foot, SupportPolygon, static_margin, zmp_margin};
-pub use walker::{Anchor, BipedConfig, Playback, Walker, play_back, play_back_targets, refine};
+pub use walker::{
+    Anchor, BipedConfig, Playback, Walker, multibody_zmp, play_back, play_back_targets, refine,
+};
 pub use wbik::{Priority, WholeBodyIk, WholeBodyOptions, WholeBodyTargets};
 pub use zmp::zmp;

@@ -352,6 +352,21 @@ pub fn play_back_targets(
         walker.step_to(model, &targets(k))?;
         q.push(walker.q().to_vec());
     }
+    let zmp = multibody_zmp(model, &q, dt)?;
+    Ok(Playback { q, zmp, ik_error: walker.worst_error() })
+}
+
+/// The ZMP of the multibody motion through the configurations `q` (each len nq) sampled `dt`
+/// s apart (m): velocity and acceleration by central differences in the tangent space (a free
+/// flyer's body-frame twist), the first and last sample at rest.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the time of a sample whose motion the ground cannot carry (it
+/// would have to pull), or a configuration the dynamics refuses.
+///
+/// # Panics
+/// If a configuration does not have len nq (a caller bug).
+pub fn multibody_zmp(model: &Model, q: &[Vec<f64>], dt: f64) -> Result<Vec<Point2<f64>>> {
     let nv = model.nv();
     let mut data = linkwork_dynamics::Data::new(model);
     let (mut back, mut ahead) = (vec![0.0; nv], vec![0.0; nv]);
@@ -376,7 +391,7 @@ pub fn play_back_targets(
             })?;
         zmp.push(p);
     }
-    Ok(Playback { q, zmp, ik_error: walker.worst_error() })
+    Ok(zmp)
 }
 
 /// `pattern` through `passes` rounds of the dynamics filter ([`WalkingPattern::corrected`]),

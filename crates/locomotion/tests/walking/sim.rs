@@ -6,7 +6,7 @@ use linkwork_description::{Model, robots, urdf::UrdfOptions};
 use linkwork_geometry::nalgebra::Point2;
 use linkwork_locomotion::footsteps::FootstepPlan;
 use linkwork_locomotion::sim_walk::{SimWalkOptions, SimWalkReport, walk_in_sim};
-use linkwork_locomotion::{BipedConfig, WalkingPattern, refine, zmp};
+use linkwork_locomotion::{BipedConfig, WalkingPattern, multibody_zmp, refine};
 
 fn walk() -> (Model, WalkingPattern, Vec<f64>, SimWalkReport, SimWalkReport) {
     let model = robots::load("biped", &UrdfOptions::floating()).unwrap().model;
@@ -83,30 +83,23 @@ fn the_biped_walks_ten_steps_and_stands() {
 /// measured configurations) against the simulator's CoP: standing still, and while the robot
 /// shifts its weight onto one foot (both soles down, a smooth motion).
 fn zmp_agrees_with_the_cop(model: &Model, pattern: &WalkingPattern, report: &SimWalkReport) {
-    let dt = pattern.dt();
-    let nv = model.nv();
-    let mut data = linkwork_dynamics::Data::new(model);
-    let (mut back, mut ahead, mut v, mut a) =
-        (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
     let settle = pattern.plan().params().settle;
     let shift = pattern.plan().params().shift;
+    // From 0.4 s (the soles have settled into contact; in the first tick the robot drops a
+    // fraction of a millimetre and the ground does not push) to the end of the first shift.
+    let first = report.samples.iter().position(|s| s.t > 0.4).unwrap();
+    let last = report.samples.iter().position(|s| s.t > settle + shift).unwrap();
+    let zmp = multibody_zmp(model, &report.q[first..last], pattern.dt()).unwrap();
     let (mut rest, mut moving) = (0.0f64, 0.0f64);
     let (mut n_rest, mut n_moving) = (0, 0);
-    for k in 1..report.q.len() - 1 {
-        let t = report.samples[k].t;
+    for (p, sample) in zmp.iter().zip(&report.samples[first..last]) {
+        let t = sample.t;
         let still = t > 0.5 && t < settle - 0.1;
         let shifting = t > settle + 0.1 && t < settle + shift - 0.1;
         if !(still || shifting) {
             continue;
         }
-        linkwork_kinematics::difference(model, &report.q[k - 1], &report.q[k], &mut back);
-        linkwork_kinematics::difference(model, &report.q[k], &report.q[k + 1], &mut ahead);
-        for i in 0..nv {
-            v[i] = (back[i] + ahead[i]) / (2.0 * dt);
-            a[i] = (ahead[i] - back[i]) / (dt * dt);
-        }
-        let (p, _) = zmp(model, &mut data, &report.q[k], &v, &a).unwrap();
-        let cop: Point2<f64> = report.samples[k].cop.unwrap();
+        let cop: Point2<f64> = sample.cop.unwrap();
         let e = (p - cop).norm();
         if still {
             rest = rest.max(e);

@@ -76,6 +76,9 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     // this its verification would write full debug info for every crate, ~4 GB of disk.
     run_command(root, &cargo, &args, &[("CARGO_PROFILE_DEV_DEBUG", "false")])?;
 
+    step("the 3D view in a real browser (headless Chromium, when installed)");
+    crate::browser::run(root)?;
+
     step("docs, warnings and broken intra-doc links denied");
     run_command(
         root,

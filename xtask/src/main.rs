@@ -9,6 +9,8 @@
 //! | `fuzz TARGET [--seconds N]` | a cargo-fuzz target of `fuzz/`, seeded from `robots/` |
 //! | `oracle [NAME]` | regenerate reference fixtures with Python packages in `target/oracle-venv` |
 //! | `rerun` | build and check linkwork-sim's `rerun` feature (CI leaves it out): its clippy, tests and docs, and a `linkwork sim --rerun` file read back by rerun's own `rerun rrd verify` |
+//! | `docs-pictures` | regenerate docs/demo.png (the README's picture): the demo's pick-and-place finale in `linkwork view`'s page, screenshot by headless Chromium |
+//! | `browser-check` | `linkwork view`'s page in headless Chromium: screenshots at two times and with the robot hidden; the robot is drawn and moves (skipped, saying so, without Chromium) |
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use std::path::{Path, PathBuf};
@@ -18,10 +20,12 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 
 mod bench_summary;
+mod browser;
 mod ci;
 mod compare;
 mod fuzz;
 mod oracle;
+mod pictures;
 mod rerun;
 mod tidy;
 
@@ -52,7 +56,12 @@ commands:
                         python3 and PyPI)
   rerun                 build and check the rerun feature of linkwork-sim, which CI leaves out:
                         clippy, its tests and docs, and a `linkwork sim --rerun` file verified by
-                        rerun's own `rerun rrd verify` (rerun-sdk in target/oracle-venv)";
+                        rerun's own `rerun rrd verify` (rerun-sdk in target/oracle-venv)
+  browser-check         open `linkwork view`'s page in headless Chromium, screenshot it at two
+                        times and with the robot hidden, and check the robot is drawn and moves
+                        (skipped, saying so, without Chromium; `cargo xtask ci` runs it)
+  docs-pictures         regenerate docs/demo.png, the README's picture: the demo's finale in
+                        `linkwork view`'s 3D page, screenshot by headless Chromium";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -75,6 +84,8 @@ fn real_main() -> Result<()> {
         Some("oracle") => oracle::run(&root, args.get(1).map(String::as_str)),
         Some("fuzz") => fuzz::run(&root, &args[1..]),
         Some("rerun") => rerun::run(&root),
+        Some("browser-check") => browser::run(&root),
+        Some("docs-pictures") => pictures::run(&root),
         Some("help" | "--help" | "-h") | None => {
             println!("{USAGE}");
             Ok(())

@@ -1,10 +1,12 @@
 //! `linkwork demo`: the guided tour on built-in defaults.
 //!
-//! Twelve sections from lecture 1's rotations to lecture 8's walking biped; every printed claim
+//! Seventeen sections from lecture 1's rotations to the pick-and-place finale; every printed claim
 //! is checked as it is printed, and a failed check is an error (exit code 1), so the tour doubles
-//! as a smoke test. `--list` lists the sections, `--section N` runs one.
+//! as a smoke test. `--list` lists the sections, `--section N` runs one, `--out DIR` says where
+//! the pictures and report.html go.
 
 use std::io::Write;
+use std::path::PathBuf;
 
 use anyhow::{Result, ensure};
 use linkwork::geometry::{
@@ -13,10 +15,14 @@ use linkwork::geometry::{
 };
 
 use crate::format;
-use report::section;
+use report::{Pictures, Progress, Tee, section, write_html};
 
+mod architectures;
+mod control;
 mod dynamics;
+mod finale;
 mod kinematics;
+mod planning;
 mod report;
 mod trajectory;
 mod walking;
@@ -25,23 +31,39 @@ use linkwork::description::urdf::UrdfOptions;
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
-/// A section of the tour: its number, a short name for `--list`, and what runs it.
-type Section = (usize, &'static str, fn(&mut dyn Write) -> Result<()>);
+/// A section of the tour: its number, a short name for `--list`, what runs it, and about how
+/// long it takes in a release build on a 2-core machine (s; for the progress bar).
+type Section = (usize, &'static str, fn(&mut dyn Write, &mut Pictures) -> Result<()>, f64);
 
 /// The sections in order.
 const SECTIONS: &[Section] = &[
-    (1, "orientation: RPY, matrices, quaternions, axis–angle", rotations),
-    (2, "homogeneous transforms and their inverse", transforms),
-    (3, "the grasp equation Z·T6·E = B·G", grasp),
-    (4, "differential motion", differential_motion),
-    (5, "robot description: DH tables and URDF", description),
-    (6, "forward kinematics and the Jacobian of the PUMA 560", kinematics::forward),
-    (7, "inverse kinematics: the PUMA's eight solutions", kinematics::inverse),
-    (8, "singularities and manipulability", kinematics::singularities),
-    (9, "dynamics of the PUMA 560 along a motion", dynamics::torques),
-    (10, "trajectories: trapezoid vs jerk-limited", trajectory::profiles),
-    (11, "time-optimal path parameterisation with torque limits", trajectory::time_optimal),
-    (12, "walking: ZMP preview control and the biped on rapier", walking::walk),
+    (1, "orientation: RPY, matrices, quaternions, axis–angle", rotations, 0.5),
+    (2, "homogeneous transforms and their inverse", transforms, 0.5),
+    (3, "the grasp equation Z·T6·E = B·G", grasp, 0.5),
+    (4, "differential motion", differential_motion, 0.5),
+    (5, "robot description: DH tables and URDF", description, 0.5),
+    (6, "forward kinematics and the Jacobian of the PUMA 560", kinematics::forward, 0.5),
+    (7, "inverse kinematics: the PUMA's eight solutions", kinematics::inverse, 0.5),
+    (8, "singularities and manipulability", kinematics::singularities, 0.5),
+    (9, "dynamics of the PUMA 560 along a motion", dynamics::torques, 0.5),
+    (10, "trajectories: trapezoid vs jerk-limited", trajectory::profiles, 0.5),
+    (11, "time-optimal path parameterisation with torque limits", trajectory::time_optimal, 0.5),
+    (12, "walking: ZMP preview control and the biped on rapier", walking::walk, 5.0),
+    (
+        13,
+        "control: PD, PD + gravity, computed torque; the PUMA's two rates",
+        control::control_loops,
+        0.5,
+    ),
+    (14, "simulated hardware: the same controller on rapier", control::simulated, 0.5),
+    (15, "planning: C-space, visibility graph, RRT-Connect for the PUMA", planning::planning, 2.0),
+    (
+        16,
+        "architectures: CMAC, subsumption, fuzzy behaviour fusion",
+        architectures::architectures,
+        1.0,
+    ),
+    (17, "finale: the PUMA picks a box and places it on a shelf", finale::pick_and_place, 2.0),
 ];
 
 /// `linkwork demo [--list | --section N]`.
@@ -53,37 +75,59 @@ pub(crate) struct DemoArgs {
     /// Run only section N.
     #[arg(long)]
     section: Option<usize>,
+    /// Write every picture (SVG) and report.html (the pictures with the printed text) into DIR
+    /// (default: linkwork-demo in the system's temporary directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<()> {
     if args.list {
-        for (n, name, _) in SECTIONS {
+        for (n, name, _, _) in SECTIONS {
             writeln!(out, "{n:>2}  {name}")?;
         }
         return Ok(());
     }
-    if let Some(n) = args.section {
-        let Some((_, _, run)) = SECTIONS.iter().find(|(k, _, _)| *k == n) else {
-            anyhow::bail!("no section {n}: the demo has sections 1–{}", SECTIONS.len());
-        };
-        return run(out);
+    let sections: Vec<&Section> = match args.section {
+        Some(n) => match SECTIONS.iter().find(|s| s.0 == n) {
+            Some(s) => vec![s],
+            None => anyhow::bail!("no section {n}: the demo has sections 1–{}", SECTIONS.len()),
+        },
+        None => SECTIONS.iter().collect(),
+    };
+    let dir = args.out.clone().unwrap_or_else(|| std::env::temp_dir().join("linkwork-demo"));
+    let mut pictures = Pictures::into_dir(&dir)?;
+    let mut tee = Tee { out, text: Vec::new() };
+    if args.section.is_none() {
+        writeln!(
+            tee,
+            "linkwork demo — a guided tour of the course: spatial maths, robot descriptions, kinematics, dynamics, trajectories, walking, control, simulated hardware, planning, the architectures, and a pick and place"
+        )?;
+        writeln!(
+            tee,
+            "Every number below is computed by linkwork and checked as it is printed.\n"
+        )?;
     }
-    writeln!(
-        out,
-        "linkwork demo — a guided tour of lectures 1–8: spatial maths, robot descriptions, kinematics, dynamics, trajectories, walking"
-    )?;
-    writeln!(out, "Every number below is computed by linkwork and checked as it is printed.\n")?;
-    for (_, _, run) in SECTIONS {
-        run(out)?;
+    for (_, name, section, typical) in sections {
+        let _progress = Progress::start(name, *typical);
+        section(&mut tee, &mut pictures)?;
     }
-    writeln!(
-        out,
-        "All checks passed. Try `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork bench dynamics puma560`, `linkwork traj examples/traj/jerk_limited.json --svg plot.svg` or `linkwork walk --backend sim --svg walk.svg` (docs/cli.md) next; `linkwork demo --list` lists the sections, `--section N` runs one."
-    )?;
+    let text = String::from_utf8_lossy(&tee.text).into_owned();
+    let html = write_html(&dir, &text, &pictures)?;
+    if args.section.is_none() || args.out.is_some() {
+        let n = pictures.written.len();
+        writeln!(tee.out, "{n} pictures and the report: {}", html.display())?;
+    }
+    if args.section.is_none() {
+        writeln!(
+            tee.out,
+            "All checks passed. Try `linkwork run examples/programs/pick_place.json --backend rapier`, `linkwork info puma560`, `linkwork fk puma560 --q 0 0.5 -0.3 0 0.7 0 --frame tool --jacobian world`, `linkwork ik ur5 --frame tool --xyz-rpy 0.4 0.2 0.3 3.1 0 0 --all`, `linkwork traj examples/traj/jerk_limited.json --svg plot.svg` or `linkwork walk --backend sim --svg walk.svg` (docs/cli.md) next; `linkwork demo --list` lists the sections, `--section N` runs one."
+        )?;
+    }
     Ok(())
 }
 
-fn rotations(out: &mut dyn Write) -> Result<()> {
+fn rotations(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "1. Orientation: roll, pitch, yaw → matrix → quaternion → axis–angle → back")?;
     let rpy = Rpy::new(10.0 * DEG, 20.0 * DEG, 30.0 * DEG)?;
     writeln!(out, "roll φ = 10°, pitch θ = 20°, yaw ψ = 30°;  R = Rz(ψ)·Ry(θ)·Rx(φ):")?;
@@ -145,7 +189,7 @@ fn rotations(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn transforms(out: &mut dyn Write) -> Result<()> {
+fn transforms(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "2. Homogeneous transforms and their inverse")?;
     let t = Pose::translation_xyz(0.4, -0.1, 0.3)
         * Pose::from_rotation(rotation::rot_z(30.0 * DEG))
@@ -174,7 +218,7 @@ fn transforms(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn grasp(out: &mut dyn Write) -> Result<()> {
+fn grasp(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "3. The grasp equation Z·T6·E = B·G")?;
     let z = Pose::translation_xyz(0.0, 0.0, 0.8); // world → manipulator base (on a table)
     let e = Pose::translation_xyz(0.0, 0.0, 0.12); // manipulator end → end effector (gripper)
@@ -218,7 +262,7 @@ fn grasp(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn differential_motion(out: &mut dyn Write) -> Result<()> {
+fn differential_motion(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "4. Differential motion (lecture 4): Δ, dH = Δ·H and dH = H·Δ")?;
     let d = Motion::new(Vector3::new(1e-3, 0.0, 2e-3), Vector3::new(0.0, 0.0, 1e-3));
     writeln!(out, "d = [1, 0, 2] mm, δ = [0, 0, 1] mrad;  Δ =")?;
@@ -241,7 +285,7 @@ fn differential_motion(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn description(out: &mut dyn Write) -> Result<()> {
+fn description(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "5. Robot description (lectures 2–3): DH tables and URDF")?;
     let puma =
         robots::dh_table("puma560")?.ok_or_else(|| anyhow::anyhow!("puma560 has no DH table"))?;

@@ -17,11 +17,13 @@ mod input;
 mod kinematics_cmd;
 mod plan_cmd;
 mod plot;
+mod run_cmd;
 mod scene;
 mod sim_cmd;
 mod stream;
 mod tracking;
 mod traj_cmd;
+mod view_cmd;
 mod walk_cmd;
 
 /// Exit code of a successful run.
@@ -87,6 +89,13 @@ enum Command {
     /// The 12-DoF biped walks straight ahead: footsteps, ZMP preview control, whole-body IK,
     /// played back (the multibody ZMP) or on rapier's ground (the measured centre of pressure).
     Walk(walk_cmd::WalkArgs),
+    /// A robot program (JSON): joint, Cartesian and planned moves, grasps and position
+    /// equations on named frames, run through the controller manager on the mock, the
+    /// forward-dynamics plant or rapier, with a report per statement.
+    Run(run_cmd::RunArgs),
+    /// A 3D view of a robot in one self-contained HTML file: its visual geometry, an orbit
+    /// camera, frames as axes, a time slider for a trajectory or a recorded run.
+    View(view_cmd::ViewArgs),
     /// Time linkwork's computations on this machine.
     Bench {
         #[command(subcommand)]
@@ -126,6 +135,8 @@ where
         Command::Sim(args) => sim_cmd::sim(args, out),
         Command::Plan(args) => plan_cmd::plan(args, out),
         Command::Walk(args) => walk_cmd::walk(args, out),
+        Command::Run(args) => run_cmd::run(args, out),
+        Command::View(args) => view_cmd::view(args, out),
         Command::Bench { command } => bench_cmd::run(command, out),
         Command::Urdf { command } => match description_cmd::urdf(command, out) {
             Ok(true) => Ok(()),

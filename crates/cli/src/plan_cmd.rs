@@ -16,6 +16,7 @@ use linkwork::planning::{
 use serde::{Deserialize, Serialize};
 
 use crate::scene::PoseSpec;
+use linkwork::geometry::Pose;
 
 #[derive(Args, Debug)]
 pub(crate) struct PlanArgs {
@@ -48,7 +49,7 @@ pub(crate) struct PlanArgs {
     #[arg(long)]
     json: bool,
     /// Draw a 2-D problem and its path to this SVG file.
-    #[arg(long)]
+    #[arg(long, visible_alias = "png")]
     svg: Option<PathBuf>,
 }
 
@@ -84,7 +85,7 @@ struct ProblemSpec {
 /// An obstacle of a robot's scene: exactly one of the shapes, at a pose.
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
-struct SolidSpec {
+pub(crate) struct SolidSpec {
     #[serde(default)]
     name: Option<String>,
     /// Edge lengths (m).
@@ -106,6 +107,42 @@ struct SolidSpec {
     scale: Option<[f64; 3]>,
     #[serde(default)]
     pose: PoseSpec,
+}
+
+impl SolidSpec {
+    /// The obstacle's name (`scene[i]` when it has none), solid and pose; mesh files relative
+    /// to `dir`.
+    pub(crate) fn solid(self, i: usize, dir: &std::path::Path) -> Result<(String, Solid, Pose)> {
+        let name = self.name.clone().unwrap_or_else(|| format!("scene[{i}]"));
+        let given = [
+            self.cuboid.is_some(),
+            self.sphere.is_some(),
+            self.cylinder.is_some(),
+            self.capsule.is_some(),
+            self.mesh.is_some(),
+        ];
+        if given.iter().filter(|g| **g).count() != 1 {
+            bail!(
+                "obstacle \"{name}\": give exactly one of \"box\", \"sphere\", \"cylinder\", \"capsule\", \"mesh\""
+            );
+        }
+        let solid = if let Some(size) = self.cuboid {
+            Solid::Box { size }
+        } else if let Some(radius) = self.sphere {
+            Solid::Sphere { radius }
+        } else if let Some([radius, length]) = self.cylinder {
+            Solid::Cylinder { radius, length }
+        } else if let Some([radius, length]) = self.capsule {
+            Solid::Capsule { radius, length }
+        } else {
+            let file = dir.join(self.mesh.as_deref().unwrap_or(std::path::Path::new("")));
+            let points = linkwork::description::read_mesh_vertices(&file, self.scale)
+                .with_context(|| format!("obstacle \"{name}\""))?;
+            Solid::Convex { points }
+        };
+        let pose = self.pose.pose(&format!("obstacle \"{name}\" pose"))?;
+        Ok((name, solid, pose))
+    }
 }
 
 /// A robot among obstacles: joint-space start and goal.
@@ -194,34 +231,7 @@ fn robot_problem(spec: RobotSpec, dir: &std::path::Path) -> Result<Problem<Robot
             .with_context(|| format!("robot \"{}\"", spec.robot))?;
     let mut scene = Scene::new();
     for (i, o) in spec.scene.into_iter().enumerate() {
-        let name = o.name.clone().unwrap_or_else(|| format!("scene[{i}]"));
-        let given = [
-            o.cuboid.is_some(),
-            o.sphere.is_some(),
-            o.cylinder.is_some(),
-            o.capsule.is_some(),
-            o.mesh.is_some(),
-        ];
-        if given.iter().filter(|g| **g).count() != 1 {
-            bail!(
-                "obstacle \"{name}\": give exactly one of \"box\", \"sphere\", \"cylinder\", \"capsule\", \"mesh\""
-            );
-        }
-        let solid = if let Some(size) = o.cuboid {
-            Solid::Box { size }
-        } else if let Some(radius) = o.sphere {
-            Solid::Sphere { radius }
-        } else if let Some([radius, length]) = o.cylinder {
-            Solid::Cylinder { radius, length }
-        } else if let Some([radius, length]) = o.capsule {
-            Solid::Capsule { radius, length }
-        } else {
-            let file = dir.join(o.mesh.as_deref().unwrap_or(std::path::Path::new("")));
-            let points = linkwork::description::read_mesh_vertices(&file, o.scale)
-                .with_context(|| format!("obstacle \"{name}\""))?;
-            Solid::Convex { points }
-        };
-        let pose = o.pose.pose(&format!("obstacle \"{name}\" pose"))?;
+        let (name, solid, pose) = o.solid(i, dir)?;
         scene = scene.with_obstacle(name, solid, pose)?;
     }
     let collision_model = match spec.collision.as_deref() {
@@ -313,8 +323,7 @@ pub(crate) fn plan(args: &PlanArgs, out: &mut dyn Write) -> Result<()> {
             bail!("--svg draws planar problems; this one has {} dimensions", problem.dimension());
         }
         let structure = planner_structure(&problem, kind, &settings, &result)?;
-        std::fs::write(path, svg(&problem, &result, &structure)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        crate::plot::write_picture(path, &svg(&problem, &result, &structure)?)?;
     }
     report(args, kind, &result, time_ms, valid, out)
 }
@@ -375,7 +384,11 @@ fn report(
 
 /// A picture of a planar problem: the bounds, the planner's cells and graph, the obstacles, the
 /// start, the goal and the path.
-fn svg(problem: &Problem<BoxWorld>, plan: &Plan, structure: &Structure) -> Result<String> {
+pub(crate) fn svg(
+    problem: &Problem<BoxWorld>,
+    plan: &Plan,
+    structure: &Structure,
+) -> Result<String> {
     use std::fmt::Write as _;
     if problem.dimension() != 2 {
         bail!("--svg draws planar problems; this one has {} dimensions", problem.dimension());

@@ -3,6 +3,10 @@
 //! with units, a legend with line swatches, and limits drawn as dashed lines.
 
 use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+use anyhow::{Context, Result};
 
 /// A limit to draw in a panel: `±value` as dashed lines in the colour of series `series`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -224,6 +228,154 @@ pub(crate) fn svg(title: &str, times: &[f64], panels: &[Panel<'_>], names: &[Str
     s
 }
 
+/// One view of a point cloud: its title, axis names (with units) and points (x, y).
+pub(crate) struct Cloud<'a> {
+    pub(crate) title: &'a str,
+    pub(crate) x: &'a str,
+    pub(crate) y: &'a str,
+    pub(crate) points: Vec<[f64; 2]>,
+}
+
+/// Point clouds side by side (each 400 × 400 px, equal scales on both axes, round ticks and a
+/// grid): a workspace seen from the top and from the side.
+pub(crate) fn scatter(title: &str, views: &[Cloud<'_>]) -> String {
+    let (size, left, top, gap) = (400.0, 60.0, 44.0, 70.0);
+    let width = left + views.len() as f64 * (size + gap);
+    let height = top + size + 50.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(s, r#"<text x="{left}" y="20" font-size="15">{}</text>"#, escape(title));
+    for (v, view) in views.iter().enumerate() {
+        let x0 = left + v as f64 * (size + gap);
+        let finite: Vec<&[f64; 2]> =
+            view.points.iter().filter(|p| p[0].is_finite() && p[1].is_finite()).collect();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &finite {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        if finite.is_empty() {
+            (lo, hi) = ([0.0; 2], [1.0; 2]);
+        }
+        // Equal scales: the larger span on both axes, centred.
+        let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9) * 1.05;
+        let c = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
+        let (ax, ay) = (c[0] - span / 2.0, c[1] - span / 2.0);
+        let px = |x: f64| x0 + (x - ax) / span * size;
+        let py = |y: f64| top + size - (y - ay) / span * size;
+        let _ = writeln!(
+            s,
+            r##"<text x="{x0}" y="{}" font-size="13">{}</text>"##,
+            top - 8.0,
+            escape(view.title)
+        );
+        let _ = writeln!(
+            s,
+            r##"<rect x="{x0}" y="{top}" width="{size}" height="{size}" fill="none" stroke="#888"/>"##
+        );
+        let (tk, step) = ticks(ax, ax + span, 6);
+        for t in &tk {
+            let _ = writeln!(
+                s,
+                r##"<line x1="{0:.1}" y1="{top}" x2="{0:.1}" y2="{1}" stroke="#eee"/><text x="{0:.1}" y="{2}" text-anchor="middle">{3}</text>"##,
+                px(*t),
+                top + size,
+                top + size + 16.0,
+                tick_label(*t, step)
+            );
+        }
+        let (tk, step) = ticks(ay, ay + span, 6);
+        for t in &tk {
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x0}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#eee"/><text x="{2}" y="{3:.1}" text-anchor="end">{4}</text>"##,
+                py(*t),
+                x0 + size,
+                x0 - 6.0,
+                py(*t) + 4.0,
+                tick_label(*t, step)
+            );
+        }
+        for p in finite {
+            let _ = write!(
+                s,
+                r##"<circle cx="{:.1}" cy="{:.1}" r="1.3" fill="#1f77b4" fill-opacity="0.45"/>"##,
+                px(p[0]),
+                py(p[1])
+            );
+        }
+        let _ = writeln!(
+            s,
+            r##"<text x="{}" y="{}" text-anchor="middle">{}</text><text x="{}" y="{}" transform="rotate(-90 {} {})" text-anchor="middle">{}</text>"##,
+            x0 + size / 2.0,
+            top + size + 36.0,
+            escape(view.x),
+            x0 - 44.0,
+            top + size / 2.0,
+            x0 - 44.0,
+            top + size / 2.0,
+            escape(view.y)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The font every PNG is drawn with: DejaVu Sans, embedded (no system fonts are read).
+fn fonts() -> Arc<resvg::usvg::fontdb::Database> {
+    static FONTS: OnceLock<Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
+    FONTS
+        .get_or_init(|| {
+            let mut db = resvg::usvg::fontdb::Database::new();
+            db.load_font_data(dejavu::sans::regular().to_vec());
+            db.set_sans_serif_family("DejaVu Sans");
+            db.set_serif_family("DejaVu Sans");
+            Arc::new(db)
+        })
+        .clone()
+}
+
+/// The SVG `svg` rendered to PNG at its own size (text in the embedded DejaVu Sans).
+///
+/// # Errors
+/// An SVG resvg cannot read, or of zero or enormous size.
+pub(crate) fn png(svg: &str) -> Result<Vec<u8>> {
+    let options = resvg::usvg::Options {
+        fontdb: fonts(),
+        font_family: "DejaVu Sans".to_owned(),
+        ..resvg::usvg::Options::default()
+    };
+    let tree =
+        resvg::usvg::Tree::from_str(svg, &options).context("the picture is not valid SVG")?;
+    let size = tree.size().to_int_size();
+    anyhow::ensure!(
+        u64::from(size.width()) * u64::from(size.height()) <= 100_000_000,
+        "a picture of {} × {} pixels is too large for PNG",
+        size.width(),
+        size.height()
+    );
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
+        .context("a picture of zero size")?;
+    resvg::render(&tree, resvg::tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap.encode_png().context("cannot encode the PNG")
+}
+
+/// Writes the picture `svg` to `path`: rendered to PNG when `path` ends in `.png`, else as SVG.
+///
+/// # Errors
+/// A file that cannot be written, a picture that cannot be rendered.
+pub(crate) fn write_picture(path: &Path, svg: &str) -> Result<()> {
+    let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let bytes = if is_png { png(svg)? } else { svg.as_bytes().to_vec() };
+    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
+}
+
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
@@ -268,5 +420,34 @@ mod tests {
         assert!(svg.contains("limits (dashed)") && svg.contains("joint 0"));
         assert_eq!(svg.matches("<polyline").count(), 3, "the NaN splits the second line");
         assert!(!svg.contains("NaN"));
+    }
+
+    #[test]
+    fn a_scatter_has_one_circle_per_finite_point_in_each_view() {
+        let points = vec![[0.0, 0.0], [1.0, 0.5], [f64::NAN, 1.0], [0.5, 2.0]];
+        let views = [
+            Cloud { title: "top", x: "x (m)", y: "y (m)", points: points.clone() },
+            Cloud { title: "side", x: "x (m)", y: "z (m)", points },
+        ];
+        let svg = scatter("cloud", &views);
+        assert_eq!(svg.matches("<circle").count(), 6);
+        assert!(svg.contains("z (m)") && svg.contains(">top<") && !svg.contains("NaN"));
+    }
+
+    #[test]
+    fn a_png_has_the_svg_size_and_its_text_drawn() {
+        let times: Vec<f64> = (0..=50).map(|k| k as f64 * 0.02).collect();
+        let panels = [Panel::new("position", "rad", vec![times.iter().map(|t| t.sin()).collect()])];
+        let with_text = svg("a title with θ, ω and N·m", &times, &panels, &["joint 0".to_owned()]);
+        let bytes = png(&with_text).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+        // Width and height from the IHDR chunk.
+        let w = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        assert_eq!(w, 900);
+        // The text is drawn (with the embedded font): the same plot without its title renders
+        // to a different image.
+        let bare = with_text.replace("a title with θ, ω and N·m", "");
+        assert_ne!(png(&bare).unwrap(), bytes);
+        assert!(png("not svg").is_err());
     }
 }

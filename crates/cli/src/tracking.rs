@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 use linkwork::control::{ActuatorChain, Drive, Instrumented, JointGains, SensorChain, System};
 use linkwork::description::{JointKind, Model};
@@ -49,7 +49,7 @@ pub(crate) struct LoopArgs {
     #[arg(long)]
     pub(crate) json: bool,
     /// Draw reference, actual, error and torque per joint into this SVG file.
-    #[arg(long)]
+    #[arg(long, visible_alias = "png")]
     pub(crate) svg: Option<PathBuf>,
 }
 
@@ -292,8 +292,7 @@ impl Tracking {
             Panel::new("error", "rad or m", errors),
             Panel::new("torque", "N·m or N", self.torque.clone()).with_limits(torque_limits),
         ];
-        std::fs::write(path, svg(title, &self.times, &panels, &names))
-            .with_context(|| format!("cannot write {}", path.display()))
+        crate::plot::write_picture(path, &svg(title, &self.times, &panels, &names))
     }
 }
 

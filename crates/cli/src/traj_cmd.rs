@@ -35,7 +35,7 @@ pub(crate) struct TrajArgs {
     #[arg(long)]
     json: bool,
     /// Also draw position, velocity, acceleration and jerk per joint into this SVG file.
-    #[arg(long)]
+    #[arg(long, visible_alias = "png")]
     svg: Option<PathBuf>,
 }
 
@@ -477,8 +477,7 @@ pub(crate) fn traj(args: &TrajArgs, out: &mut dyn Write) -> Result<()> {
         ];
         let title =
             format!("{} — {:.4} s, {}", args.spec.display(), output.duration, output.continuity);
-        std::fs::write(path, svg(&title, output.times, &panels, &names))
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        crate::plot::write_picture(path, &svg(&title, output.times, &panels, &names))?;
     }
     if args.json {
         // Written as it is serialised; an io error (a closed pipe) stays an io error, which the

@@ -53,7 +53,7 @@ pub(crate) struct WalkArgs {
     #[arg(long)]
     json: bool,
     /// Draw the walk: footprints, ZMP reference and actual, CoM, top view and x/y over time.
-    #[arg(long)]
+    #[arg(long, visible_alias = "png")]
     svg: Option<PathBuf>,
 }
 
@@ -100,14 +100,14 @@ struct WalkJson {
 }
 
 /// One run's series for the report and the picture.
-struct Series {
-    t: Vec<f64>,
-    reference: Vec<Point2<f64>>,
-    actual: Vec<Option<Point2<f64>>>,
-    com: Vec<[f64; 3]>,
-    margin: f64,
-    fell_at: Option<f64>,
-    ik_error: f64,
+pub(crate) struct Series {
+    pub(crate) t: Vec<f64>,
+    pub(crate) reference: Vec<Point2<f64>>,
+    pub(crate) actual: Vec<Option<Point2<f64>>>,
+    pub(crate) com: Vec<[f64; 3]>,
+    pub(crate) margin: f64,
+    pub(crate) fell_at: Option<f64>,
+    pub(crate) ik_error: f64,
 }
 
 pub(crate) fn walk(args: &WalkArgs, out: &mut dyn Write) -> Result<()> {
@@ -161,8 +161,7 @@ pub(crate) fn walk(args: &WalkArgs, out: &mut dyn Write) -> Result<()> {
         series.actual.iter().zip(&series.reference).filter_map(|(a, r)| a.map(|a| (a, *r))),
     );
     if let Some(path) = &args.svg {
-        std::fs::write(path, picture(&pattern, &series))
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        crate::plot::write_picture(path, &picture(&pattern, &series))?;
     }
     let backend = match args.backend {
         WalkBackend::Plan => "plan",
@@ -266,7 +265,7 @@ fn distances(pairs: impl Iterator<Item = (Point2<f64>, Point2<f64>)>) -> (f64, f
 }
 
 /// The top view (footprints, the ZMP reference and the actual, the CoM) above x and y over time.
-fn picture(pattern: &WalkingPattern, series: &Series) -> String {
+pub(crate) fn picture(pattern: &WalkingPattern, series: &Series) -> String {
     use std::fmt::Write as _;
     let plan = pattern.plan();
     let mut feet = vec![plan.start()[0], plan.start()[1]];

@@ -4,6 +4,10 @@
 mod common;
 #[path = "cli/hardening.rs"]
 mod hardening;
+#[path = "cli/programs.rs"]
+mod programs;
+#[path = "cli/view.rs"]
+mod view;
 
 use common::{fails_with, linkwork};
 
@@ -259,8 +263,10 @@ fn malformed_solve_files_are_named_errors() {
 }
 
 #[test]
-fn the_demo_runs_on_built_in_defaults() {
-    let out = linkwork(&["demo"]);
+fn the_demo_runs_on_built_in_defaults_and_writes_its_report() {
+    let dir = std::env::temp_dir().join(format!("linkwork-demo-test-{}", std::process::id()));
+    let shown = dir.display().to_string();
+    let out = linkwork(&["demo", "--out", &shown]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     for needle in [
@@ -269,23 +275,50 @@ fn the_demo_runs_on_built_in_defaults() {
         "gimbal_lock = true",
         "12. Walking",
         "on rapier: no fall",
+        "13. Control",
+        "144 updates, 35.7 Hz",
+        "14. Simulated hardware",
+        "15. Path planning",
+        "the straight joint motion collides",
+        "16. Architectures",
+        "17. Finale",
+        "the box arrived",
         "All checks passed",
     ] {
         assert!(text.contains(needle), "{needle} missing from the demo");
     }
-    // The trajectory section names its plots; they exist and are SVG.
-    let plots: Vec<&str> = text
-        .lines()
-        .filter_map(|l| {
-            l.trim_start().strip_prefix("plots:").or(Some(l.trim())).filter(|p| p.ends_with(".svg"))
-        })
-        .map(str::trim)
-        .collect();
-    assert_eq!(plots.len(), 3, "{plots:?}");
-    for p in plots {
-        let svg = std::fs::read_to_string(p).unwrap();
-        assert!(svg.starts_with("<svg"), "{p}");
+    // report.html shows every picture, each an SVG beside it, and the printed text.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let pictures: Vec<&str> =
+        html.split("<img src=\"").skip(1).filter_map(|s| s.split('"').next()).collect();
+    assert_eq!(pictures.len(), 12, "{pictures:?}");
+    for p in &pictures {
+        let svg = std::fs::read_to_string(dir.join(p)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{p}");
+        let png = std::fs::read(dir.join(p).with_extension("png")).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{p}: no PNG beside it");
     }
+    for file in [
+        "cspace_map.svg",
+        "pick_and_place.svg",
+        "control_laws.svg",
+        "puma_time_optimal.svg",
+        "puma_workspace.svg",
+        "puma_manipulability.svg",
+        "room_rrt_connect.svg",
+        "room_quadtree.svg",
+        "biped_walk.svg",
+    ] {
+        assert!(pictures.contains(&file), "{file} missing");
+    }
+    // The finale's 3D view, linked from the report.
+    assert!(html.contains("<a href=\"pick_and_place.html\">"));
+    let view = std::fs::read_to_string(dir.join("pick_and_place.html")).unwrap();
+    assert!(view.contains("linkwork-data"));
+    assert!(html.contains("17. Finale") && html.contains("&lt;") == text.contains('<'));
+    let report = dir.join("report.html");
+    assert!(text.contains(&format!("12 pictures and the report: {}", report.display())));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -293,8 +326,8 @@ fn the_demo_lists_its_sections_and_runs_one() {
     let out = linkwork(&["demo", "--list"]);
     assert!(out.status.success());
     let list = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(list.lines().count(), 12, "{list}");
-    assert!(list.contains("12  walking"), "{list}");
+    assert_eq!(list.lines().count(), 17, "{list}");
+    assert!(list.contains("12  walking") && list.contains("17  finale"), "{list}");
     let out = linkwork(&["demo", "--section", "3"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();

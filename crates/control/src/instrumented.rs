@@ -153,6 +153,16 @@ impl<S: System> System for Instrumented<S> {
         self.inner.command_modes_changed(active)
     }
 
+    fn attach_object(&mut self, object: &str, link: &str) -> Result<bool> {
+        self.inner.attach_object(object, link)
+    }
+    fn detach_object(&mut self, object: &str) -> Result<bool> {
+        self.inner.detach_object(object)
+    }
+    fn object_pose(&self, object: &str) -> Option<linkwork_geometry::Pose> {
+        self.inner.object_pose(object)
+    }
+
     fn read(&mut self, t: f64, period: f64, state: &mut [f64]) -> Result<()> {
         self.inner.read(t, period, state)?;
         self.truth.copy_from_slice(state);

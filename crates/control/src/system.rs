@@ -2,6 +2,8 @@
 //! ros2_control's `SystemInterface`), and [`Hardware`], which owns one, runs its lifecycle,
 //! holds its interface buffers and checks every command mode switch and every command.
 
+use linkwork_geometry::Pose;
+
 use crate::error::{Error, Result};
 use crate::interface::{CURRENT, EFFORT, Handle, InterfaceSet, POSITION, VELOCITY};
 use crate::lifecycle::{LifecycleState, Transition};
@@ -80,6 +82,34 @@ pub trait System {
     /// # Errors
     /// A failed write.
     fn write(&mut self, t: f64, period: f64, command: &[f64], active: &[bool]) -> Result<()>;
+
+    /// A grasp: rigidly attaches the scene object `object` to link `link` where they are now,
+    /// so that the object moves with the link until [`detach_object`](Self::detach_object).
+    /// Returns `true` when the system simulates the object (a simulator's scene), `false` when
+    /// it has no objects (the default: a robot, a plant without a scene), in which case the
+    /// caller keeps track of the object itself.
+    ///
+    /// # Errors
+    /// An object or link the system does not have, an object already attached.
+    fn attach_object(&mut self, object: &str, link: &str) -> Result<bool> {
+        let _ = (object, link);
+        Ok(false)
+    }
+    /// A release: undoes [`attach_object`](Self::attach_object). Returns `true` when the system
+    /// simulates the object, `false` when it has no objects (the default).
+    ///
+    /// # Errors
+    /// An object the system does not have or that is not attached.
+    fn detach_object(&mut self, object: &str) -> Result<bool> {
+        let _ = object;
+        Ok(false)
+    }
+    /// `X_W_O`: the pose of the scene object `object` in the world, when the system simulates
+    /// it; `None` otherwise (the default).
+    fn object_pose(&self, object: &str) -> Option<Pose> {
+        let _ = object;
+        None
+    }
 }
 
 /// A [`System`] with its lifecycle state, its interface buffers and its active command modes.

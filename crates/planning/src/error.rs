@@ -44,6 +44,38 @@ pub enum Error {
         /// Why: outside the bounds (which coordinate) or in collision (with what).
         reason: String,
     },
+    /// A program statement that cannot be done (refused before the robot moved, or a
+    /// failure of the system while it ran).
+    #[error("statement {index} ({op}): {reason}")]
+    Statement {
+        /// Its index in the program (from 0).
+        index: usize,
+        /// Its name (`movej`, `movel`, …).
+        op: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A joint left its tolerance while a statement ran; the robot is held where it stopped.
+    #[error(
+        "statement {index} ({op}): joint \"{joint}\" is {error:.3e} from the reference at t = \
+         {time:.3} s, beyond its {phase} tolerance {tolerance:.3e}"
+    )]
+    Tolerance {
+        /// Its index in the program (from 0).
+        index: usize,
+        /// Its name.
+        op: &'static str,
+        /// `path` (while moving) or `goal` (after the end).
+        phase: &'static str,
+        /// The joint.
+        joint: String,
+        /// The controller manager's time (s).
+        time: f64,
+        /// `q_d − q` (rad or m).
+        error: f64,
+        /// The tolerance (rad or m).
+        tolerance: f64,
+    },
 }
 
 /// `Err(NotFinite)` for the first non-finite entry of `values`, named `what[i]`.

@@ -14,6 +14,7 @@ pub mod planners;
 pub mod polygon;
 pub mod potential;
 pub mod prm;
+pub mod program;
 pub mod robot;
 mod rrt;
 pub mod rrt_star;

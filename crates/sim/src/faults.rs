@@ -291,6 +291,16 @@ impl<S: System> System for FaultInjector<S> {
         self.inner.command_modes_changed(active)
     }
 
+    fn attach_object(&mut self, object: &str, link: &str) -> ControlResult<bool> {
+        self.inner.attach_object(object, link)
+    }
+    fn detach_object(&mut self, object: &str) -> ControlResult<bool> {
+        self.inner.detach_object(object)
+    }
+    fn object_pose(&self, object: &str) -> Option<linkwork_geometry::Pose> {
+        self.inner.object_pose(object)
+    }
+
     fn read(&mut self, t: f64, period: f64, state: &mut [f64]) -> ControlResult<()> {
         self.inner.read(t, period, state)?;
         self.corrupt(state);

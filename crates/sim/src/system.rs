@@ -3,7 +3,7 @@
 
 use linkwork_description::Model;
 use linkwork_geometry::{Pose, Vector3};
-use rapier3d_f64::prelude::{RigidBodyBuilder, RigidBodyHandle};
+use rapier3d_f64::prelude::{ColliderHandle, RigidBodyBuilder, RigidBodyHandle};
 
 use crate::builder::{DriveGains, SimBuilder};
 use crate::contacts::{ContactPoint, GROUND_TAG, OBJECT_TAG, Owner};
@@ -100,6 +100,8 @@ pub struct RapierSystem {
     /// Whether efforts were applied at the last physics step.
     pub(crate) forces_on: bool,
     pub(crate) objects: Vec<(String, RigidBodyHandle)>,
+    /// Grasps: the objects held, their colliders on a robot body.
+    pub(crate) attached: Vec<Held>,
     pub(crate) sensors: Vec<ContactSensor>,
     pub(crate) imus: Vec<Imu>,
     /// Joint force–torque sensors, if any.
@@ -111,6 +113,17 @@ pub struct RapierSystem {
     pub(crate) step_dt: f64,
     // Scratch, sized once.
     pub(crate) displacement: Vec<f64>,
+}
+
+/// A grasped object: its colliders moved onto a robot body.
+pub(crate) struct Held {
+    /// Index into `objects`.
+    pub(crate) object: usize,
+    /// The robot body carrying it.
+    pub(crate) body: RigidBodyHandle,
+    /// `X_B_O`: the object's frame in the body's.
+    pub(crate) x_b_o: Pose,
+    pub(crate) colliders: Vec<ColliderHandle>,
 }
 
 fn unknown(kind: &'static str, name: &str, owner: &str, known: &[String]) -> Error {
@@ -239,6 +252,7 @@ impl RapierSystem {
             drives_on: false,
             forces_on: false,
             objects,
+            attached: Vec::new(),
             sensors,
             imus,
             ft,
@@ -332,12 +346,16 @@ impl RapierSystem {
         }
     }
 
-    /// `X_W_O`: the pose of scene object `name`.
+    /// `X_W_O`: the pose of scene object `name` (held: where the link carries it).
     ///
     /// # Errors
     /// [`Error::Unknown`] for an object the scene lacks.
     pub fn object_pose(&self, name: &str) -> Result<Pose> {
         let handle = self.object(name)?;
+        let index = self.objects.iter().position(|o| o.1 == handle).unwrap_or(0);
+        if let Some(held) = self.attached.iter().find(|a| a.object == index) {
+            return Ok(pose_from_glam(self.physics.bodies[held.body].position()) * held.x_b_o);
+        }
         Ok(pose_from_glam(self.physics.bodies[handle].position()))
     }
 
@@ -355,6 +373,87 @@ impl RapierSystem {
             let names: Vec<String> = self.objects.iter().map(|o| o.0.clone()).collect();
             unknown("object", name, "the scene", &names)
         })
+    }
+
+    /// A grasp: scene object `object` becomes part of link `link`'s body where they are now —
+    /// its collider (with its mass and inertia) moves onto the link, so the multibody carries
+    /// it exactly (no constraint to solve) — until [`release`](Self::release).
+    ///
+    /// # Errors
+    /// [`Error::Unknown`] for an object or link the world lacks, [`Error::Invalid`] for an
+    /// object already held or a fixed one (mass 0).
+    pub fn grasp(&mut self, object: &str, link: &str) -> Result<()> {
+        let handle = self.object(object)?;
+        let index = self.objects.iter().position(|o| o.1 == handle).unwrap_or(0);
+        let what = || format!("object \"{object}\"");
+        if self.attached.iter().any(|a| a.object == index) {
+            return Err(Error::Invalid { what: what(), reason: "is already held".into() });
+        }
+        if !self.physics.bodies[handle].is_dynamic() {
+            return Err(Error::Invalid {
+                what: what(),
+                reason: "is fixed to the world (mass 0) and cannot be grasped".into(),
+            });
+        }
+        // The link's name checked (an unknown one is named with the links there are).
+        self.link_pose(link)?;
+        let frame = self
+            .model
+            .link_frame(link)
+            .map_err(|e| Error::Invalid { what: format!("link {link}"), reason: e.to_string() })?;
+        let body = self.model.frame(frame).parent_joint;
+        let body_handle = self.robot.bodies[body].handle;
+        let x_b_o =
+            self.body_pose(body).inverse() * pose_from_glam(self.physics.bodies[handle].position());
+        let colliders: Vec<ColliderHandle> = self.physics.bodies[handle].colliders().to_vec();
+        for c in &colliders {
+            let Some(collider) = self.physics.colliders.get_mut(*c) else { continue };
+            let x_o_c = collider.position_wrt_parent().map_or(Pose::identity(), pose_from_glam);
+            collider.set_position_wrt_parent(pose_to_glam(&(x_b_o * x_o_c)));
+            self.physics.colliders.set_parent(*c, Some(body_handle), &mut self.physics.bodies);
+        }
+        self.physics.bodies[handle].set_enabled(false);
+        self.attached.push(Held { object: index, body: body_handle, x_b_o, colliders });
+        Ok(())
+    }
+
+    /// Lets go of scene object `object` held by [`grasp`](Self::grasp): it is a free body
+    /// again where it is, moving as the link's point there moved.
+    ///
+    /// # Errors
+    /// [`Error::Unknown`] for an object the scene lacks, [`Error::Invalid`] for one not held.
+    pub fn release(&mut self, object: &str) -> Result<()> {
+        let handle = self.object(object)?;
+        let index = self.objects.iter().position(|o| o.1 == handle).unwrap_or(0);
+        let Some(k) = self.attached.iter().position(|a| a.object == index) else {
+            return Err(Error::Invalid {
+                what: format!("object \"{object}\""),
+                reason: "is not held".into(),
+            });
+        };
+        let held = self.attached.swap_remove(k);
+        let link = &self.physics.bodies[held.body];
+        let x_w_o = pose_from_glam(link.position()) * held.x_b_o;
+        let linvel = link.velocity_at_point(to_glam(&x_w_o.translation));
+        let angvel = link.angvel();
+        let x_o_b = held.x_b_o.inverse();
+        for c in &held.colliders {
+            let Some(collider) = self.physics.colliders.get_mut(*c) else { continue };
+            let x_b_c = collider.position_wrt_parent().map_or(Pose::identity(), pose_from_glam);
+            collider.set_position_wrt_parent(pose_to_glam(&(x_o_b * x_b_c)));
+            self.physics.colliders.set_parent(*c, Some(handle), &mut self.physics.bodies);
+        }
+        let rb = &mut self.physics.bodies[handle];
+        rb.set_enabled(true);
+        rb.set_position(pose_to_glam(&x_w_o), true);
+        rb.set_linvel(linvel, true);
+        rb.set_angvel(angvel, true);
+        Ok(())
+    }
+
+    /// The names of the scene objects held by a grasp.
+    pub fn held_objects(&self) -> impl Iterator<Item = &str> {
+        self.attached.iter().map(|a| self.objects[a.object].0.as_str())
     }
 
     /// `X_W_L`: the pose of link `link`'s frame.

@@ -321,6 +321,20 @@ impl System for RapierSystem {
         names
     }
 
+    fn attach_object(&mut self, object: &str, link: &str) -> ControlResult<bool> {
+        self.grasp(object, link).map_err(|e| e.into_control(&self.name, "attach_object"))?;
+        Ok(true)
+    }
+
+    fn detach_object(&mut self, object: &str) -> ControlResult<bool> {
+        self.release(object).map_err(|e| e.into_control(&self.name, "detach_object"))?;
+        Ok(true)
+    }
+
+    fn object_pose(&self, object: &str) -> Option<linkwork_geometry::Pose> {
+        RapierSystem::object_pose(self, object).ok()
+    }
+
     fn command_interface_names(&self) -> Vec<String> {
         self.robot
             .joints

@@ -10,9 +10,9 @@ use linkwork::description::urdf::UrdfOptions;
 use linkwork::dynamics::{Data, aba, crba, gravity, nonlinear_effects, rnea};
 use linkwork::geometry::nalgebra::DVector;
 
-use super::report::section;
+use super::report::{Pictures, section};
 
-pub(super) fn torques(out: &mut dyn Write) -> Result<()> {
+pub(super) fn torques(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "9. Dynamics of the PUMA 560 along a motion (lecture 8): τ = M·Θ̈ + V + G")?;
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
     let mut data = Data::new(&model);

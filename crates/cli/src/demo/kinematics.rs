@@ -14,10 +14,12 @@ use linkwork::kinematics::ik::{IkOptions, IkSolver};
 use linkwork::kinematics::jacobian_analysis::{
     SingularityKind, classify_singularity, manipulability, singularity,
 };
+use linkwork::kinematics::reachable::sample_reachable;
 use linkwork::kinematics::{Data, Reference, compute_frame_jacobian, forward_kinematics_frames};
 
-use super::report::section;
+use super::report::{Pictures, section};
 use crate::format;
+use crate::plot::{self, Cloud, Panel};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
@@ -33,7 +35,7 @@ fn jacobian(model: &Model, data: &mut Data, q: &[f64], frame: usize) -> Matrix6x
     j
 }
 
-pub(super) fn forward(out: &mut dyn Write) -> Result<()> {
+pub(super) fn forward(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "6. Forward kinematics and the Jacobian of the PUMA 560 (lectures 3–4)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);
@@ -87,7 +89,7 @@ pub(super) fn forward(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn inverse(out: &mut dyn Write) -> Result<()> {
+pub(super) fn inverse(out: &mut dyn Write, _: &mut Pictures) -> Result<()> {
     section(out, "7. Inverse kinematics: the PUMA's eight solutions (lecture 3)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);
@@ -155,7 +157,7 @@ pub(super) fn inverse(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn singularities(out: &mut dyn Write) -> Result<()> {
+pub(super) fn singularities(out: &mut dyn Write, pictures: &mut Pictures) -> Result<()> {
     section(out, "8. Singularities and manipulability (lecture 4)")?;
     let (model, tool) = puma()?;
     let mut data = Data::new(&model);
@@ -218,7 +220,54 @@ pub(super) fn singularities(out: &mut dyn Write) -> Result<()> {
         ensure!(m.yoshikawa < last, "manipulability did not fall as the wrist closed");
         last = m.yoshikawa;
     }
-    writeln!(out, "  w falls to {last:.1e} at θ5 = 0: the Jacobian cannot be inverted there\n")?;
+    writeln!(out, "  w falls to {last:.1e} at θ5 = 0: the Jacobian cannot be inverted there")?;
     ensure!(last < 1e-15, "manipulability at the singularity is {last}");
+    // The manipulability along a path through the singularity (θ5 from 60° to −30° in 3 s), and
+    // the reachable workspace of the tool, seen from the top and the side.
+    let (times, (w, inverse)): (Vec<f64>, (Vec<f64>, Vec<f64>)) = (0..=300)
+        .map(|k| {
+            let t = k as f64 * 0.01;
+            let mut qk = q;
+            qk[4] = (60.0 - 30.0 * t) * DEG;
+            let m = manipulability(&jacobian(&model, &mut data, &qk, tool));
+            (t, (m.yoshikawa, m.inverse_condition))
+        })
+        .unzip();
+    pictures.add("puma_manipulability.svg", "The PUMA's manipulability along a path through the wrist singularity at t = 2 s (section 8)", || {
+        let panels = [
+            Panel::new("Yoshikawa w", "m³", vec![w.clone()]),
+            Panel::new("σ_min / σ_max", "1", vec![inverse.clone()]),
+        ];
+        Ok(plot::svg("PUMA 560: θ5 from 60° to −30°", &times, &panels, &["manipulability".to_owned()]))
+    })?;
+    let mut rng = linkwork::geometry::random::Rng::seed_from_u64(8);
+    let cloud = sample_reachable(&model, &mut data, tool, 4000, &mut rng)?;
+    let reach = cloud.points.iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
+    writeln!(
+        out,
+        "the tool's reachable workspace, 4000 random configurations: it reaches {reach:.3} m out from the base's axis\n"
+    )?;
+    ensure!(reach > 0.8 && reach < 1.2, "implausible PUMA reach {reach}");
+    pictures.add(
+        "puma_workspace.svg",
+        "The PUMA's reachable workspace: 4000 tool positions from the top and the side (section 8)",
+        || {
+            let views = [
+                Cloud {
+                    title: "top (x–y)",
+                    x: "x (m)",
+                    y: "y (m)",
+                    points: cloud.points.iter().map(|p| [p.x, p.y]).collect(),
+                },
+                Cloud {
+                    title: "side (x–z)",
+                    x: "x (m)",
+                    y: "z (m)",
+                    points: cloud.points.iter().map(|p| [p.x, p.z]).collect(),
+                },
+            ];
+            Ok(plot::scatter("PUMA 560: where the tool reaches", &views))
+        },
+    )?;
     Ok(())
 }

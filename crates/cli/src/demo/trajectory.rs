@@ -6,9 +6,8 @@
 //! joint torque limits too, and drawn with its torque profile.
 
 use std::io::Write;
-use std::path::PathBuf;
 
-use anyhow::{Context, Result, ensure};
+use anyhow::{Result, ensure};
 use linkwork::description::robots;
 use linkwork::description::urdf::UrdfOptions;
 use linkwork::dynamics::{Data, rnea};
@@ -19,15 +18,8 @@ use linkwork::trajectory::{
     TimeSeries, TorqueLimits, Trajectory, TrapezoidMove, WaypointVelocities, sample_series,
 };
 
-use super::report::section;
+use super::report::{Pictures, section};
 use crate::plot::{Panel, svg};
-
-/// Where the demo's plots go: `linkwork-demo/` in the system's temporary directory.
-fn plot_dir() -> Result<PathBuf> {
-    let dir = std::env::temp_dir().join("linkwork-demo");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    Ok(dir)
-}
 
 /// The columns of `m` (one per joint) as lines of a plot.
 fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -39,10 +31,9 @@ fn columns(m: &linkwork::geometry::nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 fn draw_with(
     series: &TimeSeries,
     title: &str,
-    path: &PathBuf,
     limits: [&[f64]; 3],
     last: Option<Panel<'_>>,
-) -> Result<()> {
+) -> String {
     let jerk = Panel::new("jerk", "rad/s³", columns(&series.jerk)).with_limits(limits[2]);
     let panels = [
         Panel::new("position", "rad", columns(&series.position)),
@@ -51,15 +42,14 @@ fn draw_with(
         last.unwrap_or(jerk),
     ];
     let names: Vec<String> = (1..=series.position.ncols()).map(|k| format!("joint {k}")).collect();
-    std::fs::write(path, svg(title, &series.times, &panels, &names))
-        .with_context(|| format!("cannot write {}", path.display()))
+    svg(title, &series.times, &panels, &names)
 }
 
-fn draw(series: &TimeSeries, title: &str, path: &PathBuf, limits: [&[f64]; 3]) -> Result<()> {
-    draw_with(series, title, path, limits, None)
+fn draw(series: &TimeSeries, title: &str, limits: [&[f64]; 3]) -> String {
+    draw_with(series, title, limits, None)
 }
 
-pub(super) fn profiles(out: &mut dyn Write) -> Result<()> {
+pub(super) fn profiles(out: &mut dyn Write, pictures: &mut Pictures) -> Result<()> {
     section(out, "10. Trajectories of the PUMA 560 (lectures 6–7): trapezoid vs jerk-limited")?;
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
     let q0 = [0.0, -0.8, 0.5, 0.0, 0.4, 0.0];
@@ -100,28 +90,37 @@ pub(super) fn profiles(out: &mut dyn Write) -> Result<()> {
         &tau_trap.max[..3],
         &tau_jerk.max[..3]
     )?;
-    let dir = plot_dir()?;
-    let (a, b) = (dir.join("puma_trapezoid.svg"), dir.join("puma_jerk_limited.svg"));
-    draw(
-        &sample_series(&trapezoid, 0.002)?,
-        &format!("PUMA 560, phase-synchronised trapezoid, {t_trap:.3} s"),
-        &a,
-        [&vmax, &amax, &[]],
+    let trapezoid_series = sample_series(&trapezoid, 0.002)?;
+    let s_curve_series = sample_series(&s_curve, 0.002)?;
+    pictures.add(
+        "puma_trapezoid.svg",
+        "PUMA 560: the phase-synchronised trapezoid, its limits dashed (section 10)",
+        || {
+            Ok(draw(
+                &trapezoid_series,
+                &format!("PUMA 560, phase-synchronised trapezoid, {t_trap:.3} s"),
+                [&vmax, &amax, &[]],
+            ))
+        },
     )?;
-    draw(
-        &sample_series(&s_curve, 0.002)?,
-        &format!("PUMA 560, jerk-limited S-curve, {t_jerk:.3} s"),
-        &b,
-        [&vmax, &amax, &jmax],
+    pictures.add(
+        "puma_jerk_limited.svg",
+        "PUMA 560: the jerk-limited S-curve, its limits dashed (section 10)",
+        || {
+            Ok(draw(
+                &s_curve_series,
+                &format!("PUMA 560, jerk-limited S-curve, {t_jerk:.3} s"),
+                [&vmax, &amax, &jmax],
+            ))
+        },
     )?;
-    writeln!(out, "  plots: {}", a.display())?;
-    writeln!(out, "         {}", b.display())?;
+    writeln!(out, "  plots: puma_trapezoid.svg, puma_jerk_limited.svg")?;
     writeln!(out)?;
     Ok(())
 }
 
 /// Section 11: a time-optimal traversal of a spline path, with and without torque limits.
-pub(super) fn time_optimal(out: &mut dyn Write) -> Result<()> {
+pub(super) fn time_optimal(out: &mut dyn Write, pictures: &mut Pictures) -> Result<()> {
     section(out, "11. Time-optimal path parameterisation of the PUMA 560 with torque limits")?;
     let model = robots::load("puma560", &UrdfOptions::default())?.model;
     let waypoints = vec![
@@ -198,15 +197,19 @@ pub(super) fn time_optimal(out: &mut dyn Write) -> Result<()> {
             torque[(r, k)] = tau[k];
         }
     }
-    let file = plot_dir()?.join("puma_time_optimal.svg");
-    draw_with(
-        &series,
-        &format!("PUMA 560, time-optimal under torque limits, {:.3} s", limited.duration()),
-        &file,
-        [&vmax, &amax, &[]],
-        Some(Panel::new("torque", "N·m", columns(&torque)).with_limits(&tmax)),
+    pictures.add(
+        "puma_time_optimal.svg",
+        "PUMA 560: time-optimal under torque limits, the limits dashed (section 11)",
+        || {
+            Ok(draw_with(
+                &series,
+                &format!("PUMA 560, time-optimal under torque limits, {:.3} s", limited.duration()),
+                [&vmax, &amax, &[]],
+                Some(Panel::new("torque", "N·m", columns(&torque)).with_limits(&tmax)),
+            ))
+        },
     )?;
-    writeln!(out, "  plots: {}", file.display())?;
+    writeln!(out, "  plot: puma_time_optimal.svg")?;
     writeln!(out)?;
     Ok(())
 }

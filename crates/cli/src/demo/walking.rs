@@ -11,9 +11,9 @@ use linkwork::locomotion::preview::{PreviewController, PreviewGains, PreviewPara
 use linkwork::locomotion::sim_walk::{SimWalkOptions, walk_in_sim};
 use linkwork::locomotion::{BipedConfig, WalkingPattern, refine};
 
-use super::report::section;
+use super::report::{Pictures, section};
 
-pub(super) fn walk(out: &mut dyn Write) -> Result<()> {
+pub(super) fn walk(out: &mut dyn Write, pictures: &mut Pictures) -> Result<()> {
     section(out, "12. Walking (lecture 8): ZMP preview control and a biped on rapier's ground")?;
     let params = PreviewParams::default();
     let gains = PreviewGains::new(params)?;
@@ -78,6 +78,18 @@ pub(super) fn walk(out: &mut dyn Write) -> Result<()> {
     )?;
     ensure!(report.fell.is_none(), "the biped fell");
     ensure!(outside == 0 && (end.x - 0.5).abs() < 0.03, "the walk missed its plan");
+    let series = crate::walk_cmd::Series {
+        t: report.samples.iter().map(|s| s.t).collect(),
+        reference: report.samples.iter().map(|s| s.zmp_reference).collect(),
+        actual: report.samples.iter().map(|s| s.cop).collect(),
+        com: report.samples.iter().map(|s| s.com.into()).collect(),
+        margin: cop_margin,
+        fell_at: report.fell,
+        ik_error: report.ik_error,
+    };
+    pictures.add("biped_walk.svg", "The biped's 10 steps on rapier: footprints, the ZMP reference and the measured CoP, the centre of mass (section 12)", || {
+        Ok(crate::walk_cmd::picture(&pattern, &series))
+    })?;
     writeln!(out, "  (`linkwork walk --backend sim --svg walk.svg` draws it)")?;
     writeln!(out)?;
     Ok(())

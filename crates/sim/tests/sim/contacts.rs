@@ -231,3 +231,89 @@ fn a_standing_biped_has_its_cop_inside_its_feet() {
         assert!(p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y, "{p:?}");
     }
 }
+
+/// A grasp makes the box part of the link: the arm swinging under gravity with it held moves
+/// as linkwork-dynamics' model with the box on the tool does (and not as the bare arm); a
+/// release lets it go where it is, at the speed the tool gave it.
+#[test]
+fn a_grasped_box_swings_with_the_arm_and_falls_when_released() {
+    use linkwork_control::{DynamicsSystem, Integrator};
+    use linkwork_description::{Inertial, Joint, JointType, Link, Model, Origin, RootJoint};
+    let arm = robots::load("arm2", &UrdfOptions::default()).unwrap().model;
+    let base = Pose::translation_xyz(5.0, 5.0, 2.0);
+    // The box's centre 5 cm beyond the tool (at 1 m along link 2) with q = (0.2, 0.3).
+    let q0 = [0.2, 0.3];
+    let (c1, s1, c12, s12) = (0.2f64.cos(), 0.2f64.sin(), 0.5f64.cos(), 0.5f64.sin());
+    // The joints turn about −y: the arm moves in the x–z plane.
+    let tip = Vector3::new(0.5 * c1 + 0.55 * c12, 0.0, 0.5 * s1 + 0.55 * s12);
+    let at = base * Pose::translation_xyz(tip.x, tip.y, tip.z);
+    let size = [0.04, 0.04, 0.04];
+    let mass = 1.5;
+    let box_ = SceneObject::free("box", Shape::Box { size }, at, mass);
+    let mut sim = RapierSystem::builder(arm.clone())
+        .base_pose(base)
+        .object(box_)
+        .robot_collisions(false, Surface::default())
+        .build()
+        .unwrap();
+    sim.set_joint_state(&q0, &[0.0, 0.0]).unwrap();
+    assert!(sim.release("box").is_err(), "nothing is held yet");
+    sim.grasp("box", "tool").unwrap();
+    assert!(sim.grasp("box", "tool").is_err(), "held twice");
+    assert!(sim.grasp("nothing", "tool").is_err());
+    assert_eq!(sim.held_objects().collect::<Vec<_>>(), ["box"]);
+    // The model with the box on the tool (0.05 m along x), and without it.
+    let mut d = arm.description().clone();
+    let mut link = Link::new("held");
+    let i = mass * (size[0] * size[0] + size[1] * size[1]) / 12.0;
+    link.inertial = Some(Inertial {
+        origin: Origin { xyz: [0.05, 0.0, 0.0], rpy: [0.0; 3] },
+        mass,
+        inertia: [i, 0.0, 0.0, i, 0.0, i],
+    });
+    d.links.push(link);
+    d.joints.push(Joint::new("held_joint", JointType::Fixed, "tool".to_owned(), "held".to_owned()));
+    let with_box = Model::new(d, RootJoint::Fixed).unwrap();
+    let swing = |model: &Model| {
+        let mut p = DynamicsSystem::new(model.clone())
+            .unwrap()
+            .with_integrator(Integrator::Rk4, 1)
+            .unwrap();
+        p.set_state(&q0, &[0.0, 0.0]).unwrap();
+        let n = p.command_interface_names().len();
+        let (command, active) = (vec![0.0; n], vec![false; n]);
+        let mut state = vec![0.0; p.state_interface_names().len()];
+        for k in 0..300 {
+            p.write(k as f64 * 1e-3, 1e-3, &command, &active).unwrap();
+        }
+        p.read(0.3, 1e-3, &mut state).unwrap();
+        p.configuration().0.to_vec()
+    };
+    let (want, bare) = (swing(&with_box), swing(&arm));
+    settle(&mut sim, 300);
+    let mut state = vec![0.0; sim.state_interface_names().len()];
+    sim.read(0.3, 1e-3, &mut state).unwrap();
+    let got = [state[0], state[3]];
+    let err = (got[0] - want[0]).abs().max((got[1] - want[1]).abs());
+    let bare_err = (got[0] - bare[0]).abs().max((got[1] - bare[1]).abs());
+    println!("arm2 swinging 0.3 s with the box held: {got:?} against {want:?} (bare arm {bare:?})");
+    assert!(err < 2e-3, "{err}");
+    assert!(bare_err > 10.0 * err, "the box made no difference: {bare_err} vs {err}");
+    // Released: free at the tool's point velocity, then it falls away from the tool.
+    let tool = sim.link_pose("tool").unwrap();
+    let held = sim.object_pose("box").unwrap();
+    assert!(
+        ((tool * Pose::translation_xyz(0.05, 0.0, 0.0)).translation - held.translation).norm()
+            < 1e-9
+    );
+    sim.release("box").unwrap();
+    assert_eq!(sim.held_objects().count(), 0);
+    let v0 = sim.object_velocity("box").unwrap();
+    assert!(v0.norm() > 0.1, "the arm was swinging: {v0:?}");
+    settle(&mut sim, 200);
+    let tool = sim.link_pose("tool").unwrap();
+    let apart = ((tool * Pose::translation_xyz(0.05, 0.0, 0.0)).translation
+        - sim.object_pose("box").unwrap().translation)
+        .norm();
+    assert!(apart > 0.01, "the released box still follows the tool: {apart}");
+}

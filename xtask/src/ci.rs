@@ -79,6 +79,9 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     step("the 3D view in a real browser (headless Chromium, when installed)");
     crate::browser::run(root)?;
 
+    step("the Python bindings: wheel, install, pytest against Pinocchio, RTB and Ruckig");
+    crate::python::run(root, false)?;
+
     step("docs, warnings and broken intra-doc links denied");
     run_command(
         root,

@@ -189,6 +189,10 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         // Per-seed solves on both sides, not criterion: a suite of its own.
         return planning::run(root, rounds, &extra);
     }
+    if name == "python" {
+        // Python calls timed in one Python process: a suite of its own.
+        return crate::python::bench_compare(root, rounds);
+    }
     if name == "kdtree" {
         // kiddo and kdtree in a package of their own (not dependencies of the workspace).
         println!("load before: {}", load_average());
@@ -496,7 +500,7 @@ fn parse_timer_output(text: &str) -> Result<Vec<(String, f64)>> {
 }
 
 /// `/proc/loadavg` as it is, for the record of what else the machine was doing.
-fn load_average() -> String {
+pub(crate) fn load_average() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .map_or_else(|e| format!("unavailable ({e})"), |s| s.trim().to_owned())
 }

@@ -5,10 +5,11 @@
 //! | `ci` | everything CI checks: fmt, clippy, tests, docs, tidy |
 //! | `tidy` | the architecture and hygiene rules of ARCHITECTURE.md |
 //! | `bench [CRATE] [-- ARGS]` | the criterion benchmarks of the workspace or of one crate, then a table of medians and of ratios to the side-by-side references |
-//! | `bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree] [--rounds N] [-- ARGS]` | the outside reference timed before and after linkwork's criterion benchmarks, in the same table of medians and ratios: Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) for kinematics and dynamics, TOPP-RA and Ruckig (their Python packages) for trajectories |
+//! | `bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- ARGS]` | the outside reference timed before and after linkwork's criterion benchmarks, in the same table of medians and ratios: Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) for kinematics and dynamics, TOPP-RA and Ruckig (their Python packages) for trajectories |
 //! | `fuzz TARGET [--seconds N]` | a cargo-fuzz target of `fuzz/`, seeded from `robots/` |
 //! | `oracle [NAME]` | regenerate reference fixtures with Python packages in `target/oracle-venv` |
 //! | `rerun` | build and check linkwork-sim's `rerun` feature (CI leaves it out): its clippy, tests and docs, and a `linkwork sim --rerun` file read back by rerun's own `rerun rrd verify` |
+//! | `python [--release]` | the Python bindings: a wheel built by maturin (dev profile, or release), installed into `target/python-venv` with Pinocchio, the Robotics Toolbox and Ruckig, and the pytest suite run against them in the same process (skipped, saying so, without python3 ≥ 3.9 or PyPI); `cargo xtask ci` runs it |
 //! | `docs-pictures` | regenerate docs/demo.png (the README's picture): the demo's pick-and-place finale in `linkwork view`'s page, screenshot by headless Chromium |
 //! | `browser-check` | `linkwork view`'s page in headless Chromium: screenshots at two times and with the robot hidden; the robot is drawn and moves (skipped, saying so, without Chromium) |
 #![allow(clippy::print_stdout, clippy::print_stderr)]
@@ -26,6 +27,7 @@ mod compare;
 mod fuzz;
 mod oracle;
 mod pictures;
+mod python;
 mod rerun;
 mod tidy;
 
@@ -38,7 +40,7 @@ commands:
   bench [--rounds N] [CRATE] [-- ARGS]
                         run the criterion benchmarks (of linkwork-CRATE) N times (default 1)
                         and print medians and ratios to the references; ARGS go to criterion
-  bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree] [--rounds N] [-- ARGS]
+  bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- ARGS]
                         time the outside reference before and after linkwork's criterion
                         benchmarks of the suite (default kinematics), N rounds, and print the
                         medians and linkwork/reference ratios: Pinocchio (C++, compiled once
@@ -48,7 +50,9 @@ commands:
                         planning: OMPL's RRTConnect (the ompl wheel) against linkwork's
                         RRT-Connect, per seed (-- --seeds N, default 50); kdtree: kiddo's
                         and the kdtree crate's kd-trees against linkwork-planning's (11 × N
-                        rounds; first whether each takes 33 copies of one point)
+                        rounds; first whether each takes 33 copies of one point); python: one
+                        Python call of linkwork's rnea, aba, crba and frame Jacobian against
+                        pin.rnea & co. in one process (the release wheel in target/python-venv)
   fuzz TARGET [--seconds N]
                         run a cargo-fuzz target (urdf) for N seconds with robots/ as seeds
   oracle [NAME]         regenerate the reference fixtures NAME (default: all) from scipy,
@@ -60,6 +64,11 @@ commands:
   browser-check         open `linkwork view`'s page in headless Chromium, screenshot it at two
                         times and with the robot hidden, and check the robot is drawn and moves
                         (skipped, saying so, without Chromium; `cargo xtask ci` runs it)
+  python [--release]    build the Python bindings' wheel with maturin (dev profile, or release),
+                        install it into target/python-venv with the references of
+                        crates/python/requirements-test.txt (Pinocchio, the Robotics Toolbox,
+                        Ruckig) and run the pytest suite (skipped, saying so, without python3
+                        >= 3.9 or PyPI; `cargo xtask ci` runs it)
   docs-pictures         regenerate docs/demo.png, the README's picture: the demo's finale in
                         `linkwork view`'s 3D page, screenshot by headless Chromium";
 
@@ -85,6 +94,7 @@ fn real_main() -> Result<()> {
         Some("fuzz") => fuzz::run(&root, &args[1..]),
         Some("rerun") => rerun::run(&root),
         Some("browser-check") => browser::run(&root),
+        Some("python") => python::run(&root, args.get(1).is_some_and(|a| a == "--release")),
         Some("docs-pictures") => pictures::run(&root),
         Some("help" | "--help" | "-h") | None => {
             println!("{USAGE}");

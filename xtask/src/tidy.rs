@@ -21,6 +21,7 @@ pub(crate) const LAYERS: &[&str] = &[
     "linkwork-locomotion",
     "linkwork",
     "linkwork-cli",
+    "linkwork-python",
 ];
 
 /// Tooling outside the layering: may depend on any workspace crate, needs no README.
@@ -43,6 +44,8 @@ const EXTERNAL: &[(&str, &[&str], &str)] = &[
     ),
     ("urdf-rs", &["linkwork-description"], "only description reads robot files"),
     ("clap", &["linkwork-cli", "xtask"], "only the binaries parse command lines"),
+    ("pyo3", &["linkwork-python"], "only the Python bindings touch Python's C API"),
+    ("numpy", &["linkwork-python"], "only the Python bindings touch numpy arrays"),
 ];
 
 /// External crates that only these workspace crates may use as normal dependencies (dev- and

@@ -7,7 +7,9 @@ use linkwork_geometry::{Motion, Pose, Vector3, quaternion, rotation, se3};
 
 /// `out = q ⊕ v`: the configuration reached from `q` (len nq) by moving with the constant
 /// velocity `v` (len nv) for unit time. Revolute and prismatic coordinates add; continuous ones
-/// turn on the circle; planar and free-flyer joints follow the screw of their body-frame twist.
+/// turn on the circle; planar and free-flyer joints follow the screw of their body-frame twist,
+/// and a free flyer's quaternion is given the sign that keeps it on the side of `q`'s
+/// (Pinocchio's choice: the same numbers as its `integrate`).
 ///
 /// # Panics
 /// If a vector has the wrong length.
@@ -46,14 +48,19 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) {
                 );
                 let x1 = x0 * se3::exp(&twist);
                 let r = quaternion::quaternion_from_rotation(&x1.rotation);
+                // q and −q are the same rotation: keep the one on q₀'s side (as Pinocchio), so
+                // that a configuration integrated in small steps changes continuously.
+                let q0 = &q[iq + 3..iq + 7];
+                let side = r.i * q0[0] + r.j * q0[1] + r.k * q0[2] + r.w * q0[3];
+                let sign = if side < 0.0 { -1.0 } else { 1.0 };
                 out[iq..iq + 7].copy_from_slice(&[
                     x1.translation.x,
                     x1.translation.y,
                     x1.translation.z,
-                    r.i,
-                    r.j,
-                    r.k,
-                    r.w,
+                    sign * r.i,
+                    sign * r.j,
+                    sign * r.k,
+                    sign * r.w,
                 ]);
             }
         }

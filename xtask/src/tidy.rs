@@ -482,9 +482,10 @@ mod tests {
     }
 
     #[test]
-    fn only_the_tools_and_the_test_support_are_unpublished() {
+    fn only_the_tools_the_test_support_and_the_wheel_are_unpublished() {
+        // linkwork-python is published as a Python wheel (maturin), not on crates.io.
         let unpublished = unpublished_packages(&crate::workspace_root()).unwrap();
-        assert_eq!(unpublished, ["linkwork-testkit", "xtask"]);
+        assert_eq!(unpublished, ["linkwork-python", "linkwork-testkit", "xtask"]);
     }
 
     #[test]

@@ -39,7 +39,7 @@ fn as_float_array<'py>(
     what: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        return Ok(a.clone());
+        return aligned(a.clone());
     }
     let py = obj.py();
     // pinocchio.SE3 (`homogeneous`) and spatialmath's SE3 (`A`) as 4x4 matrices.
@@ -48,13 +48,32 @@ fn as_float_array<'py>(
         (_, Ok(a)) if a.is_instance_of::<numpy::PyUntypedArray>() => a,
         _ => obj.clone(),
     };
-    let converted =
-        py.import("numpy")?.call_method1("asarray", (&obj, "float64")).map_err(|e| {
-            pyo3::exceptions::PyTypeError::new_err(format!(
-                "{what} must be an array of numbers: {e}"
-            ))
-        })?;
-    Ok(converted.cast_into::<PyArrayDyn<f64>>()?)
+    let numpy = py.import("numpy")?;
+    let not_numbers = |e: PyErr| {
+        pyo3::exceptions::PyTypeError::new_err(format!("{what} must be an array of numbers: {e}"))
+    };
+    let array = numpy.call_method1("asarray", (&obj,)).map_err(not_numbers)?;
+    // Integers and floats convert exactly enough; complex numbers, strings, booleans and
+    // objects are refused rather than cast (numpy would drop an imaginary part with a warning).
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u") {
+        let dtype = array.getattr("dtype")?.str()?.to_string();
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what} must be an array of real numbers, got dtype {dtype}"
+        )));
+    }
+    let converted = array.call_method1("astype", ("float64",)).map_err(not_numbers)?;
+    aligned(converted.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// `a`, or an aligned copy of it: a float64 array whose data is not 8-byte aligned (a view into
+/// a byte buffer, as dask and other serialisers make) cannot be read in place.
+fn aligned(a: Bound<'_, PyArrayDyn<f64>>) -> PyResult<Bound<'_, PyArrayDyn<f64>>> {
+    if a.is_aligned() {
+        return Ok(a);
+    }
+    let copy = a.py().import("numpy")?.call_method1("array", (&a, "float64"))?;
+    Ok(copy.cast_into::<PyArrayDyn<f64>>()?)
 }
 
 fn check_finite(what: &str, values: &[f64], shape: &[usize]) -> PyResult<()> {
@@ -74,15 +93,9 @@ fn check_finite(what: &str, values: &[f64], shape: &[usize]) -> PyResult<()> {
 /// A 1-D float input of any length, every entry finite.
 pub(crate) fn floats<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<Floats<'py>> {
     let values = match obj.cast::<PyArray1<f64>>() {
-        Ok(a) => {
-            let ro = a.readonly();
-            if ro.as_slice().is_ok() {
-                Floats::Array(ro)
-            } else {
-                Floats::Owned(ro.as_array().to_vec())
-            }
-        }
-        Err(_) => {
+        // The fast path: read in place.
+        Ok(a) if a.is_aligned() && a.is_contiguous() => Floats::Array(a.readonly()),
+        _ => {
             let a = as_float_array(obj, what)?;
             if a.ndim() != 1 {
                 return Err(dimension(format!(

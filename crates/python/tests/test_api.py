@@ -91,6 +91,10 @@ def test_wrong_input_raises_named_exceptions(panda):
         lw.aba(panda, data, q, q, np.full(7, np.inf))
     with pytest.raises(TypeError):
         lw.rnea(panda, data, "abc", q, q)
+    with pytest.raises(TypeError, match="real numbers, got dtype complex128"):
+        lw.rnea(panda, data, q + 0j, q, q)
+    with pytest.raises(TypeError, match="real numbers"):
+        lw.rnea(panda, data, [True] * 7, q, q)
     with pytest.raises(lw.DimensionError, match="another Model"):
         lw.rnea(panda, lw.Model.builtin("ur5").data(), q, q, q)
     with pytest.raises(lw.UnknownNameError, match="no frame"):
@@ -127,6 +131,29 @@ def test_lists_ints_and_strided_views_are_accepted(panda):
     np.testing.assert_array_equal(lw.rnea(panda, data, [0] * 7, np.zeros(7, dtype=int), [1.0] * 7), ref)
     strided = np.zeros(14)[::2]
     np.testing.assert_array_equal(lw.rnea(panda, data, strided, strided, np.ones(7)), ref)
+
+
+def unaligned(values):
+    """`values` as a float64 array whose data is not 8-byte aligned (as dask deserialises)."""
+    values = np.asarray(values, dtype=float)
+    buffer = np.zeros(values.nbytes + 1, dtype=np.uint8)
+    view = np.frombuffer(buffer.data, dtype=np.float64, count=values.size, offset=1).reshape(values.shape)
+    view[...] = values
+    assert not view.flags.aligned
+    return view
+
+
+def test_unaligned_arrays_are_read_by_copy(panda):
+    data = panda.data()
+    q = panda.random_configuration(seed=9)
+    ref = lw.rnea(panda, data, q, q, q)
+    np.testing.assert_array_equal(lw.rnea(panda, data, unaligned(q), unaligned(q), unaligned(q)), ref)
+    qs = np.array([panda.random_configuration(seed=k) for k in range(4)])
+    np.testing.assert_array_equal(lw.rnea_batch(panda, unaligned(qs), qs, qs), lw.rnea_batch(panda, qs, qs, qs))
+    targets = lw.frame_placements_batch(panda, qs, "panda_link8")
+    _, converged = lw.IkSolver(panda, "panda_link8").solve_many(unaligned(targets))
+    assert all(converged)
+    assert lw.IkSolver(panda, "panda_link8").solve(unaligned(targets[0])).converged
 
 
 def test_batches_equal_single_calls(panda):
@@ -243,3 +270,53 @@ def test_the_type_stubs_cover_the_module():
             continue
         missing = {m for m in dir(runtime) if not m.startswith("_")} - members
         assert missing == set(), f"{name}: {missing} without a stub"
+
+
+def test_garbage_never_panics(panda):
+    """Every function of the module, called with garbage in every argument, raises an ordinary
+    exception (or returns) — never a Rust panic (pyo3's PanicException)."""
+    import inspect
+
+    data = panda.data()
+    garbage = [
+        None,
+        "x",
+        [],
+        np.zeros(0),
+        np.full(7, np.nan),
+        np.zeros((3, 3, 3)),
+        unaligned(np.zeros(7)),
+        np.zeros(7, dtype=np.complex128),
+        10**30,
+        -1,
+        1e300,
+    ]
+    good = {
+        "model": panda,
+        "data": data,
+        "q": np.zeros(7),
+        "v": np.zeros(7),
+        "a": np.zeros(7),
+        "tau": np.zeros(7),
+    }
+    calls = 0
+    for name in dir(lw._linkwork):
+        function = getattr(lw._linkwork, name)
+        if name.startswith("_") or not callable(function) or isinstance(function, type):
+            continue
+        try:
+            parameters = list(inspect.signature(function).parameters)
+        except (TypeError, ValueError):
+            continue
+        for k in range(len(parameters)):
+            for bad in garbage:
+                args = [good.get(p, np.zeros(7)) for p in parameters]
+                args[k] = bad
+                try:
+                    function(*args)
+                except Exception:
+                    pass
+                except BaseException as e:  # PanicException derives from BaseException
+                    raise AssertionError(f"{name}({parameters[k]}={bad!r:.40}) panicked: {e}") from e
+                calls += 1
+    assert calls > 500

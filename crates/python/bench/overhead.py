@@ -49,13 +49,15 @@ def main():
         q = ours.random_configuration(seed=1)
         v, a = rng.uniform(-1, 1, ours.nv), rng.uniform(-1, 1, ours.nv)
         fid = theirs.getFrameId(frame)
+        # Frames by index on both sides (a name costs a lookup on both).
+        ours_frame = ours.frame_index(frame)
         calls = [
             ("rnea", lambda: lw.rnea(ours, d, q, v, a), lambda: pin.rnea(theirs, pd, q, v, a)),
             ("aba", lambda: lw.aba(ours, d, q, v, a), lambda: pin.aba(theirs, pd, q, v, a)),
             ("crba", lambda: lw.crba(ours, d, q), lambda: pin.crba(theirs, pd, q)),
             (
                 "frame Jacobian",
-                lambda: lw.compute_frame_jacobian(ours, d, q, frame, lw.LOCAL_WORLD_ALIGNED),
+                lambda: lw.compute_frame_jacobian(ours, d, q, ours_frame, lw.LOCAL_WORLD_ALIGNED),
                 lambda: pin.computeFrameJacobian(theirs, pd, q, fid, pin.LOCAL_WORLD_ALIGNED),
             ),
         ]

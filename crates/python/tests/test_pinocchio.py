@@ -163,6 +163,18 @@ def test_external_forces(name, compared):
     assert compared.entries > 0
 
 
+def test_pinocchio_placements_are_accepted_as_targets():
+    ours, theirs = load("ur5")
+    d, pd = ours.data(), theirs.createData()
+    q = ours.random_configuration(seed=5)
+    pin.framesForwardKinematics(theirs, pd, q)
+    target = pd.oMf[theirs.getFrameId("tool0")]  # a pinocchio.SE3
+    result = lw.IkSolver(ours, "tool0").solve(target)
+    assert result.converged
+    reached = lw.compute_frame_placement(ours, d, result.q, "tool0")
+    assert np.abs(reached - target.homogeneous).max() < 1e-9
+
+
 def test_pinocchio_spellings_are_the_same_functions():
     assert lw.computeMinverse is lw.compute_minverse
     assert lw.computeFrameJacobian is lw.compute_frame_jacobian

@@ -34,6 +34,8 @@ def test_puma560_analytic_ik_finds_every_rtb_solution():
             assert np.abs(reached - target).max() < 1e-9
         # Every RTB solution is one of ours.
         rtb_target = puma.fkine(q)
+        # spatialmath's SE3 is accepted as a target as it is (its `.A`).
+        assert len(ik.solve(rtb_target)[0]) > 0
         for arm, elbow, wrist in itertools.product("lr", "ud", "nf"):
             sol = puma.ikine_a(rtb_target, config=arm + elbow + wrist)
             if not sol.success:

@@ -8,8 +8,9 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 
 use linkwork::control::{
-    ControllerManager, DynamicsSystem, EFFORT, Hardware, Integrator, JointController, JointGains,
-    JointLaw, POSITION, System, VELOCITY, interface_name,
+    Controller, ControllerManager, DynamicsSystem, EFFORT, Hardware, Integrator, JointController,
+    JointGains, JointLaw, MockSystem, POSITION, System, Tolerances, TrajectoryController, VELOCITY,
+    interface_name,
 };
 use linkwork::description::{JointKind, Model};
 use linkwork::trajectory::{Continuity, Sample, Trajectory};
@@ -169,7 +170,11 @@ fn plant(model: &Model, backend: &str, q0: &[f64], v0: &[f64]) -> Result<Plant, 
             s.set_joint_state(q0, v0).map_err(|e| e.to_string())?;
             Ok(Plant::Rapier(Box::new(s)))
         }
-        other => Err(format!("unknown backend \"{other}\" (dynamics or rapier)")),
+        "mock" => Err("the mock mirrors commands and has no dynamics for torques to act on: \
+                       use track(..., backend=\"mock\"), whose trajectory controller sends it \
+                       positions"
+            .to_owned()),
+        other => Err(format!("unknown backend \"{other}\" (dynamics, rapier, or mock in track)")),
     }
 }
 
@@ -186,7 +191,7 @@ fn ticks(duration: f64, rate: f64) -> PyResult<usize> {
 
 fn tracked<S: System>(
     system: S,
-    controller: JointController,
+    controller: Box<dyn Controller>,
     joints: &[String],
     reference: &dyn Trajectory,
     rate: f64,
@@ -196,7 +201,7 @@ fn tracked<S: System>(
     hw.configure()?;
     hw.activate()?;
     let mut manager = ControllerManager::new(hw, rate)?;
-    let id = manager.load(Box::new(controller), 1)?;
+    let id = manager.load(controller, 1)?;
     manager.activate(id)?;
     let handles = Handles::new(manager.hardware(), joints)?;
     let mut record = Record::with_capacity(count, joints.len());
@@ -217,7 +222,9 @@ fn tracked<S: System>(
 /// duration (or `duration` s). `controller`: `"pd"`, `"pd_gravity"`, `"pid_gravity"`,
 /// `"computed_torque"` (default) or `"computed_torque_integral"`, with gains from the natural
 /// frequency `omega` (rad/s) and damping `zeta`; `backend`: `"dynamics"` (the RK4 rigid-body
-/// plant) or `"rapier"`. The plant is `plant` when given (the controller keeps `model`: a model
+/// plant), `"rapier"`, or `"mock"` (ros2_control's mock hardware, which mirrors position
+/// commands: the trajectory controller forwards the reference to it and `controller` is not
+/// used — for testing a pipeline without a plant). The plant is `plant` when given (the controller keeps `model`: a model
 /// error), starting on the reference's initial state. Runs without the GIL.
 #[pyfunction]
 #[pyo3(signature = (model, reference, controller = "computed_torque", backend = "dynamics",
@@ -247,10 +254,30 @@ pub(crate) fn track(
     let controller_model = (*model.model).clone();
     let plant_model = plant.map_or_else(|| controller_model.clone(), |p| (*p.model).clone());
     let joints = joints(&controller_model);
-    let backend_name: &'static str = if backend == "rapier" { "rapier" } else { "dynamics" };
+    let backend_name: &'static str = match backend {
+        "rapier" => "rapier",
+        "mock" => "mock",
+        _ => "dynamics",
+    };
     let backend = backend.to_owned();
     let names = joints.clone();
     let record = py.detach(move || -> Result<Record, String> {
+        let shared = || Box::new(Shared(Arc::clone(&reference)));
+        if backend == "mock" {
+            // ros2_control's mock hardware: position commands become position states, so the
+            // trajectory controller (positions and velocities forwarded) is what runs on it.
+            let joint_names: Vec<&str> = names.iter().map(String::as_str).collect();
+            let controller = TrajectoryController::new(
+                "trajectory_controller",
+                &joint_names,
+                shared(),
+                Tolerances::none(names.len()),
+            )
+            .map_err(|e| e.to_string())?;
+            let mock = MockSystem::for_model(&plant_model).map_err(|e| e.to_string())?;
+            return tracked(mock, Box::new(controller), &names, &*reference, rate, count)
+                .map_err(|e| e.to_string());
+        }
         let start = reference.sample(0.0);
         let hardware = self::plant(
             &plant_model,
@@ -258,14 +285,10 @@ pub(crate) fn track(
             start.position.as_slice(),
             start.velocity.as_slice(),
         )?;
-        let controller = JointController::new(
-            "joint_controller",
-            law,
-            gains,
-            controller_model,
-            Box::new(Shared(Arc::clone(&reference))),
-        )
-        .map_err(|e| e.to_string())?;
+        let controller: Box<dyn Controller> = Box::new(
+            JointController::new("joint_controller", law, gains, controller_model, shared())
+                .map_err(|e| e.to_string())?,
+        );
         let run = match hardware {
             Plant::Dynamics(p) => tracked(*p, controller, &names, &*reference, rate, count),
             Plant::Rapier(s) => tracked(*s, controller, &names, &*reference, rate, count),
@@ -278,8 +301,9 @@ pub(crate) fn track(
 /// Runs a controller written in Python on simulated hardware: every tick at `rate` Hz,
 /// `controller(t, q, v)` (s; positions and velocities of the moving joints, len n) returns the
 /// joint efforts (N·m or N, len n), for `duration` s from `q0`, `v0` (default: the neutral
-/// configuration at rest). `backend`: `"dynamics"` or `"rapier"`. The controller's exception
-/// stops the run and is raised.
+/// configuration at rest). `backend`: `"dynamics"` or `"rapier"` (the mock mirrors commands and
+/// has no dynamics for torques to act on: use `track(..., backend="mock")`). The controller's
+/// exception stops the run and is raised.
 #[pyfunction]
 #[pyo3(signature = (model, controller, duration, rate = 1000.0, backend = "dynamics", q0 = None, v0 = None))]
 #[allow(clippy::too_many_arguments)]

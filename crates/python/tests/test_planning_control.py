@@ -93,3 +93,17 @@ def test_a_python_controller_holds_the_arm_against_gravity():
         lw.simulate(arm, lambda t, q, v: 1 / 0, duration=0.1)
     with pytest.raises(lw.DimensionError):
         lw.simulate(arm, lambda t, q, v: np.zeros(3), duration=0.1)
+
+
+def test_the_mock_hardware_follows_the_reference_exactly():
+    arm = lw.Model.builtin("arm2")
+    reference = lw.Trajectory.quintic([0.0, 0.0], [1.0, -0.5], duration=1.0)
+    run = lw.track(arm, reference, backend="mock", rate=100.0)
+    assert run.backend == "mock" and run.position.shape == (101, 2)
+    # Position commands become the states at the next read: exactly one period behind.
+    np.testing.assert_allclose(run.position[1:], run.reference[:-1], rtol=0, atol=1e-12)
+    assert 0 < run.rms_error().max() < 0.02
+    with pytest.raises(lw.ControlError, match="mirrors commands"):
+        lw.simulate(arm, lambda t, q, v: np.zeros(2), duration=0.1, backend="mock")
+    with pytest.raises(lw.ControlError, match="unknown backend"):
+        lw.track(arm, reference, backend="gazebo")

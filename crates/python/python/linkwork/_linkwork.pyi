@@ -397,7 +397,7 @@ class Run:
     def rms_error(self) -> Vector: ...
 
 def track(
-    model: Model,
+    model: Model,  # backend: "dynamics", "rapier" or "mock" (the trajectory controller's positions)
     reference: Trajectory,
     controller: str = "computed_torque",
     backend: str = "dynamics",

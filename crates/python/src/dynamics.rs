@@ -34,6 +34,40 @@ fn external_forces(model: &PyModel, f_ext: &Bound<'_, PyAny>) -> PyResult<Vec<Fo
         .collect())
 }
 
+/// With external wrenches: `rnea_with_external_forces` or `aba_with_external_forces`.
+type ForcedKernel = for<'d> fn(
+    &Model,
+    &'d mut Data,
+    &[f64],
+    &[f64],
+    &[f64],
+    &[Force],
+) -> dynamics::Result<&'d linkwork::geometry::nalgebra::DVector<f64>>;
+
+/// One `(q, v, x) -> y` call (`x` named `x_name`), through `forced` when `f_ext` is given.
+#[allow(clippy::too_many_arguments)]
+fn state_call<'py>(
+    py: Python<'py>,
+    model: &PyModel,
+    data: &mut PyData,
+    [q, v, x]: [&Bound<'py, PyAny>; 3],
+    x_name: &str,
+    f_ext: Option<&Bound<'py, PyAny>>,
+    plain: StateKernel,
+    forced: ForcedKernel,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    model.check(data)?;
+    let (q, v, x) = (model.q(q)?, model.v(v, "v")?, model.v(x, x_name)?);
+    let (m, d) = (&model.model, &mut data.dynamics);
+    let (q, v, x) = (q.as_slice(), v.as_slice(), x.as_slice());
+    let y = match f_ext {
+        None => plain(m, d, q, v, x),
+        Some(f) => forced(m, d, q, v, x, &external_forces(model, f)?),
+    }
+    .or_raise()?;
+    Ok(vec_out(py, y.as_slice()))
+}
+
 /// `τ = M(q) a + C(q, v) v + g(q)` (N·m or N, len nv) for `q` (len nq), `v` and `a` (len nv).
 /// `f_ext` (optional, shape `(njoints, 6)`, row 0 unused): the wrench `[f; τ]` the environment
 /// applies to each body, in its joint frame, as in Pinocchio. Also in `data.tau`.
@@ -48,25 +82,8 @@ pub(crate) fn rnea<'py>(
     a: &Bound<'py, PyAny>,
     f_ext: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    model.check(data)?;
-    let (q, v, a) = (model.q(q)?, model.v(v, "v")?, model.v(a, "a")?);
-    let m = &model.model;
-    let tau = match f_ext {
-        None => dynamics::rnea(m, &mut data.dynamics, q.as_slice(), v.as_slice(), a.as_slice()),
-        Some(f) => {
-            let f = external_forces(model, f)?;
-            dynamics::rnea_with_external_forces(
-                m,
-                &mut data.dynamics,
-                q.as_slice(),
-                v.as_slice(),
-                a.as_slice(),
-                &f,
-            )
-        }
-    }
-    .or_raise()?;
-    Ok(vec_out(py, tau.as_slice()))
+    let (plain, forced) = (dynamics::rnea, dynamics::rnea_with_external_forces);
+    state_call(py, model, data, [q, v, a], "a", f_ext, plain, forced)
 }
 
 /// `q̈ = M(q)⁻¹ (τ − C(q, v) v − g(q))` (len nv) by the articulated-body algorithm, for `q` (len
@@ -83,25 +100,8 @@ pub(crate) fn aba<'py>(
     tau: &Bound<'py, PyAny>,
     f_ext: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    model.check(data)?;
-    let (q, v, tau) = (model.q(q)?, model.v(v, "v")?, model.v(tau, "tau")?);
-    let m = &model.model;
-    let ddq = match f_ext {
-        None => dynamics::aba(m, &mut data.dynamics, q.as_slice(), v.as_slice(), tau.as_slice()),
-        Some(f) => {
-            let f = external_forces(model, f)?;
-            dynamics::aba_with_external_forces(
-                m,
-                &mut data.dynamics,
-                q.as_slice(),
-                v.as_slice(),
-                tau.as_slice(),
-                &f,
-            )
-        }
-    }
-    .or_raise()?;
-    Ok(vec_out(py, ddq.as_slice()))
+    let (plain, forced) = (dynamics::aba, dynamics::aba_with_external_forces);
+    state_call(py, model, data, [q, v, tau], "tau", f_ext, plain, forced)
 }
 
 /// The same `q̈` as `aba`, by CRBA and the sparse factorisation of `M` (faster when `M` is

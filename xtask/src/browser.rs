@@ -82,6 +82,13 @@ fn robot_pixels(shot: &Shot) -> usize {
 }
 
 pub(crate) fn run(root: &Path) -> Result<()> {
+    run_with(root, None)
+}
+
+/// [`run`] with `linkwork`, the CLI binary to make the page with: CI passes the one its test
+/// build made (`target/debug/linkwork`, every feature of the workspace build), which `cargo run
+/// -p linkwork-cli` would compile again with the CLI's own features.
+pub(crate) fn run_with(root: &Path, linkwork: Option<&Path>) -> Result<()> {
     let Some(browser) = chromium() else {
         println!(
             "browser check skipped: Chromium is not installed (`apt install chromium` installs it)"
@@ -92,24 +99,16 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     std::fs::create_dir_all(&dir)?;
     let page = dir.join("puma560.html");
     let spec = root.join("examples/traj/time_optimal.json");
-    run_command(
-        root,
-        &cargo(),
-        &[
-            "run",
-            "-q",
-            "-p",
-            "linkwork-cli",
-            "--",
-            "view",
-            "puma560",
-            "--trajectory",
-            &spec.display().to_string(),
-            "-o",
-            &page.display().to_string(),
-        ],
-        &[],
-    )?;
+    let (spec, page_arg) = (spec.display().to_string(), page.display().to_string());
+    let view = ["view", "puma560", "--trajectory", &spec, "-o", &page_arg];
+    match linkwork {
+        Some(binary) => run_command(root, &binary.to_string_lossy(), &view, &[])?,
+        None => {
+            let mut args = vec!["run", "-q", "-p", "linkwork-cli", "--"];
+            args.extend(view);
+            run_command(root, &cargo(), &args, &[])?;
+        }
+    }
     let start = screenshot(&browser, &page, "t=0", &dir.join("start.png"))?;
     let end = screenshot(&browser, &page, "t=1000", &dir.join("end.png"))?;
     let empty = screenshot(&browser, &page, "t=0&norobot", &dir.join("norobot.png"))?;

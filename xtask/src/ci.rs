@@ -77,10 +77,22 @@ pub(crate) fn run(root: &Path) -> Result<()> {
     run_command(root, &cargo, &args, &[("CARGO_PROFILE_DEV_DEBUG", "false")])?;
 
     step("the 3D view in a real browser (headless Chromium, when installed)");
-    crate::browser::run(root)?;
+    // The CLI binary of the test build above (the integration tests run it): every feature of
+    // the workspace build, so nothing is compiled again.
+    let linkwork = root.join("target/debug/linkwork");
+    crate::browser::run_with(root, linkwork.is_file().then_some(linkwork.as_path()))?;
 
     step("the Python bindings: wheel, install, pytest against Pinocchio, RTB and Ruckig");
-    crate::python::run(root, false)?;
+    // The extension built within the test build's feature set (`--lib --tests`: the same
+    // resolution as `cargo test --workspace`), so that only it and pyo3 compile; maturin's own
+    // build of `-p linkwork-python` would compile the dependency tree again with other features.
+    run_command(
+        root,
+        &cargo,
+        &["build", "--workspace", "--lib", "--tests", "--features", &features],
+        &[],
+    )?;
+    crate::python::run_ci(root)?;
 
     step("docs, warnings and broken intra-doc links denied");
     run_command(

@@ -4,10 +4,11 @@
 //! `cargo xtask ci` runs it; without python3 (≥ 3.9), or when pip cannot install the test
 //! requirements (no PyPI), it says so and is skipped.
 //!
-//! The wheel is built by maturin (the package's own build backend, as `pip install
-//! ./crates/python` does) in the dev profile, whose dependencies CI's test build has already
-//! compiled; `--release` builds it optimised (for timing, as `cargo xtask bench-compare python`
-//! does).
+//! `cargo xtask python` builds the wheel with maturin (the package's own build backend, as `pip
+//! install ./crates/python` does), in the dev profile or with `--release` (for timing, as `cargo
+//! xtask bench-compare python` does). CI instead packs the extension that its own workspace build
+//! compiled (xtask/python/dev_wheel.py): maturin's `-p linkwork-python` build would compile the
+//! dependency tree a second time with other features (2.3 minutes of a clean run).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -71,15 +72,19 @@ fn test_python(root: &Path) -> std::result::Result<PathBuf, String> {
     Ok(python)
 }
 
+/// Removes the wheels of earlier builds from `out_dir` (the newest is looked up by listing it).
+fn clear(out_dir: &Path) -> Result<()> {
+    match std::fs::remove_dir_all(out_dir) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
 /// Builds the wheel with maturin (dev profile, or release) into target/wheels and installs it
 /// into the venv of `python`, replacing an earlier one.
 pub(crate) fn install_wheel(root: &Path, python: &Path, release: bool) -> Result<()> {
     let out_dir = root.join("target/wheels");
-    // Wheels of earlier builds would be picked up by the glob below.
-    match std::fs::remove_dir_all(&out_dir) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e.into()),
-        _ => {}
-    }
+    clear(&out_dir)?;
     let maturin = python.parent().context("the venv's bin directory")?.join("maturin");
     let manifest = root.join("crates/python/Cargo.toml");
     let mut args = vec![
@@ -103,6 +108,11 @@ pub(crate) fn install_wheel(root: &Path, python: &Path, release: bool) -> Result
         .map(|e| e.path())
         .find(|p| p.extension().is_some_and(|e| e == "whl"))
         .context("maturin wrote no wheel")?;
+    pip_install(root, python, &wheel)
+}
+
+/// Installs `wheel` into the venv of `python` without its dependencies (they are installed).
+fn pip_install(root: &Path, python: &Path, wheel: &Path) -> Result<()> {
     run_command(
         root,
         &python.to_string_lossy(),
@@ -131,12 +141,44 @@ pub(crate) fn environment(root: &Path) -> Option<PathBuf> {
     }
 }
 
-/// The CI step (and `cargo xtask python`): wheel, install, pytest.
+/// `cargo xtask python`: the maturin wheel, install, pytest.
 pub(crate) fn run(root: &Path, release: bool) -> Result<()> {
     let Some(python) = environment(root) else { return Ok(()) };
     install_wheel(root, &python, release)?;
+    pytest(root, &python)
+}
+
+/// The CI step: the extension `cargo build --workspace --lib --tests` made
+/// (target/debug/lib_linkwork.so) packed into a wheel by xtask/python/dev_wheel.py, installed,
+/// and pytest.
+pub(crate) fn run_ci(root: &Path) -> Result<()> {
+    let Some(python) = environment(root) else { return Ok(()) };
+    let extension = root.join("target/debug/lib_linkwork.so");
+    if !extension.is_file() {
+        bail!("{} is missing: the build before this step makes it", extension.display());
+    }
+    let out_dir = root.join("target/wheels");
+    clear(&out_dir)?;
+    let script = root.join("xtask/python/dev_wheel.py");
+    let out = Command::new(&python)
+        .arg(&script)
+        .arg(root)
+        .arg(&extension)
+        .arg(&out_dir)
+        .output()
+        .context("cannot run dev_wheel.py")?;
+    if !out.status.success() {
+        bail!("dev_wheel.py failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let wheel = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    println!("wheel: {}", wheel.display());
+    pip_install(root, &python, &wheel)?;
+    pytest(root, &python)
+}
+
+fn pytest(root: &Path, python: &Path) -> Result<()> {
     let tests = root.join("crates/python/tests");
-    let status = Command::new(&python)
+    let status = Command::new(python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(&tests)
         .current_dir(root)

@@ -50,6 +50,11 @@ pub(crate) fn reference(obj: &Bound<'_, PyAny>) -> PyResult<Reference> {
     }
 }
 
+/// An optional reference argument; Pinocchio's default, `LOCAL`, when absent.
+fn reference_or_local(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Reference> {
+    Ok(obj.map(reference).transpose()?.unwrap_or(Reference::Local))
+}
+
 fn checked_q<'py>(model: &PyModel, q: &Bound<'py, PyAny>) -> PyResult<Floats<'py>> {
     let q = model.q(q)?;
     kinematics::check_configuration(&model.model, q.as_slice()).or_raise()?;
@@ -163,7 +168,7 @@ pub(crate) fn compute_frame_jacobian<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     model.check(data)?;
     let frame = model.frame(frame)?;
-    let r = reference.map(self::reference).transpose()?.unwrap_or(Reference::Local);
+    let r = reference_or_local(reference)?;
     let q = checked_q(model, q)?;
     let d = &mut *data;
     kinematics::compute_frame_jacobian(
@@ -204,7 +209,7 @@ pub(crate) fn get_frame_jacobian<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     model.check(data)?;
     let frame = model.frame(frame)?;
-    let r = reference.map(self::reference).transpose()?.unwrap_or(Reference::Local);
+    let r = reference_or_local(reference)?;
     let d = &mut *data;
     kinematics::frame_jacobian(&model.model, &d.kin, frame, r, &mut d.jacobian);
     jacobian_out(py, data)
@@ -223,7 +228,7 @@ pub(crate) fn get_joint_jacobian<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     model.check(data)?;
     let joint = model.joint(joint)?;
-    let r = reference.map(self::reference).transpose()?.unwrap_or(Reference::Local);
+    let r = reference_or_local(reference)?;
     let d = &mut *data;
     kinematics::joint_jacobian(&model.model, &d.kin, joint, r, &mut d.jacobian);
     jacobian_out(py, data)
@@ -243,7 +248,7 @@ pub(crate) fn frame_jacobian_time_variation<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     model.check(data)?;
     let frame = model.frame(frame)?;
-    let r = reference.map(self::reference).transpose()?.unwrap_or(Reference::Local);
+    let r = reference_or_local(reference)?;
     let q = checked_q(model, q)?;
     let v = model.v(v, "v")?;
     let d = &mut *data;

@@ -17,8 +17,9 @@ const ORACLES: &[(&str, &[&str])] = &[
     // Pinocchio's models of the robots/ files; the example-robot-data sweep (every URDF of the
     // wheel, copied into the fixtures); Pinocchio's verdict on each case of the URDF catalogue.
     ("description", &["description.py", "erd_sweep.py", "urdf_catalogue.py"]),
-    // Pinocchio's dynamics, then its joint-torque regressor (identification, adaptive control).
-    ("dynamics", &["dynamics.py", "regressor.py"]),
+    // Pinocchio's dynamics, then its joint-torque regressor (identification, adaptive control),
+    // then its analytical derivatives.
+    ("dynamics", &["dynamics.py", "regressor.py", "derivatives.py"]),
     // Ruckig's jerk-limited durations, then TOPP-RA's time-optimal ones.
     ("trajectory", &["trajectory.py", "topp.py"]),
     // scipy's Riccati solution and the preview-control gains of the cart-table.

@@ -1,7 +1,7 @@
 //! [`Data`]: the per-thread workspace of the dynamics algorithms.
 
 use linkwork_description::Model;
-use linkwork_geometry::{Force, Inertia, Motion, Pose, Rotation3, Vector3};
+use linkwork_geometry::{Force, Inertia, Matrix3, Motion, Pose, Rotation3, Vector3};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX};
 
 use crate::error::{SAFE_BODIES, SAFE_MAGNITUDE, within};
@@ -84,6 +84,20 @@ pub struct Data {
     /// The centroidal momentum `h_G = [m ċ; L_G]` (kg·m/s, kg·m²/s; world axes, about the centre
     /// of mass), after [`centroidal_momentum`](crate::centroidal_momentum).
     pub centroidal_momentum: Force,
+    /// `∂τ/∂q` (nv × nv, with respect to the tangent space: column `j` is the change per unit of
+    /// `δ_j` in `q ⊕ δ`), after [`rnea_derivatives`](crate::rnea_derivatives) and
+    /// [`aba_derivatives`](crate::aba_derivatives) (there at `a = q̈`).
+    pub dtau_dq: DMatrix<f64>,
+    /// `∂τ/∂v` (nv × nv), after [`rnea_derivatives`](crate::rnea_derivatives) and
+    /// [`aba_derivatives`](crate::aba_derivatives).
+    pub dtau_dv: DMatrix<f64>,
+    /// `∂q̈/∂q` (nv × nv, tangent space), after [`aba_derivatives`](crate::aba_derivatives).
+    pub ddq_dq: DMatrix<f64>,
+    /// `∂q̈/∂v` (nv × nv), after [`aba_derivatives`](crate::aba_derivatives).
+    pub ddq_dv: DMatrix<f64>,
+    /// `∂g/∂q` (nv × nv, tangent space), after
+    /// [`gravity_derivatives`](crate::gravity_derivatives).
+    pub dg_dq: DMatrix<f64>,
     /// Kinetic energy (J), after [`kinetic_energy`](crate::kinetic_energy).
     pub kinetic_energy: f64,
     /// Potential energy in the model's gravity field (J), after
@@ -116,8 +130,21 @@ pub struct Data {
     pub(crate) aba_d_inv: Vec<Matrix6<f64>>,
     /// ABA: `u = τ − Sᵀ p^A` per velocity index.
     pub(crate) aba_bias_torque: DVector<f64>,
-    /// World spatial velocity of each body (Coriolis matrix).
+    /// World spatial velocity of each body (Coriolis matrix, derivatives).
     pub(crate) world_velocity: Vec<Motion>,
+    /// Derivatives: world spatial acceleration with gravity, world inertia (summed over the
+    /// subtree in the backward pass) and world body force (summed likewise) of each body.
+    pub(crate) world_acceleration: Vec<Motion>,
+    pub(crate) world_inertia: Vec<BodyInertia>,
+    pub(crate) world_force: Vec<Force>,
+    /// Derivatives: the two blocks of each body's inertia rate `Ẏ` (linear momentum and `D`,
+    /// see `derivatives.rs`), summed over the subtree in the backward pass.
+    pub(crate) deriv_momentum: Vec<Vector3<f64>>,
+    pub(crate) deriv_rate: Vec<Matrix3<f64>>,
+    /// Derivatives, per velocity index `j`: `dV_j`, `dA_j` and `∂â/∂v_j` (world).
+    pub(crate) deriv_dv: Vec<Motion>,
+    pub(crate) deriv_da_dq: Vec<Motion>,
+    pub(crate) deriv_da_dv: Vec<Motion>,
     /// World motion-subspace columns `S` and their rates `v × S`, per velocity index.
     pub(crate) world_columns: Vec<Motion>,
     pub(crate) world_columns_dot: Vec<Motion>,
@@ -205,6 +232,11 @@ impl Data {
             torque_regressor: DMatrix::zeros(0, 0),
             centroidal_matrix: Matrix6xX::zeros(nv),
             centroidal_momentum: Force::zero(),
+            dtau_dq: DMatrix::zeros(nv, nv),
+            dtau_dv: DMatrix::zeros(nv, nv),
+            ddq_dq: DMatrix::zeros(nv, nv),
+            ddq_dv: DMatrix::zeros(nv, nv),
+            dg_dq: DMatrix::zeros(nv, nv),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
             subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
@@ -220,6 +252,14 @@ impl Data {
             aba_d_inv: vec![Matrix6::zeros(); n],
             aba_bias_torque: DVector::zeros(nv),
             world_velocity: vec![Motion::zero(); n],
+            world_acceleration: vec![Motion::zero(); n],
+            world_inertia: vec![BodyInertia::zero(); n],
+            world_force: vec![Force::zero(); n],
+            deriv_momentum: vec![Vector3::zeros(); n],
+            deriv_rate: vec![Matrix3::zeros(); n],
+            deriv_dv: vec![Motion::zero(); nv],
+            deriv_da_dq: vec![Motion::zero(); nv],
+            deriv_da_dv: vec![Motion::zero(); nv],
             crba_forces: vec![0.0; 6 * nv],
             crba,
             crba_transform: vec![FramedTransform::identity(); n],

@@ -19,7 +19,7 @@ use linkwork_geometry::check_len;
 /// `k`'s ancestor list (root first, `D_k` last). An ancestor's list is a prefix of its
 /// descendant's, so eliminating `k` from ancestor `i` at place `p` is one contiguous
 /// `H_i[..=p] -= a · H_k[..=p]`.
-fn factor(model: &Model, data: &mut Data, inputs: Inputs<'_>) -> Result<()> {
+pub(crate) fn factor(model: &Model, data: &mut Data, inputs: Inputs<'_>) -> Result<()> {
     data.factored = false;
     let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
     let h = &mut data.factor_rows;
@@ -61,7 +61,7 @@ fn factor(model: &Model, data: &mut Data, inputs: Inputs<'_>) -> Result<()> {
 }
 
 /// Solves `M x = b` in place with the packed factor.
-fn solve_in_place(data: &Data, x: &mut [f64]) {
+pub(crate) fn solve_in_place(data: &Data, x: &mut [f64]) {
     let (start, anc, h) = (&data.dof_ancestors_start, &data.dof_ancestors, &data.factor_rows);
     let n = x.len();
     for k in (0..n).rev() {
@@ -147,6 +147,18 @@ pub fn inverse_mass_matrix<'a>(
     check_inputs(&inputs)?;
     crba_unchecked(model, data, q);
     factor(model, data, &inputs)?;
+    inverse_from_factor(model, data);
+    let n = model.nv();
+    if let Err(e) = check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), n, &inputs) {
+        data.factored = false;
+        return Err(e);
+    }
+    Ok(&data.mass_matrix_inverse)
+}
+
+/// `M⁻¹` (both triangles) into `data.mass_matrix_inverse` from the factor in
+/// `data.factor_rows` (see [`inverse_mass_matrix`]).
+pub(crate) fn inverse_from_factor(model: &Model, data: &mut Data) {
     let n = model.nv();
     let (start, anc) = (&data.dof_ancestors_start, &data.dof_ancestors);
     let rows = &mut data.inverse_rows;
@@ -196,11 +208,6 @@ pub fn inverse_mass_matrix<'a>(
             a += 1;
         }
     }
-    if let Err(e) = check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), n, &inputs) {
-        data.factored = false;
-        return Err(e);
-    }
-    Ok(&data.mass_matrix_inverse)
 }
 
 /// Solves `M(q) x = b` for the mass matrix of the last [`forward_dynamics`] or

@@ -9,6 +9,7 @@ mod com;
 mod coriolis;
 mod crba;
 mod data;
+mod derivatives;
 mod error;
 mod factorization;
 mod friction;
@@ -27,6 +28,10 @@ pub use com::{
 pub use coriolis::{centroidal_momentum, centroidal_momentum_matrix, coriolis_matrix};
 pub use crba::crba;
 pub use data::Data;
+pub use derivatives::{
+    AbaDerivatives, RneaDerivatives, aba_derivatives, aba_derivatives_with_external_forces,
+    gravity_derivatives, rnea_derivatives, rnea_derivatives_with_external_forces,
+};
 pub use error::{Error, Result, ensure_finite};
 pub use factorization::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
 pub use friction::joint_friction;

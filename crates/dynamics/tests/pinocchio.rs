@@ -198,3 +198,68 @@ fn the_joint_torque_regressor_agrees_with_pinocchio() {
     }
     assert!(compared >= 10, "{compared} samples");
 }
+
+/// The derivatives of RNEA (with and without external forces), ABA (both) and gravity against
+/// Pinocchio's `computeRNEADerivatives`, `computeABADerivatives` and
+/// `computeGeneralizedGravityDerivatives` (fixture `pinocchio_derivatives.json` of
+/// `cargo xtask oracle dynamics`), each matrix to 1e-9 relative to its largest entry (at least
+/// 1), NaN-aware, on every fixture robot including Talos with a free flyer.
+#[test]
+fn derivatives_agree_with_pinocchio() {
+    use linkwork_dynamics::{
+        aba_derivatives, aba_derivatives_with_external_forces, gravity_derivatives,
+        rnea_derivatives, rnea_derivatives_with_external_forces,
+    };
+    use nalgebra::DMatrix;
+    let reference = fixture("dynamics", "pinocchio_derivatives.json");
+    let mut compared = 0;
+    for entry in array(&reference["models"], 10) {
+        let name = entry["name"].as_str().unwrap();
+        let model = load(entry);
+        let mut data = Data::new(&model);
+        let mut worst: Vec<(&str, f64)> = Vec::new();
+        let mut record = |what: &'static str, got: &DMatrix<f64>, want: &Value| {
+            let want = matrix(want);
+            assert_eq!(got.shape(), want.shape(), "{name}: {what}");
+            let d = (got - &want).max_abs() / want.max_abs().max(1.0);
+            let d = if d.is_nan() { f64::INFINITY } else { d };
+            match worst.iter_mut().find(|w| w.0 == what) {
+                Some(w) => w.1 = w.1.max(d),
+                None => worst.push((what, d)),
+            }
+        };
+        for s in array(&entry["samples"], 2) {
+            let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
+            let tau = floats(&s["tau_in"]);
+            let mut f_ext = vec![linkwork_geometry::Force::zero()];
+            for f in array(&s["fext"], model.njoints() - 1) {
+                f_ext.push(linkwork_geometry::Force::from_vector6(
+                    &nalgebra::Vector6::from_column_slice(&floats(f)),
+                ));
+            }
+            assert_eq!(f_ext.len(), model.njoints(), "{name}: wrenches");
+            let d = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            record("dtau_dq", d.dtau_dq, &s["dtau_dq"]);
+            record("dtau_dv", d.dtau_dv, &s["dtau_dv"]);
+            record("dtau_da", d.dtau_da, &s["dtau_da"]);
+            let d = rnea_derivatives_with_external_forces(&model, &mut data, &q, &v, &a, &f_ext)
+                .unwrap();
+            record("dtau_dq fext", d.dtau_dq, &s["dtau_dq_fext"]);
+            record("dtau_dv fext", d.dtau_dv, &s["dtau_dv_fext"]);
+            let d = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
+            record("ddq_dq", d.ddq_dq, &s["ddq_dq"]);
+            record("ddq_dv", d.ddq_dv, &s["ddq_dv"]);
+            record("ddq_dtau", d.ddq_dtau, &s["ddq_dtau"]);
+            let d = aba_derivatives_with_external_forces(&model, &mut data, &q, &v, &tau, &f_ext)
+                .unwrap();
+            record("ddq_dq fext", d.ddq_dq, &s["ddq_dq_fext"]);
+            record("ddq_dv fext", d.ddq_dv, &s["ddq_dv_fext"]);
+            record("dg_dq", gravity_derivatives(&model, &mut data, &q).unwrap(), &s["dg_dq"]);
+            compared += 1;
+        }
+        println!("{name}: {worst:?}");
+        assert_eq!(worst.len(), 11, "{name}: every quantity compared");
+        assert!(worst.iter().all(|w| w.1 <= 1e-9), "{name}: worst relative differences {worst:?}");
+    }
+    assert!(compared >= 20, "{compared} samples");
+}

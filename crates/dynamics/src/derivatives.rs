@@ -1,0 +1,469 @@
+//! Analytical derivatives of inverse and forward dynamics (Carpentier & Mansard, "Analytical
+//! derivatives of rigid body dynamics algorithms", RSS 2018): `∂τ/∂q`, `∂τ/∂v`, `∂τ/∂a = M` of
+//! RNEA, `∂q̈/∂q`, `∂q̈/∂v`, `∂q̈/∂τ = M⁻¹` of forward dynamics, and `∂g/∂q`.
+//!
+//! # How
+//! Everything is expressed in the world frame, where a joint's motion moves its whole subtree
+//! rigidly. With `Ŝ_j` the world column of velocity index `j`, a derivative with respect to
+//! `q_j` (`j` an ancestor of body `i`, or of `i`'s own joint) transports every world quantity
+//! of body `i` by `Ŝ_j ×` and leaves a remainder that is the same for all of `j`'s subtree:
+//! - velocity: `∂v̂_i/∂q_j = Ŝ_j × v̂_i + dV_j`, `dV_j = v̂_λ × Ŝ_j` (λ: the parent of `j`'s body);
+//! - acceleration (with gravity): `∂â_i/∂q_j = Ŝ_j × â_i + dA_j + dV_j × v̂_i`,
+//!   `dA_j = â_λ × Ŝ_j + v̂_λ × dV_j`;
+//! - the body force `f̂_i = Î_i â_i + v̂_i ×* Î_i v̂_i`: `∂f̂_i/∂q_j = Ŝ_j ×* f̂_i + Î_i dA_j +
+//!   Ẏ_i dV_j` with `Ẏ_i w = Î_i (w × v̂_i) + w ×* (Î_i v̂_i) + v̂_i ×* (Î_i w)`.
+//!
+//! `Ẏ_i` (Pinocchio's `doYcrb`) has only two non-zero blocks, `[[0  −2[h_l]×]; [0  D]]` with
+//! `h_l` the body's linear momentum and `D = [ω]×I − I[ω]× − h uᵀ − u hᵀ + 2 (u·h) 𝟙 − [h_a]×`
+//! (world inertia `(m, h, I)` about the world origin, `v̂ = [u; ω]`, `Î v̂ = [h_l; h_a]`): it reads
+//! only the angular part of what it multiplies. The transport cancels in `τ_k = Ŝ_kᵀ F̂_k`
+//! (`F̂_k` the force of `k`'s subtree) when `k` is in `j`'s subtree, and the composite sums
+//! `Ŷ_k = Σ Î_i`, `Ẏ_k = Σ Ẏ_i` give, for `j` an ancestor of `k` or in the same joint:
+//! `∂τ_k/∂q_j = (Ŷ_k Ŝ_k)·dA_j + (Ẏ_kᵀ Ŝ_k)·dV_j`; for `k` a strict ancestor of `j`:
+//! `∂τ_k/∂q_j = Ŝ_k·(Ŷ_j dA_j + Ẏ_j dV_j + Ŝ_j ×* F̂_j)`. The velocity derivatives have the
+//! same form with `dA_j → v̂_j × Ŝ_j + dV_j` and `dV_j → Ŝ_j`, and `M_kj = (Ŷ_k Ŝ_k)·Ŝ_j`
+//! falls out of the same loop. One forward and one backward pass, O(n) 6-vector work and
+//! O(n·d) pair terms (d: the tree depth) of a few dot products each.
+//!
+//! Forward dynamics: with `q̈ = ABA(q, v, τ)`, `τ = RNEA(q, v, q̈)` holds identically, so
+//! `∂q̈/∂x = −M⁻¹ ∂τ/∂x|_{q̈}`, solved column by column with the tree-sparse `Lᵀ D L` factor of
+//! the `M` this pass computed.
+//!
+//! # Free-flyer and other Lie-group joints
+//! The derivative with respect to `q` is with respect to the tangent space, as in Pinocchio:
+//! column `j` of `∂τ/∂q` is `d/dε τ(q ⊕ ε e_j)` at `ε = 0`, where `q ⊕ δ` is
+//! [`integrate`](linkwork_kinematics::integrate) (for a free flyer, a body-frame twist), so the
+//! matrices are nv × nv.
+
+use linkwork_description::Model;
+use linkwork_geometry::{Force, Matrix3, Motion, Pose, Vector3, check_len};
+use linkwork_kinematics::joint::transform;
+use nalgebra::DMatrix;
+
+use crate::data::Data;
+use crate::error::{Inputs, Result, check_inputs, check_output};
+use crate::factorization::{factor, inverse_from_factor, solve_in_place};
+use crate::inertia::BodyInertia;
+use crate::rnea::check_forces;
+
+/// The partial derivatives of inverse dynamics, from [`rnea_derivatives`] (views into
+/// [`Data`]).
+#[derive(Clone, Copy, Debug)]
+pub struct RneaDerivatives<'a> {
+    /// `∂τ/∂q` (nv × nv; N·m/rad, N/m, …): column `j` is the change of the torques per unit of
+    /// the tangent coordinate `j` (see the [module docs](crate#derivatives)). [`Data::dtau_dq`].
+    pub dtau_dq: &'a DMatrix<f64>,
+    /// `∂τ/∂v` (nv × nv; N·m·s/rad, …). [`Data::dtau_dv`].
+    pub dtau_dv: &'a DMatrix<f64>,
+    /// `∂τ/∂a = M(q)` (nv × nv, both triangles, armature included). [`Data::mass_matrix`].
+    pub dtau_da: &'a DMatrix<f64>,
+}
+
+/// The partial derivatives of forward dynamics, from [`aba_derivatives`] (views into [`Data`]).
+#[derive(Clone, Copy, Debug)]
+pub struct AbaDerivatives<'a> {
+    /// `∂q̈/∂q` (nv × nv; rad/s² per rad, …), with respect to the tangent space.
+    /// [`Data::ddq_dq`].
+    pub ddq_dq: &'a DMatrix<f64>,
+    /// `∂q̈/∂v` (nv × nv; 1/s). [`Data::ddq_dv`].
+    pub ddq_dv: &'a DMatrix<f64>,
+    /// `∂q̈/∂τ = M(q)⁻¹` (nv × nv, both triangles). [`Data::mass_matrix_inverse`].
+    pub ddq_dtau: &'a DMatrix<f64>,
+}
+
+/// The partial derivatives of [`rnea`](crate::rnea): `∂τ/∂q` into `data.dtau_dq`, `∂τ/∂v` into
+/// `data.dtau_dv` and `∂τ/∂a = M` into the mass matrix, at `q` (len nq), `v` and `a` (len nv).
+/// `∂τ/∂q` is with respect to the tangent space (`q ⊕ δ`, see the [crate docs](crate#derivatives)).
+/// Also leaves `data.tau` (the torques themselves) and the world placements of the joints in
+/// `data.joint_in_world`.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the first entry that overflowed from
+/// finite inputs (`∂τ/∂q[2][0]`). No NaN or infinity is returned as a result.
+///
+/// # Panics
+/// If a vector has the wrong length (a caller bug).
+pub fn rnea_derivatives<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> Result<RneaDerivatives<'a>> {
+    rnea_derivatives_impl(model, data, q, v, a, None)
+}
+
+/// [`rnea_derivatives`] of [`rnea_with_external_forces`](crate::rnea_with_external_forces):
+/// `f_ext[i]` (len njoints, entry 0 unused) is the wrench on body `i` in its joint frame (N,
+/// N·m; linear first), which moves with the body.
+///
+/// # Errors
+/// As [`rnea_derivatives`], and [`Error::NotFinite`](crate::Error::NotFinite) naming a
+/// non-finite wrench (`f_ext[2]`).
+///
+/// # Panics
+/// If a vector has the wrong length.
+pub fn rnea_derivatives_with_external_forces<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    f_ext: &[Force],
+) -> Result<RneaDerivatives<'a>> {
+    check_len("f_ext", f_ext.len(), model.njoints());
+    check_forces("f_ext", f_ext)?;
+    rnea_derivatives_impl(model, data, q, v, a, Some(f_ext))
+}
+
+fn rnea_derivatives_impl<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<RneaDerivatives<'a>> {
+    check_len("q", q.len(), model.nq());
+    check_len("v", v.len(), model.nv());
+    check_len("a", a.len(), model.nv());
+    let inputs = [("q", q), ("v", v), ("a", a)];
+    check_inputs(&inputs)?;
+    forward::<true>(model, data, q, v, Some(a), f_ext);
+    backward::<true>(model, data);
+    for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
+        *t += arm * ak;
+    }
+    check_results(model, data, &inputs)?;
+    Ok(RneaDerivatives {
+        dtau_dq: &data.dtau_dq,
+        dtau_dv: &data.dtau_dv,
+        dtau_da: &data.mass_matrix,
+    })
+}
+
+/// The derivative of the generalised gravity, `∂g/∂q` (nv × nv; N·m/rad, …, with respect to the
+/// tangent space), into `data.dg_dq`, at `q` (len nq). Also leaves `g(q)` in
+/// `data.gravity_torque`. Cheaper than [`rnea_derivatives`] at `v = a = 0`: the velocity terms
+/// are skipped.
+///
+/// # Errors
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite entry of `q`,
+/// and [`Error::Overflow`](crate::Error::Overflow) if an entry overflows.
+///
+/// # Panics
+/// If `q` has the wrong length.
+pub fn gravity_derivatives<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+) -> Result<&'a DMatrix<f64>> {
+    check_len("q", q.len(), model.nq());
+    let inputs = [("q", q)];
+    check_inputs(&inputs)?;
+    forward::<false>(model, data, q, &[], None, None);
+    backward::<false>(model, data);
+    data.gravity_torque.copy_from(&data.tau);
+    check_output("g", data.gravity_torque.as_slice(), 0, &inputs)?;
+    check_output("∂g/∂q", data.dg_dq.as_slice(), model.nv(), &inputs)?;
+    Ok(&data.dg_dq)
+}
+
+/// The partial derivatives of forward dynamics [`aba`](crate::aba): `∂q̈/∂q` into
+/// `data.ddq_dq`, `∂q̈/∂v` into `data.ddq_dv` and `∂q̈/∂τ = M⁻¹` into
+/// `data.mass_matrix_inverse`, at `q` (len nq), `v` and `tau` (len nv, N·m or N). `∂q̈/∂q` is
+/// with respect to the tangent space. Also leaves `q̈` in `data.ddq`, and in `data.dtau_dq`,
+/// `data.dtau_dv` and the mass matrix the derivatives of RNEA at `(q, v, q̈)`, of which these
+/// are `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂v`. The model's armature is included.
+///
+/// # Errors
+/// As [`aba`](crate::aba): [`Error::Singular`](crate::Error::Singular) naming the joint where
+/// the inertia along a joint's motion is not positive definite,
+/// [`Error::NotFinite`](crate::Error::NotFinite) naming the first NaN or infinite input entry,
+/// and [`Error::Overflow`](crate::Error::Overflow) naming the first entry that overflowed.
+///
+/// # Panics
+/// If a vector has the wrong length (a caller bug).
+pub fn aba_derivatives<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> Result<AbaDerivatives<'a>> {
+    crate::aba(model, data, q, v, tau)?;
+    aba_derivatives_impl(model, data, q, v, tau, None)
+}
+
+/// [`aba_derivatives`] of [`aba_with_external_forces`](crate::aba_with_external_forces), with
+/// `f_ext` (len njoints, entry 0 unused) the wrench on each body in its joint frame.
+///
+/// # Errors
+/// As [`aba_derivatives`], and [`Error::NotFinite`](crate::Error::NotFinite) naming a
+/// non-finite wrench.
+///
+/// # Panics
+/// If a vector has the wrong length.
+pub fn aba_derivatives_with_external_forces<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    f_ext: &[Force],
+) -> Result<AbaDerivatives<'a>> {
+    crate::aba_with_external_forces(model, data, q, v, tau, f_ext)?;
+    aba_derivatives_impl(model, data, q, v, tau, Some(f_ext))
+}
+
+/// After a successful ABA into `data.ddq`: RNEA's derivatives at `(q, v, q̈)`, `M`'s factor,
+/// `M⁻¹` and the two solves.
+fn aba_derivatives_impl<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<AbaDerivatives<'a>> {
+    let inputs = [("q", q), ("v", v), ("tau", tau)];
+    let ddq = core::mem::take(&mut data.ddq);
+    forward::<true>(model, data, q, v, Some(ddq.as_slice()), f_ext);
+    data.ddq = ddq;
+    backward::<true>(model, data);
+    factor(model, data, &inputs)?;
+    inverse_from_factor(model, data);
+    let nv = model.nv();
+    // ∂q̈/∂x = −M⁻¹ ∂τ/∂x, one tree-sparse solve per column.
+    let (mut ddq_dq, mut ddq_dv) =
+        (core::mem::take(&mut data.ddq_dq), core::mem::take(&mut data.ddq_dv));
+    for (out, dtau) in [(&mut ddq_dq, &data.dtau_dq), (&mut ddq_dv, &data.dtau_dv)] {
+        out.copy_from(dtau);
+        out.neg_mut();
+        for column in out.as_mut_slice().chunks_exact_mut(nv.max(1)) {
+            solve_in_place(data, column);
+        }
+    }
+    (data.ddq_dq, data.ddq_dv) = (ddq_dq, ddq_dv);
+    let checked = check_output("∂q̈/∂q", data.ddq_dq.as_slice(), nv, &inputs)
+        .and_then(|()| check_output("∂q̈/∂v", data.ddq_dv.as_slice(), nv, &inputs))
+        .and_then(|()| check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), nv, &inputs));
+    if let Err(e) = checked {
+        data.factored = false;
+        return Err(e);
+    }
+    Ok(AbaDerivatives {
+        ddq_dq: &data.ddq_dq,
+        ddq_dv: &data.ddq_dv,
+        ddq_dtau: &data.mass_matrix_inverse,
+    })
+}
+
+/// Every result of the RNEA derivative pass finite, else the first overflowed entry.
+fn check_results(model: &Model, data: &Data, inputs: Inputs<'_>) -> Result<()> {
+    let nv = model.nv();
+    check_output("τ", data.tau.as_slice(), 0, inputs)?;
+    check_output("∂τ/∂q", data.dtau_dq.as_slice(), nv, inputs)?;
+    check_output("∂τ/∂v", data.dtau_dv.as_slice(), nv, inputs)?;
+    check_output("M", data.mass_matrix.as_slice(), nv, inputs)
+}
+
+/// `Ẏ w` for the two blocks `(h_l, D)` of `Ẏ` and the angular part `w_a` of `w`:
+/// `[−2 h_l × w_a; D w_a]`.
+#[inline(always)]
+fn inertia_rate_mul(momentum: &Vector3<f64>, d: &Matrix3<f64>, w_a: &Vector3<f64>) -> Force {
+    Force { linear: -2.0 * momentum.cross(w_a), angular: d * w_a }
+}
+
+/// The `D` block of `Ẏ` for a world inertia, a world velocity `[u; ω]` and the momentum
+/// `[h_l; h_a] = Î v̂` (see the module docs).
+#[inline(always)]
+fn inertia_rate_block(inertia: &BodyInertia, v: &Motion, momentum: &Force) -> Matrix3<f64> {
+    let (u, w, h, i) = (&v.linear, &v.angular, &inertia.h, &inertia.rot);
+    let wi = Matrix3::from_fn(|r, c| {
+        // ([ω]× I)_rc = (ω × I_c)_r.
+        let col = i.column(c);
+        match r {
+            0 => w[1] * col[2] - w[2] * col[1],
+            1 => w[2] * col[0] - w[0] * col[2],
+            _ => w[0] * col[1] - w[1] * col[0],
+        }
+    });
+    // [ω]× I − I [ω]× = [ω]× I + ([ω]× I)ᵀ, I symmetric.
+    let ha = &momentum.angular;
+    let uh = 2.0 * u.dot(h);
+    Matrix3::from_fn(|r, c| {
+        let hat_ha = match (r, c) {
+            (0, 1) => -ha[2],
+            (1, 0) => ha[2],
+            (0, 2) => ha[1],
+            (2, 0) => -ha[1],
+            (1, 2) => -ha[0],
+            (2, 1) => ha[0],
+            _ => 0.0,
+        };
+        let diag = if r == c { uh } else { 0.0 };
+        wi[(r, c)] + wi[(c, r)] - h[r] * u[c] - u[r] * h[c] + diag - hat_ha
+    })
+}
+
+/// The forward pass in world coordinates: placements, columns `Ŝ`, velocities, accelerations
+/// with gravity, body inertias and forces, and the per-column terms `dV`, `dA`, `dA/dv`.
+/// `VELOCITY = false`: `v = 0` (gravity's derivative; `v` is not read).
+#[inline(always)]
+fn forward<const VELOCITY: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
+    let joints = model.joints();
+    data.joint_in_world[0] = Pose::identity();
+    data.world_velocity[0] = Motion::zero();
+    data.world_acceleration[0] = Motion::new(-model.gravity(), Vector3::zeros());
+    for i in 1..joints.len() {
+        let j = &joints[i];
+        let p = j.parent;
+        let x = transform(&j.kind, &j.placement, &q[j.idx_q..j.idx_q + j.nq()]);
+        let xw = &data.joint_in_world[p] * &x;
+        let s = &data.subspace[i];
+        let (iv, nvi) = (j.idx_v, j.nv());
+        let vp = data.world_velocity[p];
+        let ap = data.world_acceleration[p];
+        let mut joint_velocity = Motion::zero();
+        let mut acc = ap;
+        for k in 0..nvi {
+            let col = xw.act_motion(&s.column(k));
+            data.world_columns[iv + k] = col;
+            if let Some(a) = a {
+                acc += col * a[iv + k];
+            }
+            if VELOCITY {
+                joint_velocity += col * v[iv + k];
+            }
+        }
+        let vel = vp + joint_velocity;
+        if VELOCITY {
+            acc += vel.cross(&joint_velocity);
+        }
+        for k in 0..nvi {
+            let col = data.world_columns[iv + k];
+            if VELOCITY {
+                let dv = vp.cross(&col);
+                data.deriv_dv[iv + k] = dv;
+                data.deriv_da_dq[iv + k] = ap.cross(&col) + vp.cross(&dv);
+                data.deriv_da_dv[iv + k] = vel.cross(&col) + dv;
+            } else {
+                data.deriv_da_dq[iv + k] = ap.cross(&col);
+            }
+        }
+        let inertia = data.body[i].expressed_in_parent(&xw);
+        let mut f = inertia.mul_motion(&acc);
+        if VELOCITY {
+            let h = inertia.mul_motion(&vel);
+            f += vel.cross_force(&h);
+            data.deriv_momentum[i] = h.linear;
+            data.deriv_rate[i] = inertia_rate_block(&inertia, &vel, &h);
+        }
+        if let Some(f_ext) = f_ext {
+            f -= xw.act_force(&f_ext[i]);
+        }
+        data.world_force[i] = f;
+        data.world_inertia[i] = inertia;
+        data.world_velocity[i] = vel;
+        data.world_acceleration[i] = acc;
+        data.joint_in_world[i] = xw;
+        data.joint_in_parent[i] = x;
+    }
+}
+
+/// The backward pass: torques, the pair terms of `∂τ/∂q` (into `dtau_dq`, or `dg_dq` without
+/// velocity), `∂τ/∂v` and `M`, and the subtree sums handed to the parents.
+#[inline(always)]
+fn backward<const VELOCITY: bool>(model: &Model, data: &mut Data) {
+    let joints = model.joints();
+    let Data {
+        dof_ancestors_start: start,
+        dof_ancestors: anc,
+        world_columns: cols,
+        deriv_dv: dv,
+        deriv_da_dq: da_dq,
+        deriv_da_dv: da_dv,
+        world_inertia,
+        world_force,
+        deriv_momentum,
+        deriv_rate,
+        tau,
+        dtau_dq,
+        dtau_dv,
+        dg_dq,
+        mass_matrix,
+        ..
+    } = data;
+    let dq = if VELOCITY { dtau_dq } else { dg_dq };
+    let armature = model.armature();
+    for i in (1..joints.len()).rev() {
+        let j = &joints[i];
+        let (iv, nvi) = (j.idx_v, j.nv());
+        let y = world_inertia[i];
+        let f = world_force[i];
+        let (momentum, rate) = (deriv_momentum[i], deriv_rate[i]);
+        // The strict ancestors of the joint (root first), then its own columns.
+        let above = &anc[start[iv]..start[iv + 1] - 1];
+        let own = iv..iv + nvi;
+        for row in own.clone() {
+            let sk = cols[row];
+            tau[row] = sk.dot(&f);
+            let ys = y.mul_motion(&sk);
+            let rate_s = if VELOCITY {
+                2.0 * momentum.cross(&sk.linear) + rate.tr_mul(&sk.angular)
+            } else {
+                Vector3::zeros()
+            };
+            for c in above.iter().copied().chain(own.clone()) {
+                let mut d = da_dq[c].dot(&ys);
+                if VELOCITY {
+                    d += rate_s.dot(&dv[c].angular);
+                    dtau_dv[(row, c)] = da_dv[c].dot(&ys) + rate_s.dot(&cols[c].angular);
+                    let m = cols[c].dot(&ys);
+                    mass_matrix[(row, c)] = m;
+                    mass_matrix[(c, row)] = m;
+                }
+                dq[(row, c)] = d;
+            }
+            if VELOCITY {
+                mass_matrix[(row, row)] += armature[row];
+            }
+        }
+        if !above.is_empty() {
+            for c in own {
+                let sj = cols[c];
+                let mut df_dq = y.mul_motion(&da_dq[c]) + sj.cross_force(&f);
+                let mut df_dv = Force::zero();
+                if VELOCITY {
+                    df_dq += inertia_rate_mul(&momentum, &rate, &dv[c].angular);
+                    df_dv =
+                        y.mul_motion(&da_dv[c]) + inertia_rate_mul(&momentum, &rate, &sj.angular);
+                }
+                for &row in above {
+                    dq[(row, c)] = cols[row].dot(&df_dq);
+                    if VELOCITY {
+                        dtau_dv[(row, c)] = cols[row].dot(&df_dv);
+                    }
+                }
+            }
+        }
+        let p = j.parent;
+        if p != 0 {
+            world_inertia[p].add_assign(&y);
+            world_force[p] += f;
+            if VELOCITY {
+                deriv_momentum[p] += momentum;
+                deriv_rate[p] += rate;
+            }
+        }
+    }
+}

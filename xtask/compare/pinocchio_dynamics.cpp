@@ -9,6 +9,9 @@
 //              -march=native Eigen disagree on memory layout; it uses Pinocchio's headers only.
 //   STATES.txt `nq nv count`, then per state four lines: q, v, a, tau.
 //
+// The derivatives are computeRNEADerivatives, computeABADerivatives and
+// computeGeneralizedGravityDerivatives.
+//
 // For CRBA and ABA, Pinocchio offers a LOCAL (default) and a WORLD convention; both are timed
 // and the faster is the reference. CRBA fills the upper triangle only (linkwork fills both).
 
@@ -18,9 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "pinocchio/algorithm/aba-derivatives.hpp"
 #include "pinocchio/algorithm/aba.hpp"
 #include "pinocchio/algorithm/crba.hpp"
 #include "pinocchio/algorithm/kinematics.hpp"
+#include "pinocchio/algorithm/rnea-derivatives.hpp"
 #include "pinocchio/algorithm/rnea.hpp"
 #include "pinocchio/multibody.hpp"
 #include "pinocchio/serialization.hpp"
@@ -131,6 +136,22 @@ int run(int argc, char **argv) {
                       [&] { return data.Minv(0, model.nv - 1); }));
   report("fk", time([&](const State &s) { pinocchio::forwardKinematics(model, data, s.q); },
                     [&] { return data.oMi.back().translation()[0]; }));
+  // The analytical derivatives: RNEA's fill dtau_dq, dtau_dv and M (upper triangle); ABA's fill
+  // ddq_dq, ddq_dv and Minv.
+  report("rnea_derivatives",
+         time([&](const State &s) { pinocchio::computeRNEADerivatives(model, data, s.q, s.v, s.a); },
+              [&] { return data.dtau_dq(0, model.nv - 1); }));
+  report("aba_derivatives",
+         time([&](const State &s) {
+                pinocchio::computeABADerivatives(model, data, s.q, s.v, s.tau);
+              },
+              [&] { return data.ddq_dq(0, model.nv - 1); }));
+  Eigen::MatrixXd dg_dq = Eigen::MatrixXd::Zero(model.nv, model.nv);
+  report("gravity_derivatives",
+         time([&](const State &s) {
+                pinocchio::computeGeneralizedGravityDerivatives(model, data, s.q, dg_dq);
+              },
+              [&] { return dg_dq(0, model.nv - 1); }));
   return 0;
 }
 

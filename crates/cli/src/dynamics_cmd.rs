@@ -1,5 +1,6 @@
-//! `linkwork dynamics ROBOT --input FILE`: inverse and forward dynamics, the mass matrix,
-//! gravity, nonlinear effects, centre of mass and energies for a batch of states.
+//! `linkwork dynamics ROBOT --input FILE [--derivatives]`: inverse and forward dynamics, the mass
+//! matrix, gravity, nonlinear effects, centre of mass and energies for a batch of states, and
+//! with `--derivatives` the analytical derivatives of RNEA, ABA and gravity.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -8,9 +9,10 @@ use anyhow::Result;
 use clap::Args;
 use linkwork::description::{JointOrder, Model, RootJoint};
 use linkwork::dynamics::{
-    self, Data, aba, center_of_mass, crba, gravity, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea,
+    self, Data, aba, aba_derivatives, center_of_mass, crba, gravity, gravity_derivatives,
+    kinetic_energy, nonlinear_effects, potential_energy, rnea, rnea_derivatives,
 };
+use linkwork::geometry::nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::description_cmd::load_robot;
@@ -47,6 +49,11 @@ pub(crate) struct DynamicsArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Add the analytical derivatives: ∂τ/∂q and ∂τ/∂v of RNEA at (q, v, a), ∂g/∂q, and for a
+    /// case with tau ∂q̈/∂q, ∂q̈/∂v and ∂q̈/∂τ = M⁻¹ of forward dynamics (q-derivatives with
+    /// respect to the tangent space; a free flyer's six columns are its body-frame twist).
+    #[arg(long)]
+    derivatives: bool,
 }
 
 #[derive(Deserialize)]
@@ -77,6 +84,28 @@ struct CaseOut {
     com: [f64; 3],
     kinetic_energy: f64,
     potential_energy: f64,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    derivatives: Option<DerivativesOut>,
+}
+
+/// The `--derivatives` matrices of one case (rows and columns in the output's velocity order).
+#[derive(Serialize)]
+struct DerivativesOut {
+    dtau_dq: Vec<Vec<f64>>,
+    dtau_dv: Vec<Vec<f64>>,
+    dg_dq: Vec<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ddq_dq: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ddq_dv: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ddq_dtau: Option<Vec<Vec<f64>>>,
+}
+
+/// An nv × nv matrix in the output's velocity order, as rows.
+fn reordered(order: &JointOrder, m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    let idx = order.velocity_indices();
+    idx.iter().map(|&r| idx.iter().map(|&c| m[(r, c)]).collect()).collect()
 }
 
 fn one_case(
@@ -85,29 +114,45 @@ fn one_case(
     order: &JointOrder,
     k: usize,
     case: &Case,
+    with_derivatives: bool,
 ) -> Result<CaseOut> {
     let CaseIn { q, v, a, tau: tau_in } = case_inputs(model, order, k, case)?;
     let fail = |what: &str, e: dynamics::Error| failure(k, case, what, e);
     let tau =
         order.velocity_values(rnea(model, data, &q, &v, &a).map_err(|e| fail("", e))?.as_slice());
-    let ddq = match tau_in {
+    let ddq = match &tau_in {
         Some(t) => Some(
             order.velocity_values(
-                aba(model, data, &q, &v, &t)
+                aba(model, data, &q, &v, t)
                     .map_err(|e| fail("forward dynamics failed: ", e))?
                     .as_slice(),
             ),
         ),
         None => None,
     };
-    let m = crba(model, data, &q).map_err(|e| fail("", e))?;
-    let idx = order.velocity_indices();
-    let mass_matrix = idx.iter().map(|&r| idx.iter().map(|&c| m[(r, c)]).collect()).collect();
+    let mass_matrix = reordered(order, crba(model, data, &q).map_err(|e| fail("", e))?);
     let g = order.velocity_values(gravity(model, data, &q).map_err(|e| fail("", e))?.as_slice());
     let nle = order.velocity_values(
         nonlinear_effects(model, data, &q, &v).map_err(|e| fail("", e))?.as_slice(),
     );
     let c = *center_of_mass(model, data, &q).map_err(|e| fail("", e))?;
+    let derivatives = if with_derivatives {
+        let d = rnea_derivatives(model, data, &q, &v, &a).map_err(|e| fail("", e))?;
+        let (dtau_dq, dtau_dv) = (reordered(order, d.dtau_dq), reordered(order, d.dtau_dv));
+        let dg_dq =
+            reordered(order, gravity_derivatives(model, data, &q).map_err(|e| fail("", e))?);
+        let (mut ddq_dq, mut ddq_dv, mut ddq_dtau) = (None, None, None);
+        if let Some(t) = &tau_in {
+            let d = aba_derivatives(model, data, &q, &v, t)
+                .map_err(|e| fail("forward dynamics failed: ", e))?;
+            ddq_dq = Some(reordered(order, d.ddq_dq));
+            ddq_dv = Some(reordered(order, d.ddq_dv));
+            ddq_dtau = Some(reordered(order, d.ddq_dtau));
+        }
+        Some(DerivativesOut { dtau_dq, dtau_dv, dg_dq, ddq_dq, ddq_dv, ddq_dtau })
+    } else {
+        None
+    };
     Ok(CaseOut {
         tau,
         ddq,
@@ -117,6 +162,7 @@ fn one_case(
         com: [c.x, c.y, c.z],
         kinetic_energy: kinetic_energy(model, data, &q, &v).map_err(|e| fail("", e))?,
         potential_energy: potential_energy(model, data, &q).map_err(|e| fail("", e))?,
+        derivatives,
     })
 }
 
@@ -181,7 +227,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
         ];
         let mut list = JsonList::begin(out, head, "results")?;
         for (k, case) in input.cases.iter().enumerate() {
-            list.push(&one_case(&model, &mut data, &order, k, case)?)?;
+            list.push(&one_case(&model, &mut data, &order, k, case, args.derivatives)?)?;
         }
         return list.finish();
     }
@@ -193,7 +239,7 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
         order.velocity_names().join(", ")
     )?;
     for (k, case) in input.cases.iter().enumerate() {
-        let r = one_case(&model, &mut data, &order, k, case)?;
+        let r = one_case(&model, &mut data, &order, k, case, args.derivatives)?;
         writeln!(out, "case {k}")?;
         writeln!(out, "  tau (RNEA)   {}", format::vector(&r.tau, 4))?;
         if let Some(d) = &r.ddq {
@@ -208,6 +254,21 @@ pub(crate) fn dynamics(args: &DynamicsArgs, out: &mut dyn Write) -> Result<()> {
             r.kinetic_energy, r.potential_energy
         )?;
         writeln!(out, "  M =\n{}", format::rows(&r.mass_matrix, 4, 4))?;
+        if let Some(d) = &r.derivatives {
+            let matrices = [
+                ("dtau/dq", Some(&d.dtau_dq)),
+                ("dtau/dv", Some(&d.dtau_dv)),
+                ("dg/dq", Some(&d.dg_dq)),
+                ("dddq/dq", d.ddq_dq.as_ref()),
+                ("dddq/dv", d.ddq_dv.as_ref()),
+                ("dddq/dtau = M^-1", d.ddq_dtau.as_ref()),
+            ];
+            for (name, m) in matrices {
+                if let Some(m) = m {
+                    writeln!(out, "  {name} =\n{}", format::rows(m, 4, 4))?;
+                }
+            }
+        }
     }
     Ok(())
 }

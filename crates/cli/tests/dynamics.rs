@@ -61,6 +61,65 @@ fn dynamics_json_is_the_library_result_in_the_callers_order() {
     assert!(doc["results"][1].get("ddq").is_none(), "no tau, no ddq");
 }
 
+/// `--derivatives`: the library's matrices in the caller's joint order (rows and columns), ABA's
+/// only for a case with tau, and the text output names each matrix.
+#[test]
+fn derivatives_are_the_library_matrices_in_the_callers_order() {
+    use linkwork::dynamics::{aba_derivatives, gravity_derivatives, rnea_derivatives};
+    let model = robots::load("puma560", &UrdfOptions::default()).unwrap().model;
+    let q = [0.1, -0.5, 0.3, 0.7, -0.2, 0.4];
+    let v = [0.5, 0.2, -0.3, 0.1, 0.4, -0.6];
+    let a = [1.0, -2.0, 0.5, 0.0, 3.0, -1.0];
+    let tau = [1.0, 2.0, 3.0, 0.1, 0.2, 0.3];
+    let rev = |x: &[f64]| x.iter().rev().copied().collect::<Vec<f64>>();
+    let file = temp_file(
+        "puma_derivatives.json",
+        &serde_json::json!({
+            "joint_names": ["joint6", "joint5", "joint4", "joint3", "joint2", "joint1"],
+            "cases": [{"q": rev(&q), "v": rev(&v), "a": rev(&a), "tau": rev(&tau)},
+                      {"q": rev(&q), "v": rev(&v), "a": rev(&a)}]
+        })
+        .to_string(),
+    );
+    let args = ["dynamics", "puma560", "--input", &file, "--json", "--derivatives"];
+    let doc = json(&linkwork(&args));
+    let r = &doc["results"][0];
+    let mut data = Data::new(&model);
+    let check = |field: &str, want: &linkwork::geometry::nalgebra::DMatrix<f64>| {
+        let rows = r[field].as_array().unwrap_or_else(|| panic!("{field} missing"));
+        assert_eq!(rows.len(), 6, "{field}");
+        let mut compared = 0;
+        for (i, row) in rows.iter().enumerate() {
+            for (j, x) in floats(row).iter().enumerate() {
+                let y = want[(5 - i, 5 - j)];
+                assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{field}[{i}][{j}]: {x} vs {y}");
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 36, "{field}");
+    };
+    let d = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+    let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dv.clone());
+    check("dtau_dq", &dq);
+    check("dtau_dv", &dv);
+    check("dg_dq", &gravity_derivatives(&model, &mut data, &q).unwrap().clone());
+    let d = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
+    let (dq, dv, dtau) = (d.ddq_dq.clone(), d.ddq_dv.clone(), d.ddq_dtau.clone());
+    check("ddq_dq", &dq);
+    check("ddq_dv", &dv);
+    check("ddq_dtau", &dtau);
+    let second = &doc["results"][1];
+    assert!(second.get("dtau_dq").is_some() && second.get("ddq_dq").is_none(), "no tau, no ABA");
+    // Without the flag, no matrices.
+    let plain = json(&linkwork(&args[..5]));
+    assert!(plain["results"][0].get("dtau_dq").is_none());
+    let text = linkwork(&args[..4].iter().chain(&["--derivatives"]).copied().collect::<Vec<_>>());
+    let text = String::from_utf8(text.stdout).unwrap();
+    for name in ["dtau/dq =", "dtau/dv =", "dg/dq =", "dddq/dq =", "dddq/dtau = M^-1 ="] {
+        assert!(text.contains(name), "{name} not in the text output");
+    }
+}
+
 #[test]
 fn a_floating_base_takes_position_quaternion_and_body_twist_first() {
     let model = robots::load("biped", &UrdfOptions::floating()).unwrap().model;

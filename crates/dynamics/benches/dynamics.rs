@@ -14,6 +14,10 @@
 //! | `aba/R` | [`aba`] | `aba` |
 //! | `minv/R` | [`inverse_mass_matrix`] (both triangles) | `computeMinverse` (upper triangle) |
 //! | `fk/R` | `linkwork_kinematics::forward_kinematics` | `forwardKinematics` |
+//! | `rnea_derivatives/R` | [`rnea_derivatives`] (`∂τ/∂q`, `∂τ/∂v`, `M`) | `computeRNEADerivatives` |
+//! | `aba_derivatives/R` | [`aba_derivatives`] (`∂q̈/∂q`, `∂q̈/∂v`, `M⁻¹`) | `computeABADerivatives` |
+//! | `gravity_derivatives/R` | [`gravity_derivatives`] | `computeGeneralizedGravityDerivatives` |
+//! | `batch/<call>/R/B` | `rnea_batch`, `aba_batch`, `crba_batch`, `forward_kinematics_batch` on `B` states (per call; divide by `B` for the time per state) | — |
 //! | `chain/<call>/N` | rnea, crba, aba on a random chain of N joints | — |
 #![allow(missing_docs, clippy::unwrap_used)]
 
@@ -23,7 +27,10 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 use linkwork_description::{Model, RandomModel};
-use linkwork_dynamics::{Data, aba, crba, gravity, inverse_mass_matrix, nonlinear_effects, rnea};
+use linkwork_dynamics::{
+    Data, aba, aba_derivatives, crba, gravity, gravity_derivatives, inverse_mass_matrix,
+    nonlinear_effects, rnea, rnea_derivatives,
+};
 use linkwork_geometry::random::Rng;
 
 /// One state: q, v, a, tau.
@@ -137,7 +144,26 @@ fn dynamics(c: &mut Criterion) {
                 black_box(&kin.joint_in_world);
             })
         });
+        g.bench_function(format!("rnea_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, a, _) = s.next();
+                black_box(rnea_derivatives(&model, &mut data, q, v, a).unwrap());
+            })
+        });
+        g.bench_function(format!("aba_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, _, tau) = s.next();
+                black_box(aba_derivatives(&model, &mut data, q, v, tau).unwrap());
+            })
+        });
+        g.bench_function(format!("gravity_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, _, _, _) = s.next();
+                black_box(gravity_derivatives(&model, &mut data, q).unwrap());
+            })
+        });
     }
+    batches(&mut g);
     for n in [6, 12, 25, 50, 100] {
         let model = RandomModel::chain(n, 600 + n as u64).model();
         let states = random_states(&model, n as u64);
@@ -163,6 +189,47 @@ fn dynamics(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+/// The batched kernels on UR5, Panda (7 DoF) and Talos with a free flyer at B = 4, 8, 64, 1024
+/// states (the 16 states of `inputs.json`, cycled), against the scalar calls of the same robots
+/// (`rnea/R`, …: one state per call).
+fn batches(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    use linkwork_dynamics::batch::{
+        BatchData, aba_batch, crba_batch, forward_kinematics_batch, rnea_batch, to_lanes,
+    };
+    for (name, model, states) in robots() {
+        if !["ur5", "panda7", "talos_ff"].contains(&name.as_str()) {
+            continue;
+        }
+        for batch in [4, 8, 64, 1024] {
+            let pick = |k: usize| -> Vec<f64> {
+                let rows: Vec<&Vec<f64>> = (0..batch)
+                    .map(|b| {
+                        let s = &states[b % states.len()];
+                        [&s.0, &s.1, &s.2, &s.3][k]
+                    })
+                    .collect();
+                to_lanes(&rows)
+            };
+            let (q, v, a, tau) = (pick(0), pick(1), pick(2), pick(3));
+            let mut data = BatchData::new(&model, batch);
+            g.throughput(criterion::Throughput::Elements(batch as u64));
+            g.bench_function(format!("batch/rnea/{name}/{batch}"), |b| {
+                b.iter(|| black_box(rnea_batch(&model, &mut data, &q, &v, &a).unwrap()[0]))
+            });
+            g.bench_function(format!("batch/aba/{name}/{batch}"), |b| {
+                b.iter(|| black_box(aba_batch(&model, &mut data, &q, &v, &tau).unwrap()[0]))
+            });
+            g.bench_function(format!("batch/crba/{name}/{batch}"), |b| {
+                b.iter(|| black_box(crba_batch(&model, &mut data, &q).unwrap()[0]))
+            });
+            g.bench_function(format!("batch/fk/{name}/{batch}"), |b| {
+                b.iter(|| black_box(forward_kinematics_batch(&model, &mut data, &q).unwrap()[0]))
+            });
+        }
+    }
+    g.throughput(criterion::Throughput::Elements(1));
 }
 
 criterion_group!(benches, dynamics);

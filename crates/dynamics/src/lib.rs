@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop, clippy::op_ref)]
 
 mod aba;
+pub mod batch;
 mod com;
 mod coriolis;
 mod crba;

@@ -95,6 +95,37 @@ pub fn sin_cos_pair(x: [f64; 2]) -> [(f64, f64); 2] {
     [quadrant(n[0], s[0], c[0]), quadrant(n[1], s[1], c[1])]
 }
 
+/// [`sin_cos`] of `N` angles at once (`s[i], c[i] = sin x[i], cos x[i]`), with the same results
+/// bit for bit, written lane by lane without integer conversions (the quadrant is
+/// `n − 4⌊n/4⌋` in floating point) so that the loop vectorises: batched kernels evaluate one
+/// angle per state of a chunk in one pass. A chunk with an angle of magnitude ≥ 10⁵ rad or a NaN
+/// takes [`sin_cos`] lane by lane.
+#[inline(always)]
+pub fn sin_cos_lanes<const N: usize>(x: &[f64; N], s: &mut [f64; N], c: &mut [f64; N]) {
+    let mut special = false;
+    for v in x {
+        special |= v.is_nan() | (v.abs() >= 1.0e5);
+    }
+    if special {
+        for i in 0..N {
+            (s[i], c[i]) = sin_cos(x[i]);
+        }
+        return;
+    }
+    for i in 0..N {
+        let n = (x[i] * core::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+        let r = (x[i] - n * PIO2_HI) - n * PIO2_LO;
+        let (sk, ck) = (sin_kernel(r), cos_kernel(r));
+        let q = n - 4.0 * (n * 0.25).floor();
+        let odd = (q == 1.0) | (q == 3.0);
+        let (a, b) = if odd { (ck, sk) } else { (sk, ck) };
+        let a = if q >= 2.0 { -a } else { a };
+        // ±0 keeps its sign as the sine, as in `sin_cos`.
+        s[i] = if x[i] == 0.0 { x[i] } else { a };
+        c[i] = if (q == 1.0) | (q == 2.0) { -b } else { b };
+    }
+}
+
 /// `atan(t)` for `t ≥ 0` in four pieces (fdlibm's reduction by `atan(½)`, `atan(1)`, `atan(3/2)`,
 /// `atan(∞)` with their tails) and an odd polynomial of degree 23 on `|t| < 7/16`.
 #[inline(always)]
@@ -207,6 +238,35 @@ mod tests {
                 assert_eq!(got[l].1.to_bits(), want.1.to_bits(), "cos {}", x[l]);
             }
         }
+    }
+
+    #[test]
+    fn lanes_equal_single_calls_bit_for_bit() {
+        let mut rng = Rng::seed_from_u64(6);
+        let special = [0.0, -0.0, f64::NAN, 2e5, -1e6, f64::INFINITY, 1e-300, -1e-300];
+        let (mut fallbacks, mut compared) = (0, 0);
+        for k in 0..20_000 {
+            let mut x: [f64; 8] = core::array::from_fn(|i| {
+                rng.uniform_range(-10.0, 10.0) * if i % 2 == 0 { 1.0 } else { 1e3 }
+            });
+            // Exact quadrant boundaries and the special values, one per chunk.
+            x[k % 8] = match k % 3 {
+                0 => special[(k / 3) % special.len()],
+                1 => (k % 17) as f64 * core::f64::consts::FRAC_PI_2 - 8.0,
+                _ => x[k % 8],
+            };
+            let (mut s, mut c) = ([0.0; 8], [0.0; 8]);
+            sin_cos_lanes(&x, &mut s, &mut c);
+            fallbacks += usize::from(x.iter().any(|v| v.is_nan() || v.abs() >= 1e5));
+            for l in 0..8 {
+                let want = sin_cos(x[l]);
+                assert_eq!(s[l].to_bits(), want.0.to_bits(), "sin {}", x[l]);
+                assert_eq!(c[l].to_bits(), want.1.to_bits(), "cos {}", x[l]);
+                compared += 1;
+            }
+        }
+        // Both paths ran.
+        assert!(fallbacks > 1000 && compared - 8 * fallbacks > 100_000, "{fallbacks} {compared}");
     }
 
     #[test]

@@ -66,40 +66,23 @@ pub(crate) fn transform<const N: usize>(
 #[inline(always)]
 fn rotate<const N: usize>(placement: &Pose, axis: &JointAxis, s: Lane<N>, c: Lane<N>) -> X3<N> {
     let r = placement.rotation.matrix();
-    let col = |k: usize| -> V3<N> { V3::splat(&r.column(k).into_owned()) };
-    // a·c + b·s and b·c − a·s for constant columns a, b.
-    let turn = |a: &V3<N>, b: &V3<N>| -> (V3<N>, V3<N>) {
-        let mut p = V3::zero();
-        let mut m = V3::zero();
-        for k in 0..3 {
-            p.0[k] = add(mul(a.0[k], c), mul(b.0[k], s));
-            m.0[k] = sub(mul(b.0[k], c), mul(a.0[k], s));
-        }
-        (p, m)
+    // Columns a·c + b·s and b·c − a·s for the placement's constant columns a, b (written out:
+    // closures were not inlined in the SIMD context).
+    let (ia, ib) = match axis {
+        JointAxis::X => (1, 2),
+        JointAxis::Y => (2, 0),
+        _ => (0, 1),
     };
-    let (c0, c1, c2) = (col(0), col(1), col(2));
-    let cols = match axis {
-        JointAxis::X => {
-            let (p, m) = turn(&c1, &c2);
-            [c0, p, m]
-        }
-        JointAxis::Y => {
-            // [c0 c − c2 s, c1, c0 s + c2 c] = turn(c2, c0) reversed.
-            let (p, m) = turn(&c2, &c0);
-            [m, c1, p]
-        }
-        _ => {
-            let (p, m) = turn(&c0, &c1);
-            [p, m, c2]
-        }
-    };
+    let (a, b) = (r.column(ia).into_owned(), r.column(ib).into_owned());
     let mut x = X3::splat(placement);
-    for (k, col) in cols.iter().enumerate() {
-        x.r.0[3 * k..3 * k + 3].copy_from_slice(&col.0);
+    for k in 0..3 {
+        for i in 0..N {
+            x.r.0[3 * ia + k][i] = a[k] * c[i] + b[k] * s[i];
+            x.r.0[3 * ib + k][i] = b[k] * c[i] - a[k] * s[i];
+        }
     }
     x
 }
-
 /// `x × (e_a s)` for unit axis `a` and a lane `s`.
 #[inline(always)]
 fn cross_axis<const N: usize>(x: &V3<N>, a: usize, s: Lane<N>) -> V3<N> {
@@ -164,16 +147,27 @@ pub(crate) fn column_dot<const N: usize>(s: &Subspace, k: usize, f: &M6<N>) -> L
     }
 }
 
-/// Column `k` of `A S` for a 6 × 6 lane matrix `A`: `U = I^A S` of ABA.
+/// Column `k` of the joint's `S` in the world, `X_WJ · S_k` for the joint frame's world
+/// placement `x`: a rotation about axis `a` is `[p × r_a; r_a]` and a translation `[r_a; 0]`
+/// (`r_a` the rotation's column).
 #[inline(always)]
-pub(crate) fn matrix_column<const N: usize>(
-    s: &Subspace,
-    k: usize,
-    a: &super::lanes::S6<N>,
-) -> M6<N> {
+pub(crate) fn world_column<const N: usize>(s: &Subspace, k: usize, x: &X3<N>) -> M6<N> {
+    let r = &x.r.0;
     match s.shape {
-        Shape::Unit => a.column(s.unit),
-        Shape::Free => a.column(k),
-        _ => a.mul(&M6::splat_motion(&s.column(k))),
+        Shape::Unit | Shape::Free => {
+            let unit = if s.shape == Shape::Unit { s.unit } else { k };
+            let a = unit % 3;
+            let col = V3([r[3 * a], r[3 * a + 1], r[3 * a + 2]]);
+            if unit >= 3 {
+                M6 { lin: x.p.cross(&col), ang: col }
+            } else {
+                M6 { lin: col, ang: V3::zero() }
+            }
+        }
+        _ => {
+            let c = s.column(k);
+            let ang = x.r.mul(&V3::splat(&c.angular));
+            M6 { lin: x.r.mul(&V3::splat(&c.linear)).add(&x.p.cross(&ang)), ang }
+        }
     }
 }

@@ -2,8 +2,8 @@
 //! scalar recursion of its module (`rnea.rs`, `crba.rs`, `aba.rs`) with every quantity on lanes.
 
 use super::Consts;
-use super::joint::{add_motion, column_dot, cross, matrix_column, transform};
-use super::lanes::{Lane, M6, S6, V3, X3, add, body_force, inertia_mul, lanes, mul, sub};
+use super::joint::{add_motion, column_dot, cross, transform, world_column};
+use super::lanes::{Lane, M6, Sym6, V3, X3, add, body_force, lanes, mul, sub};
 use crate::inertia::BodyInertia;
 use linkwork_description::Model;
 
@@ -22,9 +22,11 @@ pub(crate) struct Scratch<const N: usize> {
     pub(crate) vel: Vec<M6<N>>,
     pub(crate) acc: Vec<M6<N>>,
     pub(crate) force: Vec<M6<N>>,
-    /// ABA: articulated inertias; `c = v × S q̇`; per velocity index `U = I^A S` and
-    /// `u = τ − Sᵀ p^A`; per joint `D⁻¹` (row-major, the joint's nv × nv corner).
-    pub(crate) articulated: Vec<S6<N>>,
+    /// ABA (world frame): articulated inertias; `c = v × S q̇`; per velocity index the world
+    /// column `S`, `U = I^A S` and `u = τ − Sᵀ p^A`; per joint `D⁻¹` (row-major, the joint's
+    /// nv × nv corner).
+    pub(crate) articulated: Vec<Sym6<N>>,
+    pub(crate) cols: Vec<M6<N>>,
     pub(crate) product: Vec<M6<N>>,
     pub(crate) u: Vec<M6<N>>,
     pub(crate) bias_torque: Vec<Lane<N>>,
@@ -46,7 +48,8 @@ impl<const N: usize> Scratch<N> {
             vel: vec![M6::zero(); n],
             acc: vec![M6::zero(); n],
             force: vec![M6::zero(); n],
-            articulated: vec![S6::zero(); n],
+            articulated: vec![Sym6::zero(); n],
+            cols: vec![M6::zero(); nv],
             product: vec![M6::zero(); n],
             u: vec![M6::zero(); nv],
             bias_torque: vec![[0.0; N]; nv],
@@ -65,10 +68,12 @@ pub(crate) struct Composite<const N: usize> {
 }
 
 impl<const N: usize> Composite<N> {
+    #[inline(always)]
     fn zero() -> Self {
         Composite { mass: [0.0; N], h: V3::zero(), rot: [[0.0; N]; 9] }
     }
 
+    #[inline(always)]
     fn splat(b: &BodyInertia) -> Self {
         let mut rot = [[0.0; N]; 9];
         for r in 0..3 {
@@ -77,6 +82,31 @@ impl<const N: usize> Composite<N> {
             }
         }
         Composite { mass: [b.mass; N], h: V3::splat(&b.h), rot }
+    }
+
+    /// `I · v` for a motion on lanes: `[m v − h × ω; h × v + I ω]`.
+    #[inline(always)]
+    fn mul(&self, v: &M6<N>) -> M6<N> {
+        let r = &self.rot;
+        let w = &v.ang.0;
+        let rot_w = V3([
+            lanes!(|i| r[0][i] * w[0][i] + r[1][i] * w[1][i] + r[2][i] * w[2][i]),
+            lanes!(|i| r[3][i] * w[0][i] + r[4][i] * w[1][i] + r[5][i] * w[2][i]),
+            lanes!(|i| r[6][i] * w[0][i] + r[7][i] * w[1][i] + r[8][i] * w[2][i]),
+        ]);
+        M6 {
+            lin: v.lin.mul_lane(self.mass).sub(&self.h.cross(&v.ang)),
+            ang: self.h.cross(&v.lin).add(&rot_w),
+        }
+    }
+
+    /// The body's inertia about the world origin in world axes, for its joint's world
+    /// placement `x`.
+    #[inline(always)]
+    fn world(body: &BodyInertia, x: &X3<N>) -> Self {
+        let mut out = Self::zero();
+        Self::splat(body).add_to_parent(x, &mut out);
+        out
     }
 
     /// `I · S_k` for a constant motion column.
@@ -147,27 +177,32 @@ pub(crate) fn rnea<const N: usize>(model: &Model, consts: &Consts, s: &mut Scrat
     for i in 1..joints.len() {
         let j = &joints[i];
         let (iq, iv, nvi) = (j.idx_q, j.idx_v, j.nv());
-        let x = transform(&j.kind, &j.placement, &s.q[iq..iq + j.nq()]);
+        // Computed in place: copies of these 0.4–0.8 kB lane structs were a tenth of the time.
+        s.x[i] = transform(&j.kind, &j.placement, &s.q[iq..iq + j.nq()]);
+        let x = &s.x[i];
         let sub_i = &consts.subspace[i];
-        let mut acc = x.inv_act_motion(&s.acc[j.parent]);
-        add_motion(sub_i, &mut acc, &s.a[iv..iv + nvi]);
-        let mut vel = if j.parent == 0 { M6::zero() } else { x.inv_act_motion(&s.vel[j.parent]) };
-        add_motion(sub_i, &mut vel, &s.v[iv..iv + nvi]);
-        acc = acc.add(&cross(sub_i, &vel, &s.v[iv..iv + nvi]));
-        s.force[i] = body_force(&consts.body[i], &acc, &vel);
-        s.vel[i] = vel;
-        s.acc[i] = acc;
-        s.x[i] = x;
+        let (before, after) = s.acc.split_at_mut(i);
+        let acc = &mut after[0];
+        *acc = x.inv_act_motion(&before[j.parent]);
+        add_motion(sub_i, acc, &s.a[iv..iv + nvi]);
+        let (before, after) = s.vel.split_at_mut(i);
+        let vel = &mut after[0];
+        *vel = if j.parent == 0 { M6::zero() } else { x.inv_act_motion(&before[j.parent]) };
+        add_motion(sub_i, vel, &s.v[iv..iv + nvi]);
+        let c = cross(sub_i, vel, &s.v[iv..iv + nvi]);
+        *acc = acc.add(&c);
+        s.force[i] = body_force(&consts.body[i], acc, vel);
     }
     for i in (1..joints.len()).rev() {
         let j = &joints[i];
-        let f = s.force[i];
+        let (before, after) = s.force.split_at_mut(i);
+        let f = &after[0];
         for k in 0..j.nv() {
-            s.out[j.idx_v + k] = column_dot(&consts.subspace[i], k, &f);
+            s.out[j.idx_v + k] = column_dot(&consts.subspace[i], k, f);
         }
         if j.parent != 0 {
-            let fp = s.x[i].act_force(&f);
-            s.force[j.parent] = s.force[j.parent].add(&fp);
+            let fp = s.x[i].act_force(f);
+            before[j.parent] = before[j.parent].add(&fp);
         }
     }
     for (k, arm) in model.armature().iter().enumerate() {
@@ -185,8 +220,9 @@ pub(crate) fn forward_kinematics<const N: usize>(model: &Model, s: &mut Scratch<
     s.world[0] = X3::identity();
     for i in 1..joints.len() {
         let j = &joints[i];
-        let x = transform(&j.kind, &j.placement, &s.q[j.idx_q..j.idx_q + j.nq()]);
-        s.world[i] = if j.parent == 0 { x } else { s.world[j.parent].mul(&x) };
+        s.x[i] = transform(&j.kind, &j.placement, &s.q[j.idx_q..j.idx_q + j.nq()]);
+        let (before, after) = s.world.split_at_mut(i);
+        after[0] = if j.parent == 0 { s.x[i] } else { before[j.parent].mul(&s.x[i]) };
     }
 }
 
@@ -238,8 +274,11 @@ pub(crate) fn crba<const N: usize>(
     }
 }
 
-/// ABA over one chunk: `scratch.q`, `.v`, `.a = τ` in, `.out = q̈`. Returns the first joint
-/// (and lane) whose articulated inertia along its motion is not positive, if any.
+/// ABA over one chunk, in world coordinates (Featherstone's algorithm with every quantity
+/// about the world origin: articulated inertias and bias forces then add to the parent's
+/// without a transform, and each joint's `S` is a world column): `scratch.q`, `.v`, `.a = τ`
+/// in, `.out = q̈`. Returns the first joint (and lane) whose articulated inertia along its
+/// motion is not positive, if any.
 #[inline(always)]
 pub(crate) fn aba<const N: usize>(
     model: &Model,
@@ -249,96 +288,96 @@ pub(crate) fn aba<const N: usize>(
     let joints = model.joints();
     let n = joints.len();
     s.vel[0] = M6::zero();
+    s.world[0] = X3::identity();
     for i in 1..n {
         let j = &joints[i];
         let (iv, nvi) = (j.idx_v, j.nv());
-        let x = transform(&j.kind, &j.placement, &s.q[j.idx_q..j.idx_q + j.nq()]);
+        // In place where the lane structs are large (see `rnea`).
+        s.x[i] = transform(&j.kind, &j.placement, &s.q[j.idx_q..j.idx_q + j.nq()]);
+        let (before, after) = s.world.split_at_mut(i);
+        after[0] = if j.parent == 0 { s.x[i] } else { before[j.parent].mul(&s.x[i]) };
+        let xw = &after[0];
         let sub_i = &consts.subspace[i];
-        let mut vel = if j.parent == 0 { M6::zero() } else { x.inv_act_motion(&s.vel[j.parent]) };
-        add_motion(sub_i, &mut vel, &s.v[iv..iv + nvi]);
-        s.product[i] = cross(sub_i, &vel, &s.v[iv..iv + nvi]);
-        let body = &consts.body[i];
-        s.articulated[i] = S6::splat_inertia(body);
-        s.force[i] = vel.cross_force(&inertia_mul(body, &vel));
-        s.vel[i] = vel;
-        s.x[i] = x;
+        let mut joint_velocity = M6::zero();
+        for k in 0..nvi {
+            s.cols[iv + k] = world_column(sub_i, k, xw);
+            joint_velocity.add_scaled(&s.cols[iv + k], s.v[iv + k]);
+        }
+        let (before, after) = s.vel.split_at_mut(i);
+        let vel = &mut after[0];
+        *vel = before[j.parent].add(&joint_velocity);
+        s.product[i] = vel.cross(&joint_velocity);
+        let inertia = Composite::world(&consts.body[i], xw);
+        s.articulated[i] = Sym6::rigid(&inertia.mass, &inertia.h, &inertia.rot);
+        s.force[i] = vel.cross_force(&inertia.mul(vel));
     }
     let armature = model.armature();
     let mut failed = None;
     for i in (1..n).rev() {
         let j = &joints[i];
         let (iv, nvi) = (j.idx_v, j.nv());
-        let sub_i = &consts.subspace[i];
-        let ia = s.articulated[i];
-        let pa = s.force[i];
         for k in 0..nvi {
-            s.u[iv + k] = matrix_column(sub_i, k, &ia);
-            let t = s.a[iv + k];
-            let sp = column_dot(sub_i, k, &pa);
-            s.bias_torque[iv + k] = sub(t, sp);
+            s.u[iv + k] = s.articulated[i].mul(&s.cols[iv + k]);
+            s.bias_torque[iv + k] = sub(s.a[iv + k], s.cols[iv + k].dot(&s.force[i]));
         }
-        // D = Sᵀ U + armature (nvi × nvi), inverted by Gauss-Jordan without pivoting (D is
-        // positive definite when the model is physical; a pivot that is not positive fails).
-        let mut d = [[0.0; N]; 36];
-        for k in 0..nvi {
-            for l in 0..nvi {
-                d[l * 6 + k] = column_dot(sub_i, l, &s.u[iv + k]);
+        if nvi == 1 {
+            // D = Sᵀ U + armature is one number per lane.
+            let d = s.cols[iv].dot(&s.u[iv]);
+            let arm = armature[iv];
+            let d: Lane<N> = lanes!(|x| d[x] + arm);
+            if let Some(lane) = (0..N).find(|&l| !(d[l] > 0.0 && d[l].is_finite())) {
+                failed.get_or_insert((i, lane, d[lane]));
             }
-            let arm = armature[iv + k];
-            d[k * 6 + k] = lanes!(|x| d[k * 6 + k][x] + arm);
-        }
-        match invert_positive(&mut d, nvi) {
-            Ok(d_inv) => s.d_inv[i] = d_inv,
-            Err((lane, value)) => {
-                failed.get_or_insert((i, lane, value));
-                // Keep going with finite numbers; the caller reports the failure.
-                s.d_inv[i] = identity_corner(nvi);
+            s.d_inv[i][0] = lanes!(|x| 1.0 / d[x]);
+        } else {
+            // D (nvi × nvi) inverted by Gauss-Jordan without pivoting (positive definite when
+            // the model is physical; a pivot that is not positive fails).
+            let mut d = [[0.0; N]; 36];
+            for k in 0..nvi {
+                for l in 0..nvi {
+                    d[l * 6 + k] = s.cols[iv + l].dot(&s.u[iv + k]);
+                }
+                let arm = armature[iv + k];
+                d[k * 6 + k] = lanes!(|x| d[k * 6 + k][x] + arm);
+            }
+            match invert_positive(&mut d, nvi) {
+                Ok(d_inv) => s.d_inv[i] = d_inv,
+                Err((lane, value)) => {
+                    failed.get_or_insert((i, lane, value));
+                    // Keep going with finite numbers; the caller reports the failure.
+                    s.d_inv[i] = identity_corner(nvi);
+                }
             }
         }
         if j.parent == 0 {
             continue;
         }
-        // I^a = I^A − U D⁻¹ Uᵀ, p^a = p^A + I^a c + U D⁻¹ u.
-        let d_inv = &s.d_inv[i];
-        let mut ia_art = ia;
-        let mut pa_art = pa;
+        // In place: I^a = I^A − U D⁻¹ Uᵀ, p^a = p^A + I^a c + U D⁻¹ u, then added to the
+        // parent's as they are (world coordinates).
         for k in 0..nvi {
-            // w = Σ_l U_l D⁻¹_lk, and D⁻¹ u.
+            // w = Σ_l U_l D⁻¹_lk, and (D⁻¹ u)_k.
             let mut w = M6::zero();
             let mut du = [0.0; N];
             for l in 0..nvi {
-                let dlk = d_inv[l * 6 + k];
-                let ul = &s.u[iv + l];
-                for c in 0..6 {
-                    let x = w.get_mut(c);
-                    let uc = ul.get(c);
-                    *x = lanes!(|m| x[m] + uc[m] * dlk[m]);
-                }
-                let dkl = d_inv[k * 6 + l];
-                let bt = s.bias_torque[iv + l];
-                du = lanes!(|m| du[m] + dkl[m] * bt[m]);
+                w.add_scaled(&s.u[iv + l], s.d_inv[i][l * 6 + k]);
+                du = add(du, mul(s.d_inv[i][k * 6 + l], s.bias_torque[iv + l]));
             }
-            ia_art.sub_outer(&w, &s.u[iv + k]);
-            let uk = s.u[iv + k];
-            for c in 0..6 {
-                let x = pa_art.get_mut(c);
-                let u = uk.get(c);
-                *x = lanes!(|m| x[m] + u[m] * du[m]);
-            }
+            s.articulated[i].sub_outer(&w, &s.u[iv + k]);
+            let u = s.u[iv + k];
+            s.force[i].add_scaled(&u, du);
         }
-        pa_art = pa_art.add(&ia_art.mul(&s.product[i]));
-        let x = s.x[i];
+        let c = s.articulated[i].mul(&s.product[i]);
         let (head, tail) = s.articulated.split_at_mut(i);
-        tail[0] = ia_art;
-        tail[0].add_to_parent(&x, &mut head[j.parent]);
-        let up = x.act_force(&pa_art);
-        s.force[j.parent] = s.force[j.parent].add(&up);
+        head[j.parent].add_assign(&tail[0]);
+        let (head, tail) = s.force.split_at_mut(i);
+        let pa = tail[0].add(&c);
+        head[j.parent] = head[j.parent].add(&pa);
     }
     s.acc[0] = M6 { lin: V3::splat(&(-model.gravity())), ang: V3::zero() };
     for i in 1..n {
         let j = &joints[i];
         let (iv, nvi) = (j.idx_v, j.nv());
-        let mut acc = s.x[i].inv_act_motion(&s.acc[j.parent]).add(&s.product[i]);
+        let mut acc = s.acc[j.parent].add(&s.product[i]);
         let mut rhs = [[0.0; N]; 6];
         for k in 0..nvi {
             rhs[k] = sub(s.bias_torque[iv + k], s.u[iv + k].dot(&acc));
@@ -350,8 +389,8 @@ pub(crate) fn aba<const N: usize>(
                 x = add(x, mul(d_inv[k * 6 + l], rhs[l]));
             }
             s.out[iv + k] = x;
+            acc.add_scaled(&s.cols[iv + k], x);
         }
-        add_motion(&consts.subspace[i], &mut acc, &s.out[iv..iv + nvi]);
         s.acc[i] = acc;
     }
     failed

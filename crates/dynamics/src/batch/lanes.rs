@@ -103,9 +103,14 @@ impl<const N: usize> V3<N> {
     #[inline(always)]
     pub(crate) fn const_mul(m: &Matrix3<f64>, v: &Self) -> Self {
         let v = &v.0;
-        let row =
-            |r: usize| lanes!(|i| m[(r, 0)] * v[0][i] + m[(r, 1)] * v[1][i] + m[(r, 2)] * v[2][i]);
-        V3([row(0), row(1), row(2)])
+        let mut out = [[0.0; N]; 3];
+        for r in 0..3 {
+            let (a, b, c) = (m[(r, 0)], m[(r, 1)], m[(r, 2)]);
+            for i in 0..N {
+                out[r][i] = a * v[0][i] + b * v[1][i] + c * v[2][i];
+            }
+        }
+        V3(out)
     }
 }
 
@@ -132,21 +137,26 @@ impl<const N: usize> R3<N> {
     #[inline(always)]
     pub(crate) fn mul(&self, v: &V3<N>) -> V3<N> {
         let (m, v) = (&self.0, &v.0);
-        let row = |r: usize| {
-            lanes!(|i| m[r][i] * v[0][i] + m[r + 3][i] * v[1][i] + m[r + 6][i] * v[2][i])
-        };
-        V3([row(0), row(1), row(2)])
+        let mut out = [[0.0; N]; 3];
+        for r in 0..3 {
+            for i in 0..N {
+                out[r][i] = m[r][i] * v[0][i] + m[r + 3][i] * v[1][i] + m[r + 6][i] * v[2][i];
+            }
+        }
+        V3(out)
     }
     /// `Rᵀ v`.
     #[inline(always)]
     pub(crate) fn tr_mul(&self, v: &V3<N>) -> V3<N> {
         let (m, v) = (&self.0, &v.0);
-        let col = |c: usize| {
-            lanes!(|i| m[3 * c][i] * v[0][i]
-                + m[3 * c + 1][i] * v[1][i]
-                + m[3 * c + 2][i] * v[2][i])
-        };
-        V3([col(0), col(1), col(2)])
+        let mut out = [[0.0; N]; 3];
+        for c in 0..3 {
+            for i in 0..N {
+                out[c][i] =
+                    m[3 * c][i] * v[0][i] + m[3 * c + 1][i] * v[1][i] + m[3 * c + 2][i] * v[2][i];
+            }
+        }
+        V3(out)
     }
     /// `self · other`.
     #[inline(always)]
@@ -218,10 +228,6 @@ impl<const N: usize> M6<N> {
         M6 { lin: V3::zero(), ang: V3::zero() }
     }
     #[inline(always)]
-    pub(crate) fn splat_motion(m: &Motion) -> Self {
-        M6 { lin: V3::splat(&m.linear), ang: V3::splat(&m.angular) }
-    }
-    #[inline(always)]
     pub(crate) fn add(&self, o: &Self) -> Self {
         M6 { lin: self.lin.add(&o.lin), ang: self.ang.add(&o.ang) }
     }
@@ -248,6 +254,14 @@ impl<const N: usize> M6<N> {
     #[inline(always)]
     pub(crate) fn dot(&self, f: &Self) -> Lane<N> {
         add(self.lin.dot(&f.lin), self.ang.dot(&f.ang))
+    }
+    /// `self += m · s` for a lane `s`.
+    #[inline(always)]
+    pub(crate) fn add_scaled(&mut self, m: &Self, s: Lane<N>) {
+        for k in 0..3 {
+            self.lin.0[k] = lanes!(|i| self.lin.0[k][i] + m.lin.0[k][i] * s[i]);
+            self.ang.0[k] = lanes!(|i| self.ang.0[k][i] + m.ang.0[k][i] * s[i]);
+        }
     }
     /// `self + c · s` for a constant spatial vector `c` and a lane `s`.
     #[inline(always)]
@@ -287,80 +301,85 @@ pub(crate) fn body_force<const N: usize>(b: &BodyInertia, a: &M6<N>, v: &M6<N>) 
     fa.add(&v.cross_force(&hv))
 }
 
-/// A symmetric 6 × 6 matrix on lanes (articulated inertias), all 36 entries, `a[r + 6·c]`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct S6<const N: usize>(pub(crate) [Lane<N>; 36]);
+/// Place of entry `(r, c)` (either order) of a symmetric 6 × 6 matrix in its packed upper
+/// triangle (row by row).
+const SYM: [[usize; 6]; 6] = {
+    let mut t = [[0; 6]; 6];
+    let mut at = 0;
+    let mut r = 0;
+    while r < 6 {
+        let mut c = r;
+        while c < 6 {
+            t[r][c] = at;
+            t[c][r] = at;
+            at += 1;
+            c += 1;
+        }
+        r += 1;
+    }
+    t
+};
 
-impl<const N: usize> S6<N> {
+/// A symmetric 6 × 6 matrix on lanes (articulated inertias), its 21 distinct entries.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sym6<const N: usize>(pub(crate) [Lane<N>; 21]);
+
+impl<const N: usize> Sym6<N> {
     #[inline(always)]
     pub(crate) fn zero() -> Self {
-        S6([[0.0; N]; 36])
+        Sym6([[0.0; N]; 21])
     }
-    /// The rigid-body inertia's matrix, broadcast.
+    /// The matrix `[[m 𝟙  −[h]×]; [[h]×  I]]` of a rigid-body inertia (`I` row-major).
     #[inline(always)]
-    pub(crate) fn splat_inertia(b: &BodyInertia) -> Self {
-        let m = b.matrix();
-        let mut out = [[0.0; N]; 36];
-        for c in 0..6 {
-            for r in 0..6 {
-                out[r + 6 * c] = splat(m[(r, c)]);
+    pub(crate) fn rigid(mass: &Lane<N>, h: &V3<N>, rot: &[Lane<N>; 9]) -> Self {
+        let mut out = Self::zero();
+        for k in 0..3 {
+            out.0[SYM[k][k]] = *mass;
+            for c in k..3 {
+                out.0[SYM[3 + k][3 + c]] = rot[3 * k + c];
             }
         }
-        S6(out)
-    }
-    /// Column `k` as a spatial force.
-    #[inline(always)]
-    pub(crate) fn column(&self, k: usize) -> M6<N> {
-        let c = &self.0[6 * k..6 * k + 6];
-        M6 { lin: V3([c[0], c[1], c[2]]), ang: V3([c[3], c[4], c[5]]) }
+        // Block (0, 1) = −[h]×: (0, 4) = h_z, (0, 5) = −h_y, (1, 3) = −h_z, (1, 5) = h_x,
+        // (2, 3) = h_y, (2, 4) = −h_x.
+        let h = &h.0;
+        out.0[SYM[0][4]] = h[2];
+        out.0[SYM[0][5]] = lanes!(|i| -h[1][i]);
+        out.0[SYM[1][3]] = lanes!(|i| -h[2][i]);
+        out.0[SYM[1][5]] = h[0];
+        out.0[SYM[2][3]] = h[1];
+        out.0[SYM[2][4]] = lanes!(|i| -h[0][i]);
+        out
     }
     /// `A m`.
     #[inline(always)]
     pub(crate) fn mul(&self, m: &M6<N>) -> M6<N> {
         let x = [m.lin.0[0], m.lin.0[1], m.lin.0[2], m.ang.0[0], m.ang.0[1], m.ang.0[2]];
-        let row = |r: usize| {
-            let a = &self.0;
-            lanes!(|i| (a[r][i] * x[0][i] + a[r + 6][i] * x[1][i] + a[r + 12][i] * x[2][i])
-                + (a[r + 18][i] * x[3][i] + a[r + 24][i] * x[4][i] + a[r + 30][i] * x[5][i]))
-        };
-        M6 { lin: V3([row(0), row(1), row(2)]), ang: V3([row(3), row(4), row(5)]) }
-    }
-    /// `self −= u wᵀ` for two spatial vectors.
-    #[inline(always)]
-    pub(crate) fn sub_outer(&mut self, u: &M6<N>, w: &M6<N>) {
-        for c in 0..6 {
-            let wc = w.get(c);
-            for r in 0..6 {
-                let ur = u.get(r);
-                self.0[r + 6 * c] = lanes!(|i| self.0[r + 6 * c][i] - ur[i] * wc[i]);
+        let a = &self.0;
+        let mut out = [[0.0; N]; 6];
+        for r in 0..6 {
+            let e = &SYM[r];
+            for i in 0..N {
+                out[r][i] = (a[e[0]][i] * x[0][i] + a[e[1]][i] * x[1][i] + a[e[2]][i] * x[2][i])
+                    + (a[e[3]][i] * x[3][i] + a[e[4]][i] * x[4][i] + a[e[5]][i] * x[5][i]);
             }
         }
+        M6 { lin: V3([out[0], out[1], out[2]]), ang: V3([out[3], out[4], out[5]]) }
     }
-    /// `out += X* A X⁻¹` for `x = X_parent_child` (the blocks of
-    /// `inertia::add_articulated_to_parent`, computed in full).
     #[inline(always)]
-    pub(crate) fn add_to_parent(&self, x: &X3<N>, out: &mut Self) {
-        // Columns of X* A X⁻¹: for each unit motion e_c in the parent frame, m = X⁻¹ e_c, then
-        // X* (A m). X⁻¹ e_c is column c of X⁻¹ = [[Rᵀ, −Rᵀ[p]×]; [0, Rᵀ]].
-        let r = &x.r.0;
-        for c in 0..6 {
-            let m = if c < 3 {
-                M6 { lin: V3([r[c], r[3 + c], r[6 + c]]), ang: V3::zero() }
-            } else {
-                let e = c - 3;
-                let rt_row = V3([r[e], r[3 + e], r[6 + e]]);
-                // Rᵀ e_e is row e of R; −Rᵀ [p]× e_e = −Rᵀ (p × e_e).
-                let mut pe = V3::zero();
-                let (a, b) = ((e + 1) % 3, (e + 2) % 3);
-                // p × e_e: component a = p_b, component b = −p_a.
-                pe.0[a] = x.p.0[b];
-                pe.0[b] = lanes!(|i| -x.p.0[a][i]);
-                M6 { lin: x.r.tr_mul(&pe).mul_lane(splat(-1.0)), ang: rt_row }
-            };
-            let f = x.act_force(&self.mul(&m));
-            for k in 0..6 {
-                let v = f.get(k);
-                out.0[k + 6 * c] = lanes!(|i| out.0[k + 6 * c][i] + v[i]);
+    pub(crate) fn add_assign(&mut self, o: &Self) {
+        for k in 0..21 {
+            self.0[k] = add(self.0[k], o.0[k]);
+        }
+    }
+    /// `self −= w uᵀ` where the product is known to be symmetric (its upper triangle).
+    #[inline(always)]
+    pub(crate) fn sub_outer(&mut self, w: &M6<N>, u: &M6<N>) {
+        for r in 0..6 {
+            let wr = w.get(r);
+            for c in r..6 {
+                let uc = u.get(c);
+                let e = &mut self.0[SYM[r][c]];
+                *e = lanes!(|i| e[i] - wr[i] * uc[i]);
             }
         }
     }

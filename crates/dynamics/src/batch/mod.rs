@@ -26,7 +26,7 @@ use core::ops::Range;
 
 use linkwork_description::Model;
 use linkwork_geometry::check_len;
-use pulp::Arch;
+use pulp::{Arch, Simd, WithSimd};
 
 use crate::error::{Error, Result, check_inputs};
 use crate::inertia::BodyInertia;
@@ -341,7 +341,7 @@ fn run(
     check_inputs(&named[..used])?;
     let arch = data.arch;
     let failure =
-        arch.dispatch(|| run_chunks(model, data, algorithm, inputs, stride, range.clone()));
+        arch.dispatch(RunChunks { model, data, algorithm, inputs, stride, range: range.clone() });
     if let Some((state, joint, value)) = failure {
         return Err(Error::Singular {
             what: format!(
@@ -377,6 +377,29 @@ struct Outputs<'a> {
     ddq: &'a mut [f64],
     mass_matrix: &'a mut [f64],
     joint_in_world: &'a mut [f64],
+}
+
+/// A run as `pulp` dispatches it: `with_simd` is compiled once per instruction set with its
+/// target features, and everything it calls is `#[inline(always)]` so that the kernels are
+/// compiled there too (a closure given to `dispatch` was not inlined: no AVX2 instruction in the
+/// kernels).
+struct RunChunks<'a> {
+    model: &'a Model,
+    data: &'a mut BatchData,
+    algorithm: Algorithm,
+    inputs: [&'a [f64]; 3],
+    stride: usize,
+    range: Range<usize>,
+}
+
+impl WithSimd for RunChunks<'_> {
+    type Output = Option<(usize, usize, f64)>;
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
+        let RunChunks { model, data, algorithm, inputs, stride, range } = self;
+        run_chunks(model, data, algorithm, inputs, stride, range)
+    }
 }
 
 /// The chunk loop (inlined into `pulp`'s SIMD context): loads each chunk's lanes, runs the

@@ -136,6 +136,8 @@ pub struct Data {
     /// subtree in the backward pass) and world body force (summed likewise) of each body.
     pub(crate) world_acceleration: Vec<Motion>,
     pub(crate) world_inertia: Vec<BodyInertia>,
+    /// Derivatives: each body's own world inertia (`world_inertia` is summed over the subtree).
+    pub(crate) world_body: Vec<BodyInertia>,
     pub(crate) world_force: Vec<Force>,
     /// Derivatives: the two blocks of each body's inertia rate `Ẏ` (linear momentum and `D`,
     /// see `derivatives.rs`), summed over the subtree in the backward pass.
@@ -145,6 +147,10 @@ pub struct Data {
     pub(crate) deriv_dv: Vec<Motion>,
     pub(crate) deriv_da_dq: Vec<Motion>,
     pub(crate) deriv_da_dv: Vec<Motion>,
+    /// ABA derivatives: `[∂q̈/∂q | ∂q̈/∂v | M⁻¹]` row-major (nv × 3nv) while it is solved.
+    pub(crate) deriv_rows: Vec<f64>,
+    /// The row solve's terms of one row (capacity nv).
+    pub(crate) deriv_terms: Vec<(f64, usize)>,
     /// World motion-subspace columns `S` and their rates `v × S`, per velocity index.
     pub(crate) world_columns: Vec<Motion>,
     pub(crate) world_columns_dot: Vec<Motion>,
@@ -254,12 +260,15 @@ impl Data {
             world_velocity: vec![Motion::zero(); n],
             world_acceleration: vec![Motion::zero(); n],
             world_inertia: vec![BodyInertia::zero(); n],
+            world_body: vec![BodyInertia::zero(); n],
             world_force: vec![Force::zero(); n],
             deriv_momentum: vec![Vector3::zeros(); n],
             deriv_rate: vec![Matrix3::zeros(); n],
             deriv_dv: vec![Motion::zero(); nv],
             deriv_da_dq: vec![Motion::zero(); nv],
             deriv_da_dv: vec![Motion::zero(); nv],
+            deriv_rows: vec![0.0; 3 * nv * nv],
+            deriv_terms: Vec::with_capacity(nv),
             crba_forces: vec![0.0; 6 * nv],
             crba,
             crba_transform: vec![FramedTransform::identity(); n],

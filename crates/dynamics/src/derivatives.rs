@@ -42,7 +42,7 @@ use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::error::{Inputs, Result, check_inputs, check_output};
-use crate::factorization::{factor, inverse_from_factor, solve_in_place};
+use crate::factorization::{factor, solve_in_place, solve_rows};
 use crate::inertia::BodyInertia;
 use crate::rnea::check_forces;
 
@@ -131,7 +131,7 @@ fn rnea_derivatives_impl<'a>(
     let inputs = [("q", q), ("v", v), ("a", a)];
     check_inputs(&inputs)?;
     forward::<true>(model, data, q, v, Some(a), f_ext);
-    backward::<true>(model, data);
+    backward::<true, false>(model, data);
     for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
         *t += arm * ak;
     }
@@ -163,7 +163,7 @@ pub fn gravity_derivatives<'a>(
     let inputs = [("q", q)];
     check_inputs(&inputs)?;
     forward::<false>(model, data, q, &[], None, None);
-    backward::<false>(model, data);
+    backward::<false, false>(model, data);
     data.gravity_torque.copy_from(&data.tau);
     check_output("g", data.gravity_torque.as_slice(), 0, &inputs)?;
     check_output("∂g/∂q", data.dg_dq.as_slice(), model.nv(), &inputs)?;
@@ -192,7 +192,6 @@ pub fn aba_derivatives<'a>(
     v: &[f64],
     tau: &[f64],
 ) -> Result<AbaDerivatives<'a>> {
-    crate::aba(model, data, q, v, tau)?;
     aba_derivatives_impl(model, data, q, v, tau, None)
 }
 
@@ -213,12 +212,16 @@ pub fn aba_derivatives_with_external_forces<'a>(
     tau: &[f64],
     f_ext: &[Force],
 ) -> Result<AbaDerivatives<'a>> {
-    crate::aba_with_external_forces(model, data, q, v, tau, f_ext)?;
+    check_len("f_ext", f_ext.len(), model.njoints());
+    check_forces("f_ext", f_ext)?;
     aba_derivatives_impl(model, data, q, v, tau, Some(f_ext))
 }
 
-/// After a successful ABA into `data.ddq`: RNEA's derivatives at `(q, v, q̈)`, `M`'s factor,
-/// `M⁻¹` and the two solves.
+/// Forward dynamics and its derivatives without ABA: the world pass at `a = 0` gives `M`
+/// (with the composite inertias it needs anyway) and `nle`, the factor of `M` gives
+/// `q̈ = M⁻¹ (τ − nle)`, the pass's acceleration terms are then brought to `a = q̈` (they are
+/// linear in `a`: one 6-vector per joint), and the derivative sweep and one row-major solve give
+/// `M⁻¹ [−∂τ/∂q | −∂τ/∂v | 𝟙]`.
 fn aba_derivatives_impl<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -227,25 +230,48 @@ fn aba_derivatives_impl<'a>(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<AbaDerivatives<'a>> {
+    check_len("q", q.len(), model.nq());
+    check_len("v", v.len(), model.nv());
+    check_len("tau", tau.len(), model.nv());
     let inputs = [("q", q), ("v", v), ("tau", tau)];
-    let ddq = core::mem::take(&mut data.ddq);
-    forward::<true>(model, data, q, v, Some(ddq.as_slice()), f_ext);
-    data.ddq = ddq;
-    backward::<true>(model, data);
+    check_inputs(&inputs)?;
+    data.factored = false;
+    forward::<true>(model, data, q, v, None, f_ext);
+    mass_sweep(model, data);
     factor(model, data, &inputs)?;
-    inverse_from_factor(model, data);
-    let nv = model.nv();
-    // ∂q̈/∂x = −M⁻¹ ∂τ/∂x, one tree-sparse solve per column.
-    let (mut ddq_dq, mut ddq_dv) =
-        (core::mem::take(&mut data.ddq_dq), core::mem::take(&mut data.ddq_dv));
-    for (out, dtau) in [(&mut ddq_dq, &data.dtau_dq), (&mut ddq_dv, &data.dtau_dv)] {
-        out.copy_from(dtau);
-        out.neg_mut();
-        for column in out.as_mut_slice().chunks_exact_mut(nv.max(1)) {
-            solve_in_place(data, column);
-        }
+    for (d, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(data.nle.iter())) {
+        *d = t - n;
     }
-    (data.ddq_dq, data.ddq_dv) = (ddq_dq, ddq_dv);
+    let mut ddq = core::mem::take(&mut data.ddq);
+    solve_in_place(data, ddq.as_mut_slice());
+    data.ddq = ddq;
+    if let Err(e) = check_output("q̈", data.ddq.as_slice(), 0, &inputs) {
+        data.factored = false;
+        return Err(e);
+    }
+    acceleration_update(model, data);
+    let nv = model.nv();
+    let width = 3 * nv;
+    // The sweep writes −∂τ/∂q and −∂τ/∂v on the tree's pattern.
+    data.deriv_rows.fill(0.0);
+    backward::<true, true>(model, data);
+    let mut rows = core::mem::take(&mut data.deriv_rows);
+    for r in 0..nv {
+        rows[r * width + 2 * nv + r] = 1.0;
+    }
+    let mut terms = core::mem::take(&mut data.deriv_terms);
+    solve_rows(data, &mut terms, &mut rows, width, 2 * nv);
+    data.deriv_terms = terms;
+    let block = |offset: usize| {
+        nalgebra::DMatrixView::from_slice_with_strides(&rows[offset..], nv, nv, width, 1)
+    };
+    if nv > 0 {
+        data.ddq_dq.copy_from(&block(0));
+        data.ddq_dv.copy_from(&block(nv));
+        // M⁻¹ is symmetric: its rows are its columns.
+        data.mass_matrix_inverse.copy_from(&block(2 * nv).transpose());
+    }
+    data.deriv_rows = rows;
     let checked = check_output("∂q̈/∂q", data.ddq_dq.as_slice(), nv, &inputs)
         .and_then(|()| check_output("∂q̈/∂v", data.ddq_dv.as_slice(), nv, &inputs))
         .and_then(|()| check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), nv, &inputs));
@@ -373,6 +399,7 @@ fn forward<const VELOCITY: bool>(
         }
         data.world_force[i] = f;
         data.world_inertia[i] = inertia;
+        data.world_body[i] = inertia;
         data.world_velocity[i] = vel;
         data.world_acceleration[i] = acc;
         data.joint_in_world[i] = xw;
@@ -380,11 +407,87 @@ fn forward<const VELOCITY: bool>(
     }
 }
 
-/// The backward pass: torques, the pair terms of `∂τ/∂q` (into `dtau_dq`, or `dg_dq` without
-/// velocity), `∂τ/∂v` and `M`, and the subtree sums handed to the parents.
-#[inline(always)]
-fn backward<const VELOCITY: bool>(model: &Model, data: &mut Data) {
+/// The world pass's first sweep at `a = 0`: composite inertias `Ŷ_i` (in `world_inertia`,
+/// summed in place), `nle = Ŝᵀ F̂⁰` and `M_kj = (Ŷ_k Ŝ_k)·Ŝ_j` (both triangles, armature
+/// included). The subtree forces are summed in `bias`, so that `world_force` keeps each body's own.
+fn mass_sweep(model: &Model, data: &mut Data) {
     let joints = model.joints();
+    let nv = model.nv();
+    let Data {
+        dof_ancestors_start: start,
+        dof_ancestors: anc,
+        world_columns: cols,
+        world_inertia,
+        world_force,
+        bias,
+        nle,
+        mass_matrix,
+        ..
+    } = data;
+    bias.copy_from_slice(world_force);
+    let m_out = mass_matrix.as_mut_slice();
+    let armature = model.armature();
+    for i in (1..joints.len()).rev() {
+        let j = &joints[i];
+        let (iv, nvi) = (j.idx_v, j.nv());
+        let y = world_inertia[i];
+        let f = bias[i];
+        let above = &anc[start[iv]..start[iv + 1] - 1];
+        for row in iv..iv + nvi {
+            let sk = cols[row];
+            nle[row] = sk.dot(&f);
+            let ys = y.mul_motion(&sk);
+            for &c in above {
+                let m = cols[c].dot(&ys);
+                m_out[row + nv * c] = m;
+                m_out[c + nv * row] = m;
+            }
+            for c in iv..iv + nvi {
+                let m = cols[c].dot(&ys);
+                m_out[row + nv * c] = m;
+            }
+            m_out[row + nv * row] += armature[row];
+        }
+        let p = j.parent;
+        if p != 0 {
+            world_inertia[p].add_assign(&y);
+            bias[p] += f;
+        }
+    }
+}
+
+/// Brings the world pass from `a = 0` to `a = q̈` (`data.ddq`): the accelerations gain
+/// `Δ_i = Δ_λ + Σ Ŝ q̈` (in `velocity_product`, as scratch), each body's force `Î_i Δ_i`, and each
+/// column's `dA_j = â_λ × Ŝ_j + …` the term `Δ_λ × Ŝ_j`.
+fn acceleration_update(model: &Model, data: &mut Data) {
+    let joints = model.joints();
+    let delta = &mut data.velocity_product;
+    delta[0] = Motion::zero();
+    for i in 1..joints.len() {
+        let j = &joints[i];
+        let dp = delta[j.parent];
+        let mut d = dp;
+        for k in j.idx_v..j.idx_v + j.nv() {
+            let col = data.world_columns[k];
+            data.deriv_da_dq[k] += dp.cross(&col);
+            d += col * data.ddq[k];
+        }
+        delta[i] = d;
+        data.world_acceleration[i] += d;
+        data.world_force[i] += data.world_body[i].mul_motion(&d);
+    }
+}
+
+/// The backward pass: torques, the pair terms of `∂τ/∂q` (into `dtau_dq`, or `dg_dq` without
+/// velocity), `∂τ/∂v` and `M`, and the subtree sums handed to the parents. With `ROWS`,
+/// `−∂τ/∂q` and `−∂τ/∂v` go to the row-major `[· | · | ·]` buffer of the ABA derivatives
+/// instead (which must hold zeros off the tree's pattern), `M` is not written and the composite
+/// inertias are taken as [`mass_sweep`] left them.
+#[inline(always)]
+fn backward<const VELOCITY: bool, const ROWS: bool>(model: &Model, data: &mut Data) {
+    let joints = model.joints();
+    let nv = model.nv();
+    let width = 3 * nv;
     let Data {
         dof_ancestors_start: start,
         dof_ancestors: anc,
@@ -401,9 +504,22 @@ fn backward<const VELOCITY: bool>(model: &Model, data: &mut Data) {
         dtau_dv,
         dg_dq,
         mass_matrix,
+        deriv_rows,
         ..
     } = data;
-    let dq = if VELOCITY { dtau_dq } else { dg_dq };
+    let dq = if VELOCITY { dtau_dq.as_mut_slice() } else { dg_dq.as_mut_slice() };
+    let dv_out = dtau_dv.as_mut_slice();
+    let m_out = mass_matrix.as_mut_slice();
+    let rows = deriv_rows.as_mut_slice();
+    // Entry (row, c) of ∂τ/∂q and ∂τ/∂v.
+    macro_rules! put {
+        (q, $row:expr, $c:expr, $x:expr) => {
+            if ROWS { rows[$row * width + $c] = -$x } else { dq[$row + nv * $c] = $x }
+        };
+        (v, $row:expr, $c:expr, $x:expr) => {
+            if ROWS { rows[$row * width + nv + $c] = -$x } else { dv_out[$row + nv * $c] = $x }
+        };
+    }
     let armature = model.armature();
     for i in (1..joints.len()).rev() {
         let j = &joints[i];
@@ -423,19 +539,31 @@ fn backward<const VELOCITY: bool>(model: &Model, data: &mut Data) {
             } else {
                 Vector3::zeros()
             };
-            for c in above.iter().copied().chain(own.clone()) {
-                let mut d = da_dq[c].dot(&ys);
-                if VELOCITY {
-                    d += rate_s.dot(&dv[c].angular);
-                    dtau_dv[(row, c)] = da_dv[c].dot(&ys) + rate_s.dot(&cols[c].angular);
-                    let m = cols[c].dot(&ys);
-                    mass_matrix[(row, c)] = m;
-                    mass_matrix[(c, row)] = m;
-                }
-                dq[(row, c)] = d;
+            // Row `row`, column `c` for `c` an ancestor or in the same joint.
+            macro_rules! pair {
+                ($c:expr) => {{
+                    let c = $c;
+                    let mut d = da_dq[c].dot(&ys);
+                    if VELOCITY {
+                        d += rate_s.dot(&dv[c].angular);
+                        put!(v, row, c, da_dv[c].dot(&ys) + rate_s.dot(&cols[c].angular));
+                        if !ROWS {
+                            let m = cols[c].dot(&ys);
+                            m_out[row + nv * c] = m;
+                            m_out[c + nv * row] = m;
+                        }
+                    }
+                    put!(q, row, c, d);
+                }};
             }
-            if VELOCITY {
-                mass_matrix[(row, row)] += armature[row];
+            for &c in above {
+                pair!(c);
+            }
+            for c in own.clone() {
+                pair!(c);
+            }
+            if VELOCITY && !ROWS {
+                m_out[row + nv * row] += armature[row];
             }
         }
         if !above.is_empty() {
@@ -449,16 +577,19 @@ fn backward<const VELOCITY: bool>(model: &Model, data: &mut Data) {
                         y.mul_motion(&da_dv[c]) + inertia_rate_mul(&momentum, &rate, &sj.angular);
                 }
                 for &row in above {
-                    dq[(row, c)] = cols[row].dot(&df_dq);
+                    put!(q, row, c, cols[row].dot(&df_dq));
                     if VELOCITY {
-                        dtau_dv[(row, c)] = cols[row].dot(&df_dv);
+                        put!(v, row, c, cols[row].dot(&df_dv));
                     }
                 }
             }
         }
         let p = j.parent;
         if p != 0 {
-            world_inertia[p].add_assign(&y);
+            if !ROWS {
+                // (With ROWS, `mass_sweep` has summed the composite inertias already.)
+                world_inertia[p].add_assign(&y);
+            }
             world_force[p] += f;
             if VELOCITY {
                 deriv_momentum[p] += momentum;

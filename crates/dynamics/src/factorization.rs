@@ -156,6 +156,111 @@ pub fn inverse_mass_matrix<'a>(
     Ok(&data.mass_matrix_inverse)
 }
 
+/// Solves `M X = B` in place for a row-major `B` of nv rows and `width` columns (`x[r·width +
+/// c]`) with the packed factor of `data`, the columns from `identity` on (to `identity + nv`)
+/// holding the identity (so that they become `M⁻¹`).
+///
+/// Both triangular passes are written as *pulls*: row `a` gathers `Σ_k L_ka X_k` over the rows
+/// it depends on (its subtree from the leaves, its ancestors from the root) in registers, one
+/// block of columns at a time, and is stored once, so that the pass costs one load per
+/// multiply-add instead of a load and a store; it runs in `pulp`'s SIMD context. `L_ka` of a
+/// descendant `k` of `a` sits at place `depth(a)` of `k`'s ancestor list. From the leaves, the
+/// identity block of row `k` is non-zero only on `k`'s subtree (contiguous), and only that is
+/// carried.
+pub(crate) fn solve_rows(
+    data: &Data,
+    terms: &mut Vec<(f64, usize)>,
+    x: &mut [f64],
+    width: usize,
+    identity: usize,
+) {
+    pulp::Arch::new().dispatch(SolveRows { data, terms, x, width, identity });
+}
+
+struct SolveRows<'a> {
+    data: &'a Data,
+    /// The `(L_ka, offset of row k)` of the row being pulled (capacity nv).
+    terms: &'a mut Vec<(f64, usize)>,
+    x: &'a mut [f64],
+    width: usize,
+    identity: usize,
+}
+
+impl pulp::WithSimd for SolveRows<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let SolveRows { data, terms, x, width, identity } = self;
+        let (start, h, end) = (&data.dof_ancestors_start, &data.factor_rows, &data.dof_subtree_end);
+        let n = start.len() - 1;
+        // From the leaves: X_a −= Σ_{k in a's subtree, k ≠ a} L_ka X_k.
+        for a in (0..n).rev() {
+            let depth = start[a + 1] - 1 - start[a];
+            let (head, tail) = x.split_at_mut((a + 1) * width);
+            let row = &mut head[a * width..];
+            terms.clear();
+            terms.extend((a + 1..end[a]).map(|k| (h[start[k] + depth], (k - a - 1) * width)));
+            pull(row, tail, terms, 0, identity);
+            pull(row, tail, terms, identity + a + 1, identity + end[a]);
+        }
+        for k in 0..n {
+            let d = 1.0 / h[start[k + 1] - 1];
+            for v in &mut x[k * width..(k + 1) * width] {
+                *v *= d;
+            }
+        }
+        // From the root: X_k −= Σ_{a ancestor of k} L_ka X_a.
+        let anc = &data.dof_ancestors;
+        for k in 0..n {
+            let (head, tail) = x.split_at_mut(k * width);
+            terms.clear();
+            terms.extend((start[k]..start[k + 1] - 1).map(|p| (h[p], anc[p] * width)));
+            pull(&mut tail[..width], head, terms, 0, width);
+        }
+    }
+}
+
+/// `row[c0..c1] −= Σ l · rows[o + c0..o + c1]` over the `(l, o)` of `terms`, a block of
+/// columns at a time in registers: 32 (eight AVX2 registers, so that eight independent chains
+/// of subtractions hide their latency), then 8, then single columns.
+#[inline(always)]
+fn pull(row: &mut [f64], rows: &[f64], terms: &[(f64, usize)], c0: usize, c1: usize) {
+    let mut c = pull_blocks::<32>(row, rows, terms, c0, c1);
+    c = pull_blocks::<8>(row, rows, terms, c, c1);
+    for c in c..c1 {
+        let mut acc = row[c];
+        for &(l, o) in terms {
+            acc -= l * rows[o + c];
+        }
+        row[c] = acc;
+    }
+}
+
+/// [`pull`] on whole blocks of `B` columns from `c`; returns where the blocks end.
+#[inline(always)]
+fn pull_blocks<const B: usize>(
+    row: &mut [f64],
+    rows: &[f64],
+    terms: &[(f64, usize)],
+    mut c: usize,
+    c1: usize,
+) -> usize {
+    while c + B <= c1 {
+        let mut acc = [0.0; B];
+        acc.copy_from_slice(&row[c..c + B]);
+        for &(l, o) in terms {
+            let other = &rows[o + c..o + c + B];
+            for i in 0..B {
+                acc[i] -= l * other[i];
+            }
+        }
+        row[c..c + B].copy_from_slice(&acc);
+        c += B;
+    }
+    c
+}
+
 /// `M⁻¹` (both triangles) into `data.mass_matrix_inverse` from the factor in
 /// `data.factor_rows` (see [`inverse_mass_matrix`]).
 pub(crate) fn inverse_from_factor(model: &Model, data: &mut Data) {

@@ -157,7 +157,8 @@ fn aba_derivatives_are_the_finite_differences_of_aba() {
                 a.unwrap().as_slice().to_vec()
             };
             let ddq = call(&q, &v, &tau);
-            assert_eq!(data.ddq.as_slice(), ddq.as_slice(), "{}: q̈", model.name());
+            let e = linkwork_testkit::max_diff(data.ddq.as_slice(), &ddq) / (1.0 + ddq.max_abs());
+            assert!(e <= 1e-9, "{}: q̈ differs from ABA by {e}", model.name());
             let state = (q.as_slice(), v.as_slice(), tau.as_slice());
             let errors = [
                 relative(&dq, &numeric(&model, state, Wrt::Q, &mut call)),

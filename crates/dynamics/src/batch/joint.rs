@@ -5,7 +5,7 @@ use linkwork_description::{JointAxis, JointKind};
 use linkwork_geometry::trig::sin_cos_lanes;
 use linkwork_geometry::{Pose, Vector3};
 
-use super::lanes::{Lane, M6, V3, X3, add, lanes, mul, sub};
+use super::lanes::{Lane, M6, V3, X3, add, lanes, mul};
 use crate::joint::{Shape, Subspace};
 
 /// `X_parent_J(q)` per lane, for a joint whose coordinates are `q` (one lane each). Revolute,

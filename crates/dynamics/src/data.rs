@@ -267,7 +267,7 @@ impl Data {
             deriv_dv: vec![Motion::zero(); nv],
             deriv_da_dq: vec![Motion::zero(); nv],
             deriv_da_dv: vec![Motion::zero(); nv],
-            deriv_rows: vec![0.0; 3 * nv * nv],
+            deriv_rows: vec![0.0; nv * crate::derivatives::padded_width(nv)],
             deriv_terms: Vec::with_capacity(nv),
             crba_forces: vec![0.0; 6 * nv],
             crba,

@@ -251,7 +251,7 @@ fn aba_derivatives_impl<'a>(
     }
     acceleration_update(model, data);
     let nv = model.nv();
-    let width = 3 * nv;
+    let width = padded_width(nv);
     // The sweep writes −∂τ/∂q and −∂τ/∂v on the tree's pattern.
     data.deriv_rows.fill(0.0);
     backward::<true, true>(model, data);
@@ -260,7 +260,7 @@ fn aba_derivatives_impl<'a>(
         rows[r * width + 2 * nv + r] = 1.0;
     }
     let mut terms = core::mem::take(&mut data.deriv_terms);
-    solve_rows(data, &mut terms, &mut rows, width, 2 * nv);
+    solve_rows(data, &mut terms, &mut rows, width);
     data.deriv_terms = terms;
     let block = |offset: usize| {
         nalgebra::DMatrixView::from_slice_with_strides(&rows[offset..], nv, nv, width, 1)
@@ -269,7 +269,7 @@ fn aba_derivatives_impl<'a>(
         data.ddq_dq.copy_from(&block(0));
         data.ddq_dv.copy_from(&block(nv));
         // M⁻¹ is symmetric: its rows are its columns.
-        data.mass_matrix_inverse.copy_from(&block(2 * nv).transpose());
+        data.mass_matrix_inverse.tr_copy_from(&block(2 * nv));
     }
     data.deriv_rows = rows;
     let checked = check_output("∂q̈/∂q", data.ddq_dq.as_slice(), nv, &inputs)
@@ -284,6 +284,12 @@ fn aba_derivatives_impl<'a>(
         ddq_dv: &data.ddq_dv,
         ddq_dtau: &data.mass_matrix_inverse,
     })
+}
+
+/// The row length of the ABA derivatives' buffer `[∂q̈/∂q | ∂q̈/∂v | M⁻¹ | padding]`: 3nv rounded
+/// up to whole 32-column blocks of the row solve.
+pub(crate) fn padded_width(nv: usize) -> usize {
+    (3 * nv).next_multiple_of(32)
 }
 
 /// Every result of the RNEA derivative pass finite, else the first overflowed entry.
@@ -487,7 +493,7 @@ fn acceleration_update(model: &Model, data: &mut Data) {
 fn backward<const VELOCITY: bool, const ROWS: bool>(model: &Model, data: &mut Data) {
     let joints = model.joints();
     let nv = model.nv();
-    let width = 3 * nv;
+    let width = padded_width(nv);
     let Data {
         dof_ancestors_start: start,
         dof_ancestors: anc,

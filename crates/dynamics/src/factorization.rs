@@ -157,24 +157,16 @@ pub fn inverse_mass_matrix<'a>(
 }
 
 /// Solves `M X = B` in place for a row-major `B` of nv rows and `width` columns (`x[r·width +
-/// c]`) with the packed factor of `data`, the columns from `identity` on (to `identity + nv`)
-/// holding the identity (so that they become `M⁻¹`).
+/// c]`) with the packed factor of `data` (the ABA derivatives solve `[−∂τ/∂q | −∂τ/∂v | 𝟙 |
+/// zero padding]`, so that `width` is a multiple of the 32-column blocks of [`pull`]).
 ///
 /// Both triangular passes are written as *pulls*: row `a` gathers `Σ_k L_ka X_k` over the rows
 /// it depends on (its subtree from the leaves, its ancestors from the root) in registers, one
 /// block of columns at a time, and is stored once, so that the pass costs one load per
 /// multiply-add instead of a load and a store; it runs in `pulp`'s SIMD context. `L_ka` of a
-/// descendant `k` of `a` sits at place `depth(a)` of `k`'s ancestor list. From the leaves, the
-/// identity block of row `k` is non-zero only on `k`'s subtree (contiguous), and only that is
-/// carried.
-pub(crate) fn solve_rows(
-    data: &Data,
-    terms: &mut Vec<(f64, usize)>,
-    x: &mut [f64],
-    width: usize,
-    identity: usize,
-) {
-    pulp::Arch::new().dispatch(SolveRows { data, terms, x, width, identity });
+/// descendant `k` of `a` sits at place `depth(a)` of `k`'s ancestor list.
+pub(crate) fn solve_rows(data: &Data, terms: &mut Vec<(f64, usize)>, x: &mut [f64], width: usize) {
+    pulp::Arch::new().dispatch(SolveRows { data, terms, x, width });
 }
 
 struct SolveRows<'a> {
@@ -183,7 +175,6 @@ struct SolveRows<'a> {
     terms: &'a mut Vec<(f64, usize)>,
     x: &'a mut [f64],
     width: usize,
-    identity: usize,
 }
 
 impl pulp::WithSimd for SolveRows<'_> {
@@ -191,7 +182,7 @@ impl pulp::WithSimd for SolveRows<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let SolveRows { data, terms, x, width, identity } = self;
+        let SolveRows { data, terms, x, width } = self;
         let (start, h, end) = (&data.dof_ancestors_start, &data.factor_rows, &data.dof_subtree_end);
         let n = start.len() - 1;
         // From the leaves: X_a −= Σ_{k in a's subtree, k ≠ a} L_ka X_k.
@@ -201,8 +192,10 @@ impl pulp::WithSimd for SolveRows<'_> {
             let row = &mut head[a * width..];
             terms.clear();
             terms.extend((a + 1..end[a]).map(|k| (h[start[k] + depth], (k - a - 1) * width)));
-            pull(row, tail, terms, 0, identity);
-            pull(row, tail, terms, identity + a + 1, identity + end[a]);
+            // One range of whole 32-column blocks (the caller pads the width): carrying the
+            // identity block's zeros costs less than the short, latency-bound tails that the
+            // ranges of its non-zeros leave.
+            pull(row, tail, terms, 0, width);
         }
         for k in 0..n {
             let d = 1.0 / h[start[k + 1] - 1];

@@ -44,8 +44,38 @@ fn dynamics_algorithms_allocate_nothing() {
                 centroidal_momentum(model, &mut data, &q, &v).unwrap();
                 kinetic_energy(model, &mut data, &q, &v).unwrap();
                 potential_energy(model, &mut data, &q).unwrap();
+                rnea_derivatives(model, &mut data, &q, &v, &a).unwrap();
+                rnea_derivatives_with_external_forces(model, &mut data, &q, &v, &a, &f_ext)
+                    .unwrap();
+                gravity_derivatives(model, &mut data, &q).unwrap();
+                aba_derivatives(model, &mut data, &q, &v, &a).unwrap();
+                aba_derivatives_with_external_forces(model, &mut data, &q, &v, &a, &f_ext).unwrap();
             }
         });
         assert_eq!(count, 0, "{}", model.name());
+    }
+}
+
+/// The batched kernels allocate nothing after `BatchData::new` (batches of a whole chunk, a
+/// short rest and both).
+#[test]
+fn batched_algorithms_allocate_nothing() {
+    use linkwork_dynamics::batch::*;
+    let model = robots::load("biped", &UrdfOptions::floating()).unwrap().model;
+    let mut rng = Rng::seed_from_u64(2);
+    for batch in [3, 8, 13] {
+        let states: Vec<Vec<f64>> =
+            (0..batch).map(|_| model.random_configuration(&mut rng)).collect();
+        let q = to_lanes(&states);
+        let v = vec![0.3; model.nv() * batch];
+        let a = vec![-0.2; model.nv() * batch];
+        let mut data = BatchData::new(&model, batch);
+        let count = allocations_during(|| {
+            rnea_batch(&model, &mut data, &q, &v, &a).unwrap();
+            aba_batch(&model, &mut data, &q, &v, &a).unwrap();
+            crba_batch(&model, &mut data, &q).unwrap();
+            forward_kinematics_batch(&model, &mut data, &q).unwrap();
+        });
+        assert_eq!(count, 0, "B = {batch}");
     }
 }

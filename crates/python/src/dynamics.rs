@@ -13,7 +13,7 @@ use crate::arrays::{mat_out, matrix, rows_out, stack_out, vec_out};
 use crate::errors::{OrRaise, dimension};
 use crate::model::{PyData, PyModel};
 
-fn external_forces(model: &PyModel, f_ext: &Bound<'_, PyAny>) -> PyResult<Vec<Force>> {
+pub(crate) fn external_forces(model: &PyModel, f_ext: &Bound<'_, PyAny>) -> PyResult<Vec<Force>> {
     let n = model.model.njoints();
     let f = matrix(f_ext, "f_ext", Some((6, &|| "[fx, fy, fz, tx, ty, tz] per joint".to_owned())))?;
     if f.rows != n {
@@ -128,7 +128,7 @@ pub(crate) fn forward_dynamics<'py>(
     Ok(vec_out(py, ddq.as_slice()))
 }
 
-fn square<'py>(
+pub(crate) fn square<'py>(
     py: Python<'py>,
     m: &linkwork::geometry::nalgebra::DMatrix<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {

@@ -6,6 +6,7 @@
 
 mod arrays;
 mod control;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod kinematics;
@@ -65,6 +66,9 @@ fn _linkwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dynamics::rnea_batch, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::aba_batch, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::crba_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::compute_rnea_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::compute_aba_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::compute_generalized_gravity_derivatives, m)?)?;
 
     m.add_class::<trajectory::PyTrajectory>()?;
 

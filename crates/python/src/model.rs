@@ -547,6 +547,36 @@ impl PyData {
         crate::arrays::mat_out(py, m.nrows(), m.ncols(), m.as_slice())
     }
 
+    /// `∂τ/∂q` of the last `compute_rnea_derivatives` (nv × nv, tangent space).
+    #[getter]
+    fn dtau_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        square_out(py, &self.dynamics.dtau_dq)
+    }
+
+    /// `∂τ/∂v` of the last `compute_rnea_derivatives` (nv × nv).
+    #[getter]
+    fn dtau_dv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        square_out(py, &self.dynamics.dtau_dv)
+    }
+
+    /// `∂q̈/∂q` of the last `compute_aba_derivatives` (nv × nv, tangent space).
+    #[getter]
+    fn ddq_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        square_out(py, &self.dynamics.ddq_dq)
+    }
+
+    /// `∂q̈/∂v` of the last `compute_aba_derivatives` (nv × nv).
+    #[getter]
+    fn ddq_dv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        square_out(py, &self.dynamics.ddq_dv)
+    }
+
+    /// `∂g/∂q` of the last `compute_generalized_gravity_derivatives` (nv × nv, tangent space).
+    #[getter]
+    fn dg_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        square_out(py, &self.dynamics.dg_dq)
+    }
+
     /// Centre of mass of the last `center_of_mass` (m, world frame, len 3).
     #[getter]
     fn com<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -581,4 +611,12 @@ impl PyData {
         let values = poses.iter().flat_map(crate::arrays::pose_rows).collect();
         crate::arrays::stack_out(py, (poses.len(), 4, 4), values)
     }
+}
+
+/// A matrix of the dynamics `Data` as a NumPy array.
+fn square_out<'py>(
+    py: Python<'py>,
+    m: &linkwork::geometry::nalgebra::DMatrix<f64>,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    crate::arrays::mat_out(py, m.nrows(), m.ncols(), m.as_slice())
 }

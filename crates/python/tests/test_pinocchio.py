@@ -1,7 +1,7 @@
 """Agreement with Pinocchio (the `pin` wheel) in the same process, to 1e-9: forward kinematics,
 frame placements, Jacobians in the three references, RNEA (with external forces), CRBA, ABA,
-M⁻¹, gravity, non-linear effects, Coriolis, centre of mass, energies and centroidal momentum,
-on vendor URDFs (example-robot-data) and the built-in robots' files, fixed and free-flyer roots."""
+M⁻¹, gravity, non-linear effects, Coriolis, centre of mass, energies, centroidal momentum and
+the derivatives of RNEA, ABA and gravity, on vendor URDFs (example-robot-data) and the built-in robots' files, fixed and free-flyer roots."""
 
 import numpy as np
 import pinocchio as pin
@@ -161,6 +161,44 @@ def test_external_forces(name, compared):
         compared.close(lw.rnea(ours, d, q, v, a, f), pin.rnea(theirs, pd, q, v, a, fext), f"{name} rnea f_ext")
         compared.close(lw.aba(ours, d, q, v, tau, f), pin.aba(theirs, pd, q, v, tau, fext), f"{name} aba f_ext")
     assert compared.entries > 0
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_derivatives(name, compared):
+    """computeRNEADerivatives, computeABADerivatives (with and without external wrenches) and
+    computeGeneralizedGravityDerivatives, every entry, relative to each matrix's largest."""
+    ours, theirs = load(name)
+    d, pd = ours.data(), theirs.createData()
+    rng = np.random.default_rng(4)
+    for q, v, a, tau in states(ours, 4):
+        f = rng.uniform(-20.0, 20.0, (ours.njoints, 6))
+        fext = pin.StdVec_Force()
+        for row in f:
+            fext.append(pin.Force(row[:3], row[3:]))
+
+        def close(got, want, what):
+            # Compared relative to the matrix's largest entry (at least 1), NaN-aware.
+            compared.close(got, want, f"{name} {what}")
+
+        for extra, pextra, tag in [((), (), ""), ((f,), (fext,), " f_ext")]:
+            got = lw.compute_rnea_derivatives(ours, d, q, v, a, *extra)
+            want = pin.computeRNEADerivatives(theirs, pd, q, v, a, *pextra)
+            close(got[0], want[0], "dtau_dq" + tag)
+            close(got[1], want[1], "dtau_dv" + tag)
+            close(got[2], symmetric(pd.M), "dtau_da" + tag)
+            close(d.dtau_dq, want[0], "data.dtau_dq" + tag)
+            got = lw.compute_aba_derivatives(ours, d, q, v, tau, *extra)
+            want = pin.computeABADerivatives(theirs, pd, q, v, tau, *pextra)
+            close(got[0], want[0], "ddq_dq" + tag)
+            close(got[1], want[1], "ddq_dv" + tag)
+            close(got[2], symmetric(want[2]), "ddq_dtau" + tag)
+            close(d.ddq_dv, want[1], "data.ddq_dv" + tag)
+        close(
+            lw.compute_generalized_gravity_derivatives(ours, d, q),
+            pin.computeGeneralizedGravityDerivatives(theirs, pd, q),
+            "dg_dq",
+        )
+    assert compared.entries > 100
 
 
 def test_pinocchio_placements_are_accepted_as_targets():

@@ -33,6 +33,9 @@ computeKineticEnergy = compute_kinetic_energy  # noqa: F405
 computePotentialEnergy = compute_potential_energy  # noqa: F405
 computeCentroidalMap = compute_centroidal_map  # noqa: F405
 computeCentroidalMomentum = compute_centroidal_momentum  # noqa: F405
+computeRNEADerivatives = compute_rnea_derivatives  # noqa: F405
+computeABADerivatives = compute_aba_derivatives  # noqa: F405
+computeGeneralizedGravityDerivatives = compute_generalized_gravity_derivatives  # noqa: F405
 
 __all__ = [name for name in dir(_linkwork) if not name.startswith("_")] + [
     "forwardKinematics",
@@ -53,4 +56,7 @@ __all__ = [name for name in dir(_linkwork) if not name.startswith("_")] + [
     "computePotentialEnergy",
     "computeCentroidalMap",
     "computeCentroidalMomentum",
+    "computeRNEADerivatives",
+    "computeABADerivatives",
+    "computeGeneralizedGravityDerivatives",
 ]

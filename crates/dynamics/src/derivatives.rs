@@ -42,7 +42,7 @@ use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::error::{Inputs, Result, check_inputs, check_output};
-use crate::factorization::{factor, solve_in_place, solve_rows};
+use crate::factorization::{accelerations, solve_rows};
 use crate::inertia::BodyInertia;
 use crate::rnea::check_forces;
 
@@ -238,17 +238,7 @@ fn aba_derivatives_impl<'a>(
     data.factored = false;
     forward::<true>(model, data, q, v, None, f_ext);
     mass_sweep(model, data);
-    factor(model, data, &inputs)?;
-    for (d, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(data.nle.iter())) {
-        *d = t - n;
-    }
-    let mut ddq = core::mem::take(&mut data.ddq);
-    solve_in_place(data, ddq.as_mut_slice());
-    data.ddq = ddq;
-    if let Err(e) = check_output("q̈", data.ddq.as_slice(), 0, &inputs) {
-        data.factored = false;
-        return Err(e);
-    }
+    accelerations(model, data, tau, &inputs)?;
     acceleration_update(model, data);
     let nv = model.nv();
     let width = padded_width(nv);

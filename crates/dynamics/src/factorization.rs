@@ -106,19 +106,31 @@ pub fn forward_dynamics<'a>(
     check_inputs(&inputs)?;
     nonlinear_effects_unchecked(model, data, q, v);
     crba_unchecked(model, data, q);
-    factor(model, data, &inputs)?;
+    accelerations(model, data, tau, &inputs)?;
+    Ok(&data.ddq)
+}
+
+/// `q̈ = M⁻¹ (τ − nle)` into `data.ddq` from `data.mass_matrix` and `data.nle`: factorises `M`
+/// and solves, checking the result.
+pub(crate) fn accelerations(
+    model: &Model,
+    data: &mut Data,
+    tau: &[f64],
+    inputs: Inputs<'_>,
+) -> Result<()> {
+    factor(model, data, inputs)?;
     for (d, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(data.nle.iter())) {
         *d = t - n;
     }
     let mut ddq = core::mem::take(&mut data.ddq);
     solve_in_place(data, ddq.as_mut_slice());
     data.ddq = ddq;
-    if let Err(e) = check_output("q̈", data.ddq.as_slice(), 0, &inputs) {
+    if let Err(e) = check_output("q̈", data.ddq.as_slice(), 0, inputs) {
         // An overflowed M can factor with finite pivots; its factor is not kept.
         data.factored = false;
         return Err(e);
     }
-    Ok(&data.ddq)
+    Ok(())
 }
 
 /// `M(q)⁻¹` (nv × nv, symmetric, both triangles) into `data.mass_matrix_inverse`, by CRBA and

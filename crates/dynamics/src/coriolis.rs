@@ -39,6 +39,7 @@ fn body_coriolis(inertia: &BodyInertia, v: &Motion) -> Matrix6<f64> {
 /// World placements, world inertias (in `data.composite`, not yet summed), world velocities
 /// (in `data.world_velocity`) and world columns `S`, `Ṡ = v × S` of every velocity index.
 fn world_quantities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
+    data.kinematics_pass = None;
     forward_pass(model, data, q, Some(v), None);
     world_from_local(model, data);
     for (i, j) in model.joints().iter().enumerate().skip(1) {

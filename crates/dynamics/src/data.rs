@@ -98,6 +98,25 @@ pub struct Data {
     /// `∂g/∂q` (nv × nv, tangent space), after
     /// [`gravity_derivatives`](crate::gravity_derivatives).
     pub dg_dq: DMatrix<f64>,
+    /// `∂ċ/∂q` (3 × nv, world axes, tangent space), after
+    /// [`center_of_mass_velocity_derivatives`](crate::center_of_mass_velocity_derivatives).
+    pub dvcom_dq: Matrix3xX<f64>,
+    /// `∂h_G/∂q` (6 × nv, linear rows first, about the centre of mass), after
+    /// [`centroidal_dynamics_derivatives`](crate::centroidal_dynamics_derivatives).
+    pub dh_dq: Matrix6xX<f64>,
+    /// `∂ḣ_G/∂q` (6 × nv), after
+    /// [`centroidal_dynamics_derivatives`](crate::centroidal_dynamics_derivatives).
+    pub dhdot_dq: Matrix6xX<f64>,
+    /// `∂ḣ_G/∂v` (6 × nv), after
+    /// [`centroidal_dynamics_derivatives`](crate::centroidal_dynamics_derivatives).
+    pub dhdot_dv: Matrix6xX<f64>,
+    /// `∂ḣ_G/∂a = A_G` (6 × nv), after
+    /// [`centroidal_dynamics_derivatives`](crate::centroidal_dynamics_derivatives).
+    pub dhdot_da: Matrix6xX<f64>,
+    /// The rate of the centroidal momentum `ḣ_G` (N, N·m; world axes, about the centre of mass,
+    /// without gravity), after
+    /// [`centroidal_dynamics_derivatives`](crate::centroidal_dynamics_derivatives).
+    pub centroidal_momentum_rate: Force,
     /// Kinetic energy (J), after [`kinetic_energy`](crate::kinetic_energy).
     pub kinetic_energy: f64,
     /// Potential energy in the model's gravity field (J), after
@@ -147,6 +166,11 @@ pub struct Data {
     pub(crate) deriv_dv: Vec<Motion>,
     pub(crate) deriv_da_dq: Vec<Motion>,
     pub(crate) deriv_da_dv: Vec<Motion>,
+    /// Whether the world pass above is the one of
+    /// [`forward_kinematics_derivatives`](crate::forward_kinematics_derivatives) (with the input
+    /// entry of largest magnitude, for overflow errors), and its joint placements.
+    pub(crate) kinematics_pass: Option<(&'static str, usize, f64)>,
+    pub(crate) kinematics_placements: Vec<Pose>,
     /// ABA derivatives: `[∂q̈/∂q | ∂q̈/∂v | M⁻¹]` row-major (nv × 3nv) while it is solved.
     pub(crate) deriv_rows: Vec<f64>,
     /// The row solve's terms of one row (capacity nv).
@@ -243,6 +267,12 @@ impl Data {
             ddq_dq: DMatrix::zeros(nv, nv),
             ddq_dv: DMatrix::zeros(nv, nv),
             dg_dq: DMatrix::zeros(nv, nv),
+            dvcom_dq: Matrix3xX::zeros(nv),
+            dh_dq: Matrix6xX::zeros(nv),
+            dhdot_dq: Matrix6xX::zeros(nv),
+            dhdot_dv: Matrix6xX::zeros(nv),
+            dhdot_da: Matrix6xX::zeros(nv),
+            centroidal_momentum_rate: Force::zero(),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
             subspace: model.joints().iter().map(|j| Subspace::of(&j.kind)).collect(),
@@ -267,6 +297,8 @@ impl Data {
             deriv_dv: vec![Motion::zero(); nv],
             deriv_da_dq: vec![Motion::zero(); nv],
             deriv_da_dv: vec![Motion::zero(); nv],
+            kinematics_pass: None,
+            kinematics_placements: vec![Pose::identity(); n],
             deriv_rows: vec![0.0; nv * crate::derivatives::padded_width(nv)],
             deriv_terms: Vec::with_capacity(nv),
             crba_forces: vec![0.0; 6 * nv],

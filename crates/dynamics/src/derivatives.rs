@@ -294,7 +294,11 @@ fn check_results(model: &Model, data: &Data, inputs: Inputs<'_>) -> Result<()> {
 /// `Ẏ w` for the two blocks `(h_l, D)` of `Ẏ` and the angular part `w_a` of `w`:
 /// `[−2 h_l × w_a; D w_a]`.
 #[inline(always)]
-fn inertia_rate_mul(momentum: &Vector3<f64>, d: &Matrix3<f64>, w_a: &Vector3<f64>) -> Force {
+pub(crate) fn inertia_rate_mul(
+    momentum: &Vector3<f64>,
+    d: &Matrix3<f64>,
+    w_a: &Vector3<f64>,
+) -> Force {
     Force { linear: -2.0 * momentum.cross(w_a), angular: d * w_a }
 }
 
@@ -334,7 +338,7 @@ fn inertia_rate_block(inertia: &BodyInertia, v: &Motion, momentum: &Force) -> Ma
 /// with gravity, body inertias and forces, and the per-column terms `dV`, `dA`, `dA/dv`.
 /// `VELOCITY = false`: `v = 0` (gravity's derivative; `v` is not read).
 #[inline(always)]
-fn forward<const VELOCITY: bool>(
+pub(crate) fn forward<const VELOCITY: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -343,6 +347,7 @@ fn forward<const VELOCITY: bool>(
     f_ext: Option<&[Force]>,
 ) {
     let joints = model.joints();
+    data.kinematics_pass = None;
     data.joint_in_world[0] = Pose::identity();
     data.world_velocity[0] = Motion::zero();
     data.world_acceleration[0] = Motion::new(-model.gravity(), Vector3::zeros());

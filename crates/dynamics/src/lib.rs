@@ -16,6 +16,7 @@ mod factorization;
 mod friction;
 mod inertia;
 mod joint;
+mod kinematics_derivatives;
 pub mod lagrange;
 mod reframe;
 mod regressor;
@@ -36,6 +37,10 @@ pub use derivatives::{
 pub use error::{Error, Result, ensure_finite};
 pub use factorization::{forward_dynamics, inverse_mass_matrix, solve_mass_matrix};
 pub use friction::joint_friction;
+pub use kinematics_derivatives::{
+    CentroidalDerivatives, FrameDerivatives, center_of_mass_velocity_derivatives,
+    centroidal_dynamics_derivatives, forward_kinematics_derivatives, frame_derivatives,
+};
 pub use regressor::{
     PARAMETERS_PER_BODY, dynamic_parameters, joint_torque_regressor, model_parameters,
 };

@@ -8,6 +8,7 @@ use linkwork_dynamics::*;
 use linkwork_geometry::Force;
 use linkwork_geometry::random::Rng;
 use linkwork_geometry::testing::{CountingAllocator, allocations_during};
+use linkwork_kinematics::Reference;
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
@@ -25,6 +26,7 @@ fn dynamics_algorithms_allocate_nothing() {
         let a = vec![-0.2; model.nv()];
         let f_ext = vec![Force::zero(); model.njoints()];
         let mut b = vec![1.0; model.nv()];
+        let mut frame = FrameDerivatives::new(model);
         let count = allocations_during(|| {
             for _ in 0..10 {
                 rnea(model, &mut data, &q, &v, &a).unwrap();
@@ -50,6 +52,20 @@ fn dynamics_algorithms_allocate_nothing() {
                 gravity_derivatives(model, &mut data, &q).unwrap();
                 aba_derivatives(model, &mut data, &q, &v, &a).unwrap();
                 aba_derivatives_with_external_forces(model, &mut data, &q, &v, &a, &f_ext).unwrap();
+                forward_kinematics_derivatives(model, &mut data, &q, &v, &a).unwrap();
+                for reference in [Reference::Local, Reference::World, Reference::LocalWorldAligned]
+                {
+                    frame_derivatives(
+                        model,
+                        &data,
+                        model.frames().len() - 1,
+                        reference,
+                        &mut frame,
+                    )
+                    .unwrap();
+                }
+                center_of_mass_velocity_derivatives(model, &mut data, &q, &v).unwrap();
+                centroidal_dynamics_derivatives(model, &mut data, &q, &v, &a).unwrap();
             }
         });
         assert_eq!(count, 0, "{}", model.name());

@@ -1,6 +1,5 @@
 //! The notes' closed forms of lecture 8 against the recursive algorithms: the Lagrangian two-link
 //! arm (`robots/two_link.urdf`) and the Newton–Euler two-DoF rods.
-#![allow(missing_docs, clippy::unwrap_used)]
 
 use linkwork_description::urdf::UrdfOptions;
 use linkwork_description::{ModelBuilder, RootJoint, robots};

@@ -1,7 +1,6 @@
 //! Caller bugs assert with a message that names the vector and both lengths; a free-flyer
 //! quaternion that is not unit is normalised (as by forward kinematics); a massless joint makes
 //! `forward_dynamics` and `inverse_mass_matrix` fail with a typed error naming it.
-#![allow(missing_docs, clippy::unwrap_used)]
 
 use linkwork_description::urdf::UrdfOptions;
 use linkwork_description::{ModelBuilder, RootJoint, robots};
@@ -181,9 +180,54 @@ fn dynamics_with_huge_or_non_finite_inputs_is_a_typed_error_never_nan() {
                 centroidal_momentum(model, d, q, v).map(|x| x.to_vector6().as_slice().to_vec()),
             ),
             ("friction", joint_friction(model, v, 0.0, &mut friction).map(|()| friction.clone())),
+            (
+                "rnea_derivatives",
+                rnea_derivatives(model, d, q, v, a)
+                    .map(|x| [x.dtau_dq.as_slice(), x.dtau_dv.as_slice()].concat()),
+            ),
+            (
+                "aba_derivatives",
+                aba_derivatives(model, d, q, v, a)
+                    .map(|x| [x.ddq_dq.as_slice(), x.ddq_dv.as_slice()].concat()),
+            ),
+            (
+                "gravity_derivatives",
+                gravity_derivatives(model, d, q).map(|x| x.as_slice().to_vec()),
+            ),
+            ("frame_derivatives", frame_derivatives_of(model, d, q, v, a)),
+            (
+                "com_velocity_derivatives",
+                center_of_mass_velocity_derivatives(model, d, q, v).map(|x| x.as_slice().to_vec()),
+            ),
+            (
+                "centroidal_derivatives",
+                centroidal_dynamics_derivatives(model, d, q, v, a).map(|x| {
+                    [x.dh_dq.as_slice(), x.dhdot_dq.as_slice(), x.dhdot_dv.as_slice()].concat()
+                }),
+            ),
         ]
     }
-    const COUNT: usize = 20;
+    /// The pass and the last frame's derivatives in the three references, flattened.
+    fn frame_derivatives_of(
+        model: &linkwork_description::Model,
+        d: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Outcome {
+        use linkwork_kinematics::Reference;
+        forward_kinematics_derivatives(model, d, q, v, a)?;
+        let mut out = FrameDerivatives::new(model);
+        let mut all = Vec::new();
+        for reference in [Reference::Local, Reference::World, Reference::LocalWorldAligned] {
+            frame_derivatives(model, d, model.frames().len() - 1, reference, &mut out)?;
+            for m in [&out.dv_dq, &out.dv_dv, &out.da_dq, &out.da_dv] {
+                all.extend_from_slice(m.as_slice());
+            }
+        }
+        Ok(all)
+    }
+    const COUNT: usize = 26;
     // Solving with a Data that holds no factor is refused, not a division by zero.
     let model = puma();
     let e = solve_mass_matrix(&model, &Data::new(&model), &mut [1.0; 6]).unwrap_err();
@@ -235,8 +279,8 @@ fn dynamics_with_huge_or_non_finite_inputs_is_a_typed_error_never_nan() {
             // Each algorithm that reads the field refuses it (q: all but friction).
             let readers = match field {
                 "q" => COUNT - 2,
-                "v" => 12,
-                _ => 7,
+                "v" => 17,
+                _ => 11,
             };
             assert_eq!(refused, readers, "{name} {field}");
         }
@@ -331,4 +375,30 @@ fn the_mass_matrix_check_is_skipped_only_where_it_cannot_overflow() {
     let mut data = Data::new(&far);
     let e = crba(&far, &mut data, &[0.1, 0.2, 0.3]).unwrap_err();
     assert!(matches!(e, Error::Overflow { ref output, .. } if output.starts_with("M[")), "{e}");
+}
+
+/// `frame_derivatives` refuses a frame out of range and a `Data` whose pass another algorithm
+/// overwrote (or that never had one), naming what is wrong.
+#[test]
+fn frame_derivatives_refuse_a_bad_frame_and_a_stale_pass() {
+    use linkwork_dynamics::{
+        Error, FrameDerivatives, forward_kinematics_derivatives, frame_derivatives, rnea,
+    };
+    use linkwork_kinematics::Reference;
+    let model = puma();
+    let mut data = Data::new(&model);
+    let mut out = FrameDerivatives::new(&model);
+    let z = vec![0.1; model.nv()];
+    let last = model.frames().len() - 1;
+    let stale = |e: Error| matches!(&e, Error::Invalid { reason } if reason.contains("forward_kinematics_derivatives"));
+    assert!(stale(frame_derivatives(&model, &data, last, Reference::Local, &mut out).unwrap_err()));
+    forward_kinematics_derivatives(&model, &mut data, &z, &z, &z).unwrap();
+    frame_derivatives(&model, &data, last, Reference::Local, &mut out).unwrap();
+    assert!(out.dv_dv.iter().any(|x| *x != 0.0), "positive control: the Jacobian is written");
+    let e = frame_derivatives(&model, &data, last + 1, Reference::Local, &mut out).unwrap_err();
+    assert!(e.to_string().contains(&format!("frame {}", last + 1)), "{e}");
+    rnea(&model, &mut data, &z, &z, &z).unwrap();
+    frame_derivatives(&model, &data, last, Reference::World, &mut out).unwrap();
+    linkwork_dynamics::rnea_derivatives(&model, &mut data, &z, &z, &z).unwrap();
+    assert!(stale(frame_derivatives(&model, &data, last, Reference::World, &mut out).unwrap_err()));
 }

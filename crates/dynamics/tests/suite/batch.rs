@@ -2,11 +2,8 @@
 //! CRBA and forward kinematics on seeded random models (every joint kind) and on the vendor
 //! robots of the benchmarks (UR5, Panda, Talos with a free flyer), for batch sizes around the
 //! chunk widths; the rayon front ends; and the errors.
-#![allow(missing_docs, clippy::unwrap_used)]
 
-mod common;
-
-use common::{random_models, random_state, structured_models};
+use crate::common::{random_models, random_state, structured_models};
 use linkwork_description::Model;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 use linkwork_dynamics::batch::{

@@ -1,10 +1,7 @@
 //! Cross-checks of the algorithms against each other and against dense oracles on seeded random
 //! models (chains and trees, fixed and floating base, revolute and prismatic joints).
-#![allow(missing_docs, clippy::unwrap_used)]
 
-mod common;
-
-use common::{
+use crate::common::{
     body_jacobians, dvec, mass_matrix_oracle, random_models, random_state, structured_models,
 };
 use linkwork_description::{Model, RandomModel};

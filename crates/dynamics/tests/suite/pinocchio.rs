@@ -3,7 +3,6 @@
 //! reference of `../shared/reference/pinocchio/` and the fixture of `cargo xtask oracle dynamics`
 //! (example-robot-data's UR5, Panda arm and Panda with fingers, Talos fixed and floating; the
 //! PUMA 560, floating biped, two-link and planar 3R of `robots/`; armature on one Panda).
-#![allow(missing_docs, clippy::unwrap_used)]
 
 use linkwork_description::Model;
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
@@ -260,6 +259,84 @@ fn derivatives_agree_with_pinocchio() {
         println!("{name}: {worst:?}");
         assert_eq!(worst.len(), 11, "{name}: every quantity compared");
         assert!(worst.iter().all(|w| w.1 <= 1e-9), "{name}: worst relative differences {worst:?}");
+    }
+    assert!(compared >= 20, "{compared} samples");
+}
+
+/// The worst relative difference (to the reference's largest entry, at least 1; NaN counts as
+/// infinite) per quantity over a robot's samples.
+#[derive(Default)]
+struct Worst(Vec<(String, f64)>);
+
+impl Worst {
+    fn record(&mut self, what: &str, got: nalgebra::DMatrixView<'_, f64>, want: &Value) {
+        let want = matrix(want);
+        assert_eq!(got.shape(), want.shape(), "{what}");
+        let d = (got - &want).max_abs() / want.max_abs().max(1.0);
+        let d = if d.is_nan() { f64::INFINITY } else { d };
+        match self.0.iter_mut().find(|w| w.0 == what) {
+            Some(w) => w.1 = w.1.max(d),
+            None => self.0.push((what.to_string(), d)),
+        }
+    }
+}
+
+/// Pinocchio's `computeForwardKinematicsDerivatives` with `getFrameVelocityDerivatives` and
+/// `getFrameAccelerationDerivatives` in LOCAL, WORLD and LOCAL_WORLD_ALIGNED (the fixture's
+/// frame of each robot), `getCenterOfMassVelocityDerivatives` and
+/// `computeCentroidalDynamicsDerivatives`, to 1e-9 relative, on every fixture robot.
+#[test]
+fn kinematics_and_centroidal_derivatives_agree_with_pinocchio() {
+    use linkwork_dynamics::{
+        FrameDerivatives, center_of_mass_velocity_derivatives, centroidal_dynamics_derivatives,
+        forward_kinematics_derivatives, frame_derivatives,
+    };
+    use linkwork_kinematics::Reference;
+    let reference = fixture("dynamics", "pinocchio_derivatives.json");
+    let mut compared = 0;
+    for entry in array(&reference["models"], 10) {
+        let name = entry["name"].as_str().unwrap();
+        let model = load(entry);
+        let frame = model.frame_index(entry["frame"].as_str().unwrap()).unwrap();
+        let mut data = Data::new(&model);
+        let mut out = FrameDerivatives::new(&model);
+        let mut worst = Worst::default();
+        for s in array(&entry["samples"], 2) {
+            let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
+            forward_kinematics_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            for (key, reference) in [
+                ("local", Reference::Local),
+                ("world", Reference::World),
+                ("local_world_aligned", Reference::LocalWorldAligned),
+            ] {
+                frame_derivatives(&model, &data, frame, reference, &mut out).unwrap();
+                let want = &s["frame"][key];
+                for (what, got) in [
+                    ("dv_dq", &out.dv_dq),
+                    ("dv_dv", &out.dv_dv),
+                    ("da_dq", &out.da_dq),
+                    ("da_dv", &out.da_dv),
+                    ("da_da", &out.da_da),
+                ] {
+                    worst.record(&format!("{key} {what}"), got.as_view(), &want[what]);
+                }
+            }
+            let d = center_of_mass_velocity_derivatives(&model, &mut data, &q, &v).unwrap();
+            worst.record("dvcom_dq", d.as_view(), &s["dvcom_dq"]);
+            let d = centroidal_dynamics_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            worst.record("dh_dq", d.dh_dq.as_view(), &s["dh_dq"]);
+            worst.record("dhdot_dq", d.dhdot_dq.as_view(), &s["dhdot_dq"]);
+            worst.record("dhdot_dv", d.dhdot_dv.as_view(), &s["dhdot_dv"]);
+            worst.record("dhdot_da", d.dhdot_da.as_view(), &s["dhdot_da"]);
+            compared += 1;
+        }
+        println!("{name}: {:?}", worst.0);
+        assert_eq!(worst.0.len(), 20, "{name}: every quantity compared");
+        assert!(
+            worst.0.iter().all(|w| w.1 <= 1e-9),
+            "{name}: worst relative differences {:?}",
+            worst.0
+        );
     }
     assert!(compared >= 20, "{compared} samples");
 }

@@ -69,6 +69,11 @@ fn _linkwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(derivatives::compute_rnea_derivatives, m)?)?;
     m.add_function(wrap_pyfunction!(derivatives::compute_aba_derivatives, m)?)?;
     m.add_function(wrap_pyfunction!(derivatives::compute_generalized_gravity_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::compute_forward_kinematics_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::get_frame_velocity_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::get_frame_acceleration_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::center_of_mass_velocity_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(derivatives::compute_centroidal_dynamics_derivatives, m)?)?;
 
     m.add_class::<trajectory::PyTrajectory>()?;
 

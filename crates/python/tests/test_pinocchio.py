@@ -201,6 +201,38 @@ def test_derivatives(name, compared):
     assert compared.entries > 100
 
 
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_kinematics_and_centroidal_derivatives(name, compared):
+    """computeForwardKinematicsDerivatives with getFrameVelocityDerivatives and
+    getFrameAccelerationDerivatives of the last frame in the three references,
+    getCenterOfMassVelocityDerivatives and computeCentroidalDynamicsDerivatives."""
+    ours, theirs = load(name)
+    d, pd = ours.data(), theirs.createData()
+    frame = theirs.frames[theirs.nframes - 1].name
+    pframe = theirs.getFrameId(frame)
+    for q, v, a, _ in states(ours, 3):
+        lw.computeForwardKinematicsDerivatives(ours, d, q, v, a)
+        pin.computeForwardKinematicsDerivatives(theirs, pd, q, v, a)
+        for ref, pref in [("local", pin.LOCAL), (lw.ReferenceFrame.WORLD, pin.WORLD),
+                          ("local_world_aligned", pin.LOCAL_WORLD_ALIGNED)]:
+            got = lw.get_frame_velocity_derivatives(ours, d, frame, ref)
+            want = pin.getFrameVelocityDerivatives(theirs, pd, pframe, pref)
+            for k, what in enumerate(["dv_dq", "dv_dv"]):
+                compared.close(got[k], want[k], f"{name} {ref} {what}")
+            got = lw.getFrameAccelerationDerivatives(ours, d, frame, ref)
+            want = pin.getFrameAccelerationDerivatives(theirs, pd, pframe, pref)
+            for k, what in enumerate(["v_dq", "a_dq", "a_dv", "a_da"]):
+                compared.close(got[k], want[k], f"{name} {ref} {what}")
+        pin.centerOfMass(theirs, pd, q, v)
+        compared.close(lw.center_of_mass_velocity_derivatives(ours, d, q, v),
+                       pin.getCenterOfMassVelocityDerivatives(theirs, pd), f"{name} dvcom_dq")
+        got = lw.computeCentroidalDynamicsDerivatives(ours, d, q, v, a)
+        want = pin.computeCentroidalDynamicsDerivatives(theirs, pd, q, v, a)
+        for k, what in enumerate(["dh_dq", "dhdot_dq", "dhdot_dv", "dhdot_da"]):
+            compared.close(got[k], want[k], f"{name} {what}")
+    assert compared.entries > 100
+
+
 def test_pinocchio_placements_are_accepted_as_targets():
     ours, theirs = load("ur5")
     d, pd = ours.data(), theirs.createData()

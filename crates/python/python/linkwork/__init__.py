@@ -36,6 +36,10 @@ computeCentroidalMomentum = compute_centroidal_momentum  # noqa: F405
 computeRNEADerivatives = compute_rnea_derivatives  # noqa: F405
 computeABADerivatives = compute_aba_derivatives  # noqa: F405
 computeGeneralizedGravityDerivatives = compute_generalized_gravity_derivatives  # noqa: F405
+computeForwardKinematicsDerivatives = compute_forward_kinematics_derivatives  # noqa: F405
+getFrameVelocityDerivatives = get_frame_velocity_derivatives  # noqa: F405
+getFrameAccelerationDerivatives = get_frame_acceleration_derivatives  # noqa: F405
+computeCentroidalDynamicsDerivatives = compute_centroidal_dynamics_derivatives  # noqa: F405
 
 __all__ = [name for name in dir(_linkwork) if not name.startswith("_")] + [
     "forwardKinematics",
@@ -59,4 +63,8 @@ __all__ = [name for name in dir(_linkwork) if not name.startswith("_")] + [
     "computeRNEADerivatives",
     "computeABADerivatives",
     "computeGeneralizedGravityDerivatives",
+    "computeForwardKinematicsDerivatives",
+    "getFrameVelocityDerivatives",
+    "getFrameAccelerationDerivatives",
+    "computeCentroidalDynamicsDerivatives",
 ]

@@ -277,6 +277,22 @@ def compute_aba_derivatives(
     """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ = M⁻¹), nv × nv each; ∂q̈/∂q w.r.t. the tangent space."""
 def compute_generalized_gravity_derivatives(model: Model, data: Data, q: ArrayLike) -> Matrix:
     """∂g/∂q (nv × nv, tangent space)."""
+def compute_forward_kinematics_derivatives(model: Model, data: Data, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> None:
+    """The pass read by get_frame_velocity_derivatives and get_frame_acceleration_derivatives."""
+def get_frame_velocity_derivatives(
+    model: Model, data: Data, frame: FrameRef, reference: Reference
+) -> Tuple[Matrix, Matrix]:
+    """(∂v/∂q, ∂v/∂v), 6 × nv each, of the frame's spatial velocity in `reference`."""
+def get_frame_acceleration_derivatives(
+    model: Model, data: Data, frame: FrameRef, reference: Reference
+) -> Tuple[Matrix, Matrix, Matrix, Matrix]:
+    """(∂v/∂q, ∂a/∂q, ∂a/∂v, ∂a/∂a), 6 × nv each, of the frame's spatial acceleration."""
+def center_of_mass_velocity_derivatives(model: Model, data: Data, q: ArrayLike, v: ArrayLike) -> Matrix:
+    """∂ċ/∂q (3 × nv, world axes, tangent space)."""
+def compute_centroidal_dynamics_derivatives(
+    model: Model, data: Data, q: ArrayLike, v: ArrayLike, a: ArrayLike
+) -> Tuple[Matrix, Matrix, Matrix, Matrix]:
+    """(∂h_G/∂q, ∂ḣ_G/∂q, ∂ḣ_G/∂v, ∂ḣ_G/∂a = A_G), 6 × nv each, about the centre of mass."""
 def nonlinear_effects(model: Model, data: Data, q: ArrayLike, v: ArrayLike) -> Vector: ...
 def compute_generalized_gravity(model: Model, data: Data, q: ArrayLike) -> Vector: ...
 def compute_coriolis_matrix(model: Model, data: Data, q: ArrayLike, v: ArrayLike) -> Matrix: ...

@@ -9,10 +9,11 @@
 //! vector per state.
 //!
 //! # How
-//! The states are taken in chunks of 8 (a last chunk of at most 4 in a chunk of 4), and every
-//! quantity of the scalar recursions becomes one `f64` per state of the chunk; the model's
-//! structure (joint kinds, placements, inertias) is the same for all states, so the recursions
-//! run once per chunk with each operation applied to 8 lanes. The kernels are compiled for the
+//! The states are taken in chunks of 8 (a last chunk of at most 4 in a chunk of 4; ABA, whose
+//! lane state is twice RNEA's, always in chunks of 4), and every quantity of the scalar
+//! recursions becomes one `f64` per state of the chunk; the model's structure (joint kinds,
+//! placements, inertias) is the same for all states, so the recursions run once per chunk with
+//! each operation applied to all its lanes. The kernels are compiled for the
 //! machine's SIMD at run time by `pulp`'s dispatch (AVX2 with FMA or AVX-512 on x86-64, NEON on
 //! aarch64, SSE2 otherwise): one binary runs everywhere. The results equal the scalar
 //! algorithms' ([`rnea`](crate::rnea), [`aba`](crate::aba), [`crba`](crate::crba),
@@ -417,14 +418,19 @@ fn run_chunks(
     let mut out = Outputs { batch: *batch, nv: model.nv(), tau, ddq, mass_matrix, joint_in_world };
     let mut failure = None;
     let mut start = range.start;
+    // ABA's lane state (articulated inertias, bias forces, the per-joint solves) is twice
+    // RNEA's: at 8 lanes it spills out of registers and L1 in the backward sweep, and two
+    // chunks of 4 are faster per state (Panda, B = 8: 0.31 vs 0.39 × the scalar ABA).
+    let narrow_only = matches!(algorithm, Algorithm::Aba);
     while start < range.end {
         let left = range.end - start;
         let chunk = Chunk { inputs, stride, start, base: range.start };
-        let (used, f) = if left > NARROW {
+        let (used, f) = if left > NARROW && !narrow_only {
             let used = left.min(WIDE);
             (used, chunk.run(model, consts, wide, algorithm, used, &mut out))
         } else {
-            (left, chunk.run(model, consts, narrow, algorithm, left, &mut out))
+            let used = left.min(NARROW);
+            (used, chunk.run(model, consts, narrow, algorithm, used, &mut out))
         };
         failure = failure.or(f);
         start += used;

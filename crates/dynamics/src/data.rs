@@ -9,6 +9,14 @@ use crate::inertia::BodyInertia;
 use crate::joint::Subspace;
 use crate::reframe::{FramedModel, FramedTransform, frame_model};
 
+/// Which derivative buffers [`Data::size_derivatives`] sizes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Derivatives {
+    Rnea,
+    Gravity,
+    Aba,
+}
+
 /// Marks "no parent degree of freedom" in [`Data::dof_parent`].
 pub(crate) const NO_DOF: usize = usize::MAX;
 
@@ -85,11 +93,13 @@ pub struct Data {
     /// of mass), after [`centroidal_momentum`](crate::centroidal_momentum).
     pub centroidal_momentum: Force,
     /// `∂τ/∂q` (nv × nv, with respect to the tangent space: column `j` is the change per unit of
-    /// `δ_j` in `q ⊕ δ`), after [`rnea_derivatives`](crate::rnea_derivatives) and
-    /// [`aba_derivatives`](crate::aba_derivatives) (there at `a = q̈`).
+    /// `δ_j` in `q ⊕ δ`), after [`rnea_derivatives`](crate::rnea_derivatives). Like the other
+    /// derivative matrices here it is empty (0 × 0) until the first call that writes it sizes it
+    /// (together they are some 11·nv² numbers, which a large model's `Data` need not hold
+    /// unless derivatives are asked for); entries off the tree's pattern are written once, so
+    /// treat it as read-only.
     pub dtau_dq: DMatrix<f64>,
-    /// `∂τ/∂v` (nv × nv), after [`rnea_derivatives`](crate::rnea_derivatives) and
-    /// [`aba_derivatives`](crate::aba_derivatives).
+    /// `∂τ/∂v` (nv × nv), after [`rnea_derivatives`](crate::rnea_derivatives).
     pub dtau_dv: DMatrix<f64>,
     /// `∂q̈/∂q` (nv × nv, tangent space), after [`aba_derivatives`](crate::aba_derivatives).
     pub ddq_dq: DMatrix<f64>,
@@ -262,11 +272,11 @@ impl Data {
             torque_regressor: DMatrix::zeros(0, 0),
             centroidal_matrix: Matrix6xX::zeros(nv),
             centroidal_momentum: Force::zero(),
-            dtau_dq: DMatrix::zeros(nv, nv),
-            dtau_dv: DMatrix::zeros(nv, nv),
-            ddq_dq: DMatrix::zeros(nv, nv),
-            ddq_dv: DMatrix::zeros(nv, nv),
-            dg_dq: DMatrix::zeros(nv, nv),
+            dtau_dq: DMatrix::zeros(0, 0),
+            dtau_dv: DMatrix::zeros(0, 0),
+            ddq_dq: DMatrix::zeros(0, 0),
+            ddq_dv: DMatrix::zeros(0, 0),
+            dg_dq: DMatrix::zeros(0, 0),
             dvcom_dq: Matrix3xX::zeros(nv),
             dh_dq: Matrix6xX::zeros(nv),
             dhdot_dq: Matrix6xX::zeros(nv),
@@ -299,7 +309,7 @@ impl Data {
             deriv_da_dv: vec![Motion::zero(); nv],
             kinematics_pass: None,
             kinematics_placements: vec![Pose::identity(); n],
-            deriv_rows: vec![0.0; nv * crate::derivatives::padded_width(nv)],
+            deriv_rows: Vec::new(),
             deriv_terms: Vec::with_capacity(nv),
             crba_forces: vec![0.0; 6 * nv],
             crba,
@@ -333,6 +343,32 @@ fn small_model(model: &Model, body: &[BodyInertia]) -> bool {
 }
 
 impl Data {
+    /// Sizes the derivative buffers an algorithm is about to write, on its first call (see
+    /// [`dtau_dq`](Self::dtau_dq)): `∂τ/∂q` and `∂τ/∂v` (`rnea`), `∂g/∂q` (`gravity`), or
+    /// `∂q̈/∂q`, `∂q̈/∂v` and the row buffer of their solve (`aba`).
+    pub(crate) fn size_derivatives(&mut self, nv: usize, which: Derivatives) {
+        fn square(m: &mut DMatrix<f64>, nv: usize) {
+            if m.shape() != (nv, nv) {
+                *m = DMatrix::zeros(nv, nv);
+            }
+        }
+        match which {
+            Derivatives::Rnea => {
+                square(&mut self.dtau_dq, nv);
+                square(&mut self.dtau_dv, nv);
+            }
+            Derivatives::Gravity => square(&mut self.dg_dq, nv),
+            Derivatives::Aba => {
+                square(&mut self.ddq_dq, nv);
+                square(&mut self.ddq_dv, nv);
+                let len = nv * crate::derivatives::padded_width(nv);
+                if self.deriv_rows.len() != len {
+                    self.deriv_rows = vec![0.0; len];
+                }
+            }
+        }
+    }
+
     /// The joint-space mass matrix `M(q)` (nv × nv, kg·m² / kg, symmetric with both triangles
     /// filled), after [`crba`](crate::crba) (also run by
     /// [`forward_dynamics`](crate::forward_dynamics) and

@@ -40,7 +40,7 @@ use linkwork_geometry::{Force, Matrix3, Motion, Pose, Vector3, check_len};
 use linkwork_kinematics::joint::transform;
 use nalgebra::DMatrix;
 
-use crate::data::Data;
+use crate::data::{Data, Derivatives};
 use crate::error::{Inputs, Result, check_inputs, check_output};
 use crate::factorization::{accelerations, solve_rows};
 use crate::inertia::BodyInertia;
@@ -130,6 +130,7 @@ fn rnea_derivatives_impl<'a>(
     check_len("a", a.len(), model.nv());
     let inputs = [("q", q), ("v", v), ("a", a)];
     check_inputs(&inputs)?;
+    data.size_derivatives(model.nv(), Derivatives::Rnea);
     forward::<true>(model, data, q, v, Some(a), f_ext);
     pulp::Arch::new().dispatch(Backward::<true, false> { model, data });
     for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
@@ -162,6 +163,7 @@ pub fn gravity_derivatives<'a>(
     check_len("q", q.len(), model.nq());
     let inputs = [("q", q)];
     check_inputs(&inputs)?;
+    data.size_derivatives(model.nv(), Derivatives::Gravity);
     forward::<false>(model, data, q, &[], None, None);
     pulp::Arch::new().dispatch(Backward::<false, false> { model, data });
     data.gravity_torque.copy_from(&data.tau);
@@ -173,9 +175,9 @@ pub fn gravity_derivatives<'a>(
 /// The partial derivatives of forward dynamics [`aba`](crate::aba): `∂q̈/∂q` into
 /// `data.ddq_dq`, `∂q̈/∂v` into `data.ddq_dv` and `∂q̈/∂τ = M⁻¹` into
 /// `data.mass_matrix_inverse`, at `q` (len nq), `v` and `tau` (len nv, N·m or N). `∂q̈/∂q` is
-/// with respect to the tangent space. Also leaves `q̈` in `data.ddq`, and in `data.dtau_dq`,
-/// `data.dtau_dv` and the mass matrix the derivatives of RNEA at `(q, v, q̈)`, of which these
-/// are `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂v`. The model's armature is included.
+/// with respect to the tangent space. Also leaves `q̈` in `data.ddq` and `M` in the mass
+/// matrix; the results are `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂v` of RNEA's derivatives at `(q, v, q̈)`
+/// (which are not kept: they are solved in place). The model's armature is included.
 ///
 /// # Errors
 /// As [`aba`](crate::aba): [`Error::Singular`](crate::Error::Singular) naming the joint where
@@ -236,6 +238,7 @@ fn aba_derivatives_impl<'a>(
     let inputs = [("q", q), ("v", v), ("tau", tau)];
     check_inputs(&inputs)?;
     data.factored = false;
+    data.size_derivatives(model.nv(), Derivatives::Aba);
     forward::<true>(model, data, q, v, None, f_ext);
     mass_sweep(model, data);
     accelerations(model, data, tau, &inputs)?;

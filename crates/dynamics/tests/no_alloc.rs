@@ -27,6 +27,14 @@ fn dynamics_algorithms_allocate_nothing() {
         let f_ext = vec![Force::zero(); model.njoints()];
         let mut b = vec![1.0; model.nv()];
         let mut frame = FrameDerivatives::new(model);
+        // The derivative matrices are sized by their first call: that one allocates (a
+        // positive control of the counter), the rest must not.
+        let first = allocations_during(|| {
+            rnea_derivatives(model, &mut data, &q, &v, &a).unwrap();
+            gravity_derivatives(model, &mut data, &q).unwrap();
+            aba_derivatives(model, &mut data, &q, &v, &a).unwrap();
+        });
+        assert!(first >= 6, "{}: the first derivative calls allocated {first} times", model.name());
         let count = allocations_during(|| {
             for _ in 0..10 {
                 rnea(model, &mut data, &q, &v, &a).unwrap();

@@ -9,8 +9,10 @@
 //              -march=native Eigen disagree on memory layout; it uses Pinocchio's headers only.
 //   STATES.txt `nq nv count`, then per state four lines: q, v, a, tau.
 //
-// The derivatives are computeRNEADerivatives, computeABADerivatives and
-// computeGeneralizedGravityDerivatives.
+// The derivatives are computeRNEADerivatives, computeABADerivatives,
+// computeGeneralizedGravityDerivatives, computeForwardKinematicsDerivatives with
+// getFrameAccelerationDerivatives (a frame on the last joint, LOCAL) and
+// computeCentroidalDynamicsDerivatives.
 //
 // For CRBA and ABA, Pinocchio offers a LOCAL (default) and a WORLD convention; both are timed
 // and the faster is the reference. CRBA fills the upper triangle only (linkwork fills both).
@@ -22,6 +24,8 @@
 #include <vector>
 
 #include "pinocchio/algorithm/aba-derivatives.hpp"
+#include "pinocchio/algorithm/centroidal-derivatives.hpp"
+#include "pinocchio/algorithm/kinematics-derivatives.hpp"
 #include "pinocchio/algorithm/aba.hpp"
 #include "pinocchio/algorithm/crba.hpp"
 #include "pinocchio/algorithm/kinematics.hpp"
@@ -152,6 +156,30 @@ int run(int argc, char **argv) {
                 pinocchio::computeGeneralizedGravityDerivatives(model, data, s.q, dg_dq);
               },
               [&] { return dg_dq(0, model.nv - 1); }));
+  // The kinematics derivatives of a frame on the last joint (LOCAL), and the centroidal ones.
+  pinocchio::FrameIndex frame = 0;
+  for (pinocchio::FrameIndex f = 0; f < model.frames.size(); ++f) {
+    if (model.frames[f].parentJoint == (pinocchio::JointIndex)(model.njoints - 1)) {
+      frame = f;
+      break;
+    }
+  }
+  using Matrix6x = pinocchio::Data::Matrix6x;
+  Matrix6x v_dq = Matrix6x::Zero(6, model.nv), a_dq = v_dq, a_dv = v_dq, a_da = v_dq;
+  report("frame_derivatives",
+         time([&](const State &s) {
+                pinocchio::computeForwardKinematicsDerivatives(model, data, s.q, s.v, s.a);
+                pinocchio::getFrameAccelerationDerivatives(model, data, frame, pinocchio::LOCAL,
+                                                           v_dq, a_dq, a_dv, a_da);
+              },
+              [&] { return a_dq(0, 0); }));
+  Matrix6x dh_dq = v_dq, dhdot_dq = v_dq, dhdot_dv = v_dq, dhdot_da = v_dq;
+  report("centroidal_derivatives",
+         time([&](const State &s) {
+                pinocchio::computeCentroidalDynamicsDerivatives(model, data, s.q, s.v, s.a, dh_dq,
+                                                               dhdot_dq, dhdot_dv, dhdot_da);
+              },
+              [&] { return dhdot_dq(0, 0); }));
   return 0;
 }
 

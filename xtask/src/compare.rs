@@ -116,7 +116,7 @@ impl Suite {
             timer: Timer::Pinocchio { links_parsers: false },
             package: "linkwork-dynamics",
             bench: "dynamics",
-            filter: "^dynamics/(rnea|nle|gravity|crba|aba|minv|fk|rnea_derivatives|aba_derivatives|gravity_derivatives|batch/(rnea|aba|crba|fk)/(ur5|panda7|talos_ff))/",
+            filter: "^dynamics/(rnea|nle|gravity|crba|aba|minv|fk|rnea_derivatives|aba_derivatives|gravity_derivatives|frame_derivatives|centroidal_derivatives|batch/(rnea|aba|crba|fk)/(ur5|panda7|talos_ff))/",
             runs,
         })
     }

@@ -15,6 +15,8 @@
 //! | `minv/R` | [`inverse_mass_matrix`] (both triangles) | `computeMinverse` (upper triangle) |
 //! | `fk/R` | `linkwork_kinematics::forward_kinematics` | `forwardKinematics` |
 //! | `rnea_derivatives/R` | [`rnea_derivatives`] (`∂τ/∂q`, `∂τ/∂v`, `M`) | `computeRNEADerivatives` |
+//! | `frame_derivatives/R` | [`forward_kinematics_derivatives`] and [`frame_derivatives`] (LOCAL, a frame on the last joint) | `computeForwardKinematicsDerivatives` + `getFrameAccelerationDerivatives` |
+//! | `centroidal_derivatives/R` | [`centroidal_dynamics_derivatives`] | `computeCentroidalDynamicsDerivatives` |
 //! | `aba_derivatives/R` | [`aba_derivatives`] (`∂q̈/∂q`, `∂q̈/∂v`, `M⁻¹`) | `computeABADerivatives` |
 //! | `gravity_derivatives/R` | [`gravity_derivatives`] | `computeGeneralizedGravityDerivatives` |
 //! | `batch/<call>/R/B` | `rnea_batch`, `aba_batch`, `crba_batch`, `forward_kinematics_batch` on `B` states (per call; divide by `B` for the time per state) | — |
@@ -28,10 +30,12 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linkwork_description::urdf::{UrdfOptions, read_urdf_file};
 use linkwork_description::{Model, RandomModel};
 use linkwork_dynamics::{
-    Data, aba, aba_derivatives, crba, gravity, gravity_derivatives, inverse_mass_matrix,
-    nonlinear_effects, rnea, rnea_derivatives,
+    Data, FrameDerivatives, aba, aba_derivatives, centroidal_dynamics_derivatives, crba,
+    forward_kinematics_derivatives, frame_derivatives, gravity, gravity_derivatives,
+    inverse_mass_matrix, nonlinear_effects, rnea, rnea_derivatives,
 };
 use linkwork_geometry::random::Rng;
+use linkwork_kinematics::Reference;
 
 /// One state: q, v, a, tau.
 type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
@@ -160,6 +164,24 @@ fn dynamics(c: &mut Criterion) {
             b.iter(|| {
                 let (q, _, _, _) = s.next();
                 black_box(gravity_derivatives(&model, &mut data, q).unwrap());
+            })
+        });
+        // A frame on the last joint, as the Pinocchio timer takes.
+        let last = model.njoints() - 1;
+        let frame = model.frames().iter().position(|f| f.parent_joint == last).unwrap();
+        let mut out = FrameDerivatives::new(&model);
+        g.bench_function(format!("frame_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, a, _) = s.next();
+                forward_kinematics_derivatives(&model, &mut data, q, v, a).unwrap();
+                frame_derivatives(&model, &data, frame, Reference::Local, &mut out).unwrap();
+                black_box(&out);
+            })
+        });
+        g.bench_function(format!("centroidal_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, v, a, _) = s.next();
+                black_box(centroidal_dynamics_derivatives(&model, &mut data, q, v, a).unwrap());
             })
         });
     }

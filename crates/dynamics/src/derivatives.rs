@@ -131,7 +131,7 @@ fn rnea_derivatives_impl<'a>(
     let inputs = [("q", q), ("v", v), ("a", a)];
     check_inputs(&inputs)?;
     data.size_derivatives(model.nv(), Derivatives::Rnea);
-    forward::<true>(model, data, q, v, Some(a), f_ext);
+    forward::<true, true>(model, data, q, v, Some(a), f_ext);
     pulp::Arch::new().dispatch(Backward::<true, false> { model, data });
     for (t, (arm, ak)) in data.tau.iter_mut().zip(model.armature().iter().zip(a)) {
         *t += arm * ak;
@@ -164,7 +164,7 @@ pub fn gravity_derivatives<'a>(
     let inputs = [("q", q)];
     check_inputs(&inputs)?;
     data.size_derivatives(model.nv(), Derivatives::Gravity);
-    forward::<false>(model, data, q, &[], None, None);
+    forward::<false, true>(model, data, q, &[], None, None);
     pulp::Arch::new().dispatch(Backward::<false, false> { model, data });
     data.gravity_torque.copy_from(&data.tau);
     check_output("g", data.gravity_torque.as_slice(), 0, &inputs)?;
@@ -239,7 +239,7 @@ fn aba_derivatives_impl<'a>(
     check_inputs(&inputs)?;
     data.factored = false;
     data.size_derivatives(model.nv(), Derivatives::Aba);
-    forward::<true>(model, data, q, v, None, f_ext);
+    forward::<true, true>(model, data, q, v, None, f_ext);
     mass_sweep(model, data);
     accelerations(model, data, tau, &inputs)?;
     acceleration_update(model, data);
@@ -359,9 +359,10 @@ fn inertia_rate_block(inertia: &BodyInertia, v: &Motion, momentum: &Force) -> Ma
 
 /// The forward pass in world coordinates: placements, columns `Ŝ`, velocities, accelerations
 /// with gravity, body inertias and forces, and the per-column terms `dV`, `dA`, `dA/dv`.
-/// `VELOCITY = false`: `v = 0` (gravity's derivative; `v` is not read).
+/// `VELOCITY = false`: `v = 0` (gravity's derivative; `v` is not read). `BODIES = false`: the
+/// kinematics only (no inertias, forces or inertia rates).
 #[inline(always)]
-pub(crate) fn forward<const VELOCITY: bool>(
+pub(crate) fn forward<const VELOCITY: bool, const BODIES: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -410,6 +411,13 @@ pub(crate) fn forward<const VELOCITY: bool>(
                 data.deriv_da_dq[iv + k] = ap.cross(&col);
             }
         }
+        data.world_velocity[i] = vel;
+        data.world_acceleration[i] = acc;
+        data.joint_in_world[i] = xw;
+        data.joint_in_parent[i] = x;
+        if !BODIES {
+            continue;
+        }
         let inertia = data.body[i].expressed_in_parent(&xw);
         let mut f = inertia.mul_motion(&acc);
         if VELOCITY {
@@ -424,10 +432,6 @@ pub(crate) fn forward<const VELOCITY: bool>(
         data.world_force[i] = f;
         data.world_inertia[i] = inertia;
         data.world_body[i] = inertia;
-        data.world_velocity[i] = vel;
-        data.world_acceleration[i] = acc;
-        data.joint_in_world[i] = xw;
-        data.joint_in_parent[i] = x;
     }
 }
 

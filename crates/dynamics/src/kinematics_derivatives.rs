@@ -89,7 +89,7 @@ pub fn forward_kinematics_derivatives(
     check_len("a", a.len(), model.nv());
     let inputs = [("q", q), ("v", v), ("a", a)];
     check_inputs(&inputs)?;
-    forward::<true>(model, data, q, v, Some(a), None);
+    forward::<true, false>(model, data, q, v, Some(a), None);
     check_motions("v̂", &data.world_velocity, &inputs)?;
     check_motions("â", &data.world_acceleration, &inputs)?;
     check_motions("dA", &data.deriv_da_dq, &inputs)?;
@@ -140,7 +140,7 @@ pub fn frame_derivatives(
         check_len("frame derivative columns", m.ncols(), nv);
     }
     for m in [&mut out.dv_dq, &mut out.dv_dv, &mut out.da_dq, &mut out.da_dv, &mut out.da_da] {
-        m.fill(0.0);
+        m.as_mut_slice().fill(0.0);
     }
     let f = model.frame(frame);
     let i = f.parent_joint;
@@ -189,11 +189,11 @@ pub fn frame_derivatives(
                 }
             }
         };
-        out.dv_dq.set_column(c, &cols[0].to_vector6());
-        out.dv_dv.set_column(c, &cols[1].to_vector6());
-        out.da_dq.set_column(c, &cols[2].to_vector6());
-        out.da_dv.set_column(c, &cols[3].to_vector6());
-        out.da_da.set_column(c, &cols[1].to_vector6());
+        put(&mut out.dv_dq, c, &cols[0]);
+        put(&mut out.dv_dv, c, &cols[1]);
+        put(&mut out.da_dq, c, &cols[2]);
+        put(&mut out.da_dv, c, &cols[3]);
+        put(&mut out.da_da, c, &cols[1]);
     }
     let named = [
         ("∂v/∂q", &out.dv_dq),
@@ -202,6 +202,9 @@ pub fn frame_derivatives(
         ("∂v/∂v", &out.dv_dv),
     ];
     for (what, m) in named {
+        if linkwork_geometry::all_finite(m.as_slice()) {
+            continue;
+        }
         if let Some(k) = m.iter().position(|x| !x.is_finite()) {
             let (name, index, value) = input;
             return Err(Error::Overflow {
@@ -236,14 +239,15 @@ pub fn center_of_mass_velocity_derivatives<'a>(
     check_len("v", v.len(), model.nv());
     let inputs = [("q", q), ("v", v)];
     check_inputs(&inputs)?;
-    forward::<true>(model, data, q, v, None, None);
+    forward::<true, true>(model, data, q, v, None, None);
     let totals = subtree_sums(model, data);
     let inv_mass = if totals.mass > 0.0 { totals.mass.recip() } else { 0.0 };
     for c in 0..model.nv() {
         let k = data.dof_joint[c];
         let (s, h) = (data.world_columns[c], data.bias[k]);
         let d = s.cross_force(&h) + data.world_inertia[k].mul_motion(&data.deriv_dv[c]);
-        data.dvcom_dq.set_column(c, &(d.linear * inv_mass));
+        let col = d.linear * inv_mass;
+        data.dvcom_dq.as_mut_slice()[3 * c..3 * c + 3].copy_from_slice(col.as_slice());
     }
     data.com = totals.moment * inv_mass;
     data.com_velocity = totals.momentum.linear * inv_mass;
@@ -278,7 +282,7 @@ pub fn centroidal_dynamics_derivatives<'a>(
     check_len("a", a.len(), model.nv());
     let inputs = [("q", q), ("v", v), ("a", a)];
     check_inputs(&inputs)?;
-    forward::<true>(model, data, q, v, Some(a), None);
+    forward::<true, true>(model, data, q, v, Some(a), None);
     let totals = subtree_sums(model, data);
     let inv_mass = if totals.mass > 0.0 { totals.mass.recip() } else { 0.0 };
     let com = totals.moment * inv_mass;
@@ -313,10 +317,10 @@ pub fn centroidal_dynamics_derivatives<'a>(
             linear: d.linear,
             angular: d.angular - dcom.cross(&of.linear) - com.cross(&d.linear),
         };
-        data.dh_dq.set_column(c, &moved(&dh, &h).to_vector6());
-        data.dhdot_dq.set_column(c, &moved(&df, &rate).to_vector6());
-        data.dhdot_dv.set_column(c, &shift(&df_dv).to_vector6());
-        data.dhdot_da.set_column(c, &shift(&ys).to_vector6());
+        put(&mut data.dh_dq, c, &moved(&dh, &h));
+        put(&mut data.dhdot_dq, c, &moved(&df, &rate));
+        put(&mut data.dhdot_dv, c, &shift(&df_dv));
+        put(&mut data.dhdot_da, c, &shift(&ys));
     }
     data.com = com;
     data.centroidal_momentum = shift(&h);
@@ -385,6 +389,32 @@ fn subtree_sums(model: &Model, data: &mut Data) -> Totals {
     }
 }
 
+/// Column `c` of a 6 × nv matrix (linear rows first).
+#[inline(always)]
+fn put<T: Spatial>(m: &mut Matrix6xX<f64>, c: usize, x: &T) {
+    let (linear, angular) = x.parts();
+    let col = &mut m.as_mut_slice()[6 * c..6 * c + 6];
+    col[..3].copy_from_slice(linear.as_slice());
+    col[3..].copy_from_slice(angular.as_slice());
+}
+
+/// A motion or a force, as its two 3-vectors.
+trait Spatial {
+    fn parts(&self) -> (&Vector3<f64>, &Vector3<f64>);
+}
+
+impl Spatial for Motion {
+    fn parts(&self) -> (&Vector3<f64>, &Vector3<f64>) {
+        (&self.linear, &self.angular)
+    }
+}
+
+impl Spatial for Force {
+    fn parts(&self) -> (&Vector3<f64>, &Vector3<f64>) {
+        (&self.linear, &self.angular)
+    }
+}
+
 /// The input entry of largest magnitude, for an overflow found after the pass.
 fn largest(inputs: Inputs<'_>) -> (&'static str, usize, f64) {
     let mut best = ("q", 0, 0.0_f64);
@@ -401,6 +431,13 @@ fn largest(inputs: Inputs<'_>) -> (&'static str, usize, f64) {
 /// Every motion finite, else [`Error::Overflow`] naming the first entry (`v̂[3][1]`: body 3,
 /// component 1).
 fn check_motions(what: &'static str, motions: &[Motion], inputs: Inputs<'_>) -> Result<()> {
+    let finite = motions.iter().fold(true, |ok, m| {
+        ok & linkwork_geometry::all_finite(m.linear.as_slice())
+            & linkwork_geometry::all_finite(m.angular.as_slice())
+    });
+    if finite {
+        return Ok(());
+    }
     for (k, m) in motions.iter().enumerate() {
         let v = m.to_vector6();
         if let Some(r) = v.iter().position(|x| !x.is_finite()) {

@@ -184,7 +184,17 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
         Some(a) if *a != "--" => (*a, &rest[1..]),
         _ => ("kinematics", &rest[..]),
     };
-    let extra: Vec<&str> = extra.iter().copied().filter(|a| *a != "--").collect();
+    let mut extra: Vec<&str> = extra.iter().copied().filter(|a| *a != "--").collect();
+    // `--only REGEX`: a subset of the suite's criterion benchmarks (the timer still times all).
+    let only = match extra.iter().position(|a| *a == "--only") {
+        Some(i) if i + 1 < extra.len() => {
+            let regex = extra[i + 1];
+            extra.drain(i..i + 2);
+            Some(regex)
+        }
+        Some(_) => bail!("bench-compare: --only needs a regular expression"),
+        None => None,
+    };
     if name == "planning" {
         // Per-seed solves on both sides, not criterion: a suite of its own.
         return planning::run(root, rounds, &extra);
@@ -235,7 +245,7 @@ pub(crate) fn run(root: &Path, args: &[String]) -> Result<()> {
     let mut bench_args = vec!["bench", "-p", suite.package, "--bench", suite.bench, "--no-run"];
     run_command(root, &cargo(), &bench_args, &[])?;
     bench_args.pop();
-    bench_args.extend(["--", suite.filter]);
+    bench_args.extend(["--", only.unwrap_or(suite.filter)]);
     bench_args.extend(extra);
 
     let mut measured = Vec::new();

@@ -5,7 +5,7 @@
 //! | `ci` | everything CI checks: fmt, clippy, tests, docs, tidy |
 //! | `tidy` | the architecture and hygiene rules of ARCHITECTURE.md |
 //! | `bench [CRATE] [-- ARGS]` | the criterion benchmarks of the workspace or of one crate, then a table of medians and of ratios to the side-by-side references |
-//! | `bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- ARGS]` | the outside reference timed before and after linkwork's criterion benchmarks, in the same table of medians and ratios: Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) for kinematics and dynamics, TOPP-RA and Ruckig (their Python packages) for trajectories |
+//! | `bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- [--only REGEX] ARGS]` | the outside reference timed before and after linkwork's criterion benchmarks, in the same table of medians and ratios: Pinocchio (C++, compiled against the `pin` wheel of `target/oracle-venv`) for kinematics and dynamics, TOPP-RA and Ruckig (their Python packages) for trajectories; `--only REGEX` runs a subset of the criterion benchmarks |
 //! | `fuzz TARGET [--seconds N]` | a cargo-fuzz target of `fuzz/`, seeded from `robots/` |
 //! | `oracle [NAME]` | regenerate reference fixtures with Python packages in `target/oracle-venv` |
 //! | `rerun` | build and check linkwork-sim's `rerun` feature (CI leaves it out): its clippy, tests and docs, and a `linkwork sim --rerun` file read back by rerun's own `rerun rrd verify` |
@@ -40,7 +40,7 @@ commands:
   bench [--rounds N] [CRATE] [-- ARGS]
                         run the criterion benchmarks (of linkwork-CRATE) N times (default 1)
                         and print medians and ratios to the references; ARGS go to criterion
-  bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- ARGS]
+  bench-compare [kinematics|dynamics|trajectory|sim|planning|kdtree|python] [--rounds N] [-- [--only REGEX] ARGS]
                         time the outside reference before and after linkwork's criterion
                         benchmarks of the suite (default kinematics), N rounds, and print the
                         medians and linkwork/reference ratios: Pinocchio (C++, compiled once

@@ -361,7 +361,8 @@ impl Data {
             Derivatives::Aba => {
                 square(&mut self.ddq_dq, nv);
                 square(&mut self.ddq_dv, nv);
-                let len = nv * crate::derivatives::padded_width(nv);
+                // Eight to spare, for a window that starts on a cache line.
+                let len = nv * crate::derivatives::padded_width(nv) + 8;
                 if self.deriv_rows.len() != len {
                     self.deriv_rows = vec![0.0; len];
                 }

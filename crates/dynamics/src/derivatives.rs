@@ -248,20 +248,21 @@ fn aba_derivatives_impl<'a>(
     // The sweep writes −∂τ/∂q and −∂τ/∂v on the tree's pattern.
     data.deriv_rows.fill(0.0);
     pulp::Arch::new().dispatch(Backward::<true, true> { model, data });
-    let mut rows = core::mem::take(&mut data.deriv_rows);
+    let mut buffer = core::mem::take(&mut data.deriv_rows);
+    let rows = row_window(&mut buffer, nv * width);
     for r in 0..nv {
         rows[r * width + 2 * nv + r] = 1.0;
     }
     let mut terms = core::mem::take(&mut data.deriv_terms);
-    solve_rows(data, &mut terms, &mut rows, width);
+    solve_rows(data, &mut terms, rows, width);
     data.deriv_terms = terms;
-    transpose_block(&rows, width, 0, data.ddq_dq.as_mut_slice());
-    transpose_block(&rows, width, nv, data.ddq_dv.as_mut_slice());
+    transpose_block(rows, width, 0, data.ddq_dq.as_mut_slice());
+    transpose_block(rows, width, nv, data.ddq_dv.as_mut_slice());
     // M⁻¹ is symmetric: its rows are its columns.
     for (r, column) in data.mass_matrix_inverse.as_mut_slice().chunks_exact_mut(nv).enumerate() {
         column.copy_from_slice(&rows[r * width + 2 * nv..r * width + 3 * nv]);
     }
-    data.deriv_rows = rows;
+    data.deriv_rows = buffer;
     let checked = check_output("∂q̈/∂q", data.ddq_dq.as_slice(), nv, &inputs)
         .and_then(|()| check_output("∂q̈/∂v", data.ddq_dv.as_slice(), nv, &inputs))
         .and_then(|()| check_output("M⁻¹", data.mass_matrix_inverse.as_slice(), nv, &inputs));
@@ -297,6 +298,15 @@ fn transpose_block(rows: &[f64], width: usize, offset: usize, out: &mut [f64]) {
             out[c * nv + r] = rows[r * width + offset + c];
         }
     }
+}
+
+/// The window of `len` numbers of the row buffer (allocated with eight to spare) that starts on
+/// a 64-byte line, so that each 32-column block of the solve is four whole cache lines (one
+/// element off the line, Talos with a free flyer took 33.3 instead of 31.1 µs in back-to-back
+/// criterion runs; where the allocator put the buffer decided which one a run got).
+pub(crate) fn row_window(buffer: &mut [f64], len: usize) -> &mut [f64] {
+    let offset = buffer.as_ptr().align_offset(64).min(buffer.len() - len);
+    &mut buffer[offset..offset + len]
 }
 
 /// The row length of the ABA derivatives' buffer `[∂q̈/∂q | ∂q̈/∂v | M⁻¹ | padding]`: 3nv rounded
@@ -538,7 +548,8 @@ fn backward<const VELOCITY: bool, const ROWS: bool>(model: &Model, data: &mut Da
     let dq = if VELOCITY { dtau_dq.as_mut_slice() } else { dg_dq.as_mut_slice() };
     let dv_out = dtau_dv.as_mut_slice();
     let m_out = mass_matrix.as_mut_slice();
-    let rows = deriv_rows.as_mut_slice();
+    let rows: &mut [f64] =
+        if ROWS { row_window(deriv_rows.as_mut_slice(), nv * width) } else { &mut [] };
     // Entry (row, c) of ∂τ/∂q and ∂τ/∂v.
     macro_rules! put {
         (q, $row:expr, $c:expr, $x:expr) => {

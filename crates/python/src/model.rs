@@ -550,31 +550,31 @@ impl PyData {
     /// `∂τ/∂q` of the last `compute_rnea_derivatives` (nv × nv, tangent space).
     #[getter]
     fn dtau_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        square_out(py, &self.dynamics.dtau_dq)
+        square_out(py, &self.dynamics.dtau_dq, self.dynamics.mass_matrix().nrows())
     }
 
     /// `∂τ/∂v` of the last `compute_rnea_derivatives` (nv × nv).
     #[getter]
     fn dtau_dv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        square_out(py, &self.dynamics.dtau_dv)
+        square_out(py, &self.dynamics.dtau_dv, self.dynamics.mass_matrix().nrows())
     }
 
     /// `∂q̈/∂q` of the last `compute_aba_derivatives` (nv × nv, tangent space).
     #[getter]
     fn ddq_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        square_out(py, &self.dynamics.ddq_dq)
+        square_out(py, &self.dynamics.ddq_dq, self.dynamics.mass_matrix().nrows())
     }
 
     /// `∂q̈/∂v` of the last `compute_aba_derivatives` (nv × nv).
     #[getter]
     fn ddq_dv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        square_out(py, &self.dynamics.ddq_dv)
+        square_out(py, &self.dynamics.ddq_dv, self.dynamics.mass_matrix().nrows())
     }
 
     /// `∂g/∂q` of the last `compute_generalized_gravity_derivatives` (nv × nv, tangent space).
     #[getter]
     fn dg_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        square_out(py, &self.dynamics.dg_dq)
+        square_out(py, &self.dynamics.dg_dq, self.dynamics.mass_matrix().nrows())
     }
 
     /// Centre of mass of the last `center_of_mass` (m, world frame, len 3).
@@ -614,9 +614,15 @@ impl PyData {
 }
 
 /// A matrix of the dynamics `Data` as a NumPy array.
+/// A derivative matrix out: nv × nv zeros before the first call sized it (as Pinocchio's `Data`
+/// holds them), so that the shape never depends on what ran.
 fn square_out<'py>(
     py: Python<'py>,
     m: &linkwork::geometry::nalgebra::DMatrix<f64>,
+    nv: usize,
 ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    if m.is_empty() {
+        return crate::arrays::mat_out(py, nv, nv, &vec![0.0; nv * nv]);
+    }
     crate::arrays::mat_out(py, m.nrows(), m.ncols(), m.as_slice())
 }

@@ -169,6 +169,9 @@ def test_derivatives(name, compared):
     computeGeneralizedGravityDerivatives, every entry, relative to each matrix's largest."""
     ours, theirs = load(name)
     d, pd = ours.data(), theirs.createData()
+    # Before any call the matrices have their shape (zeros), as Pinocchio's Data.
+    for m in (d.dtau_dq, d.dtau_dv, d.ddq_dq, d.ddq_dv, d.dg_dq):
+        assert m.shape == (ours.nv, ours.nv) and not m.any()
     rng = np.random.default_rng(4)
     for q, v, a, tau in states(ours, 4):
         f = rng.uniform(-20.0, 20.0, (ours.njoints, 6))

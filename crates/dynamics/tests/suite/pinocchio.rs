@@ -216,17 +216,9 @@ fn derivatives_agree_with_pinocchio() {
         let name = entry["name"].as_str().unwrap();
         let model = load(entry);
         let mut data = Data::new(&model);
-        let mut worst: Vec<(&str, f64)> = Vec::new();
-        let mut record = |what: &'static str, got: &DMatrix<f64>, want: &Value| {
-            let want = matrix(want);
-            assert_eq!(got.shape(), want.shape(), "{name}: {what}");
-            let d = (got - &want).max_abs() / want.max_abs().max(1.0);
-            let d = if d.is_nan() { f64::INFINITY } else { d };
-            match worst.iter_mut().find(|w| w.0 == what) {
-                Some(w) => w.1 = w.1.max(d),
-                None => worst.push((what, d)),
-            }
-        };
+        let mut worst = Worst::default();
+        let mut record =
+            |what: &str, got: &DMatrix<f64>, want: &Value| worst.record(what, got.as_view(), want);
         for s in array(&entry["samples"], 2) {
             let (q, v, a) = (floats(&s["q"]), floats(&s["v"]), floats(&s["a"]));
             let tau = floats(&s["tau_in"]);
@@ -256,6 +248,7 @@ fn derivatives_agree_with_pinocchio() {
             record("dg_dq", gravity_derivatives(&model, &mut data, &q).unwrap(), &s["dg_dq"]);
             compared += 1;
         }
+        let worst = worst.0;
         println!("{name}: {worst:?}");
         assert_eq!(worst.len(), 11, "{name}: every quantity compared");
         assert!(worst.iter().all(|w| w.1 <= 1e-9), "{name}: worst relative differences {worst:?}");

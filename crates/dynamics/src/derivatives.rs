@@ -259,7 +259,9 @@ fn aba_derivatives_impl<'a>(
     transpose_block(rows, width, 0, data.ddq_dq.as_mut_slice());
     transpose_block(rows, width, nv, data.ddq_dv.as_mut_slice());
     // M⁻¹ is symmetric: its rows are its columns.
-    for (r, column) in data.mass_matrix_inverse.as_mut_slice().chunks_exact_mut(nv).enumerate() {
+    for (r, column) in
+        data.mass_matrix_inverse.as_mut_slice().chunks_exact_mut(nv.max(1)).enumerate()
+    {
         column.copy_from_slice(&rows[r * width + 2 * nv..r * width + 3 * nv]);
     }
     data.deriv_rows = buffer;

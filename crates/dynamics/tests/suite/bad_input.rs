@@ -402,3 +402,39 @@ fn frame_derivatives_refuse_a_bad_frame_and_a_stale_pass() {
     linkwork_dynamics::rnea_derivatives(&model, &mut data, &z, &z, &z).unwrap();
     assert!(stale(frame_derivatives(&model, &data, last, Reference::World, &mut out).unwrap_err()));
 }
+
+/// A robot with no moving joint: every derivative is an empty matrix, not an error or a panic.
+#[test]
+fn derivatives_of_a_robot_without_moving_joints_are_empty() {
+    use linkwork_dynamics::{
+        FrameDerivatives, aba_derivatives, center_of_mass_velocity_derivatives,
+        centroidal_dynamics_derivatives, forward_kinematics_derivatives, frame_derivatives,
+        gravity_derivatives, rnea_derivatives,
+    };
+    use linkwork_kinematics::Reference;
+    let model = ModelBuilder::new("statue")
+        .link("base")
+        .fixed("bolt", "base", "head", Pose::translation_xyz(0.0, 0.0, 1.0))
+        .inertia("head", Inertia::solid_sphere(2.0, 0.1).unwrap())
+        .build(RootJoint::Fixed)
+        .unwrap();
+    assert_eq!(model.nv(), 0);
+    let mut data = Data::new(&model);
+    assert!(rnea_derivatives(&model, &mut data, &[], &[], &[]).unwrap().dtau_dq.is_empty());
+    assert!(aba_derivatives(&model, &mut data, &[], &[], &[]).unwrap().ddq_dq.is_empty());
+    assert!(gravity_derivatives(&model, &mut data, &[]).unwrap().is_empty());
+    forward_kinematics_derivatives(&model, &mut data, &[], &[], &[]).unwrap();
+    let mut out = FrameDerivatives::new(&model);
+    for frame in 0..model.frames().len() {
+        frame_derivatives(&model, &data, frame, Reference::Local, &mut out).unwrap();
+        assert!(out.dv_dq.is_empty());
+    }
+    assert!(center_of_mass_velocity_derivatives(&model, &mut data, &[], &[]).unwrap().is_empty());
+    assert!(
+        centroidal_dynamics_derivatives(&model, &mut data, &[], &[], &[]).unwrap().dh_dq.is_empty()
+    );
+    // Nothing moves, so there is no moving mass: zeros, as the centre-of-mass functions give.
+    assert!(
+        data.com.iter().all(|x| *x == 0.0) && data.centroidal_momentum_rate.linear.norm() == 0.0
+    );
+}
